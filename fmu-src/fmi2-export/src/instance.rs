@@ -1,0 +1,729 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine around a model.
+
+use crate::ffi::Status;
+use crate::logger::{to_cstring, Logger};
+use crate::state::{seal, unseal, StateError, StateReader, StateWriter};
+use crate::{
+    Causality, Context, InstantiateArgs, Model, ModelError, ModelInfo, VarInfo, VarKind,
+    Variability, Variables,
+};
+use std::ffi::CString;
+
+/// States of the FMI 2.0 co-simulation state machine (section 4.2.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum FmiState {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 3,
+    StepInProgress = 4,
+    StepFailed = 5,
+    StepCanceled = 6,
+    Terminated = 7,
+    Error = 8,
+    Fatal = 9,
+}
+
+impl FmiState {
+    pub(crate) const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+    fn from_u8(b: u8) -> Option<Self> {
+        use FmiState::*;
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepInProgress,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u8 == b)
+    }
+}
+
+/// Allowed states per function: the state table of FMI 2.0 section 4.2.4.
+pub(crate) mod mask {
+    use super::FmiState::*;
+    const fn m(states: &[super::FmiState]) -> u16 {
+        let mut r = 0;
+        let mut i = 0;
+        while i < states.len() {
+            r |= states[i].bit();
+            i += 1;
+        }
+        r
+    }
+    pub const SET_DEBUG_LOGGING: u16 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepInProgress,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    /// The standard leaves a `Fatal` instance nothing; freeing it is still
+    /// allowed so that a host can release its memory.
+    pub const FREE_INSTANCE: u16 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+        Fatal,
+    ]);
+    pub const SETUP_EXPERIMENT: u16 = m(&[Instantiated]);
+    pub const ENTER_INITIALIZATION_MODE: u16 = m(&[Instantiated]);
+    pub const EXIT_INITIALIZATION_MODE: u16 = m(&[InitializationMode]);
+    pub const TERMINATE: u16 = m(&[StepComplete, StepFailed, StepCanceled]);
+    pub const RESET: u16 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    pub const GET: u16 = m(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        StepCanceled,
+        Terminated,
+        Error,
+    ]);
+    pub const SET: u16 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const FMU_STATE: u16 = RESET;
+    pub const DIRECTIONAL_DERIVATIVE: u16 = GET;
+    pub const SET_REAL_INPUT_DERIVATIVES: u16 =
+        m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const GET_REAL_OUTPUT_DERIVATIVES: u16 =
+        m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const DO_STEP: u16 = m(&[StepComplete]);
+    pub const CANCEL_STEP: u16 = m(&[StepInProgress]);
+    pub const GET_STATUS: u16 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+}
+
+/// A model behind its variable table, as the layer sees it.
+#[doc(hidden)]
+pub trait DynModel: Send {
+    fn info(&self) -> &'static ModelInfo;
+    fn index_of(&self, kind: VarKind, vr: u32) -> Option<usize>;
+    fn get_real(&self, vr: u32) -> Option<f64>;
+    fn set_real(&mut self, vr: u32, value: f64) -> bool;
+    fn get_integer(&self, vr: u32) -> Option<i32>;
+    fn set_integer(&mut self, vr: u32, value: i32) -> bool;
+    fn get_boolean(&self, vr: u32) -> Option<bool>;
+    fn set_boolean(&mut self, vr: u32, value: bool) -> bool;
+    fn get_string(&self, vr: u32) -> Option<String>;
+    fn set_string(&mut self, vr: u32, value: &str) -> bool;
+    fn exit_initialization(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
+    fn update_outputs(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
+    fn do_step(&mut self, ctx: &mut Context, h: f64) -> Result<(), ModelError>;
+    fn write_state(&self, w: &mut StateWriter);
+    /// A copy of this model with the state read from `r` (all or nothing).
+    fn read_state(
+        &self,
+        r: &mut StateReader,
+        ctx: &mut Context,
+    ) -> Result<Box<dyn DynModel>, StateError>;
+}
+
+pub(crate) struct Cell<M: Model> {
+    pub model: M,
+    pub vars: M::Vars,
+}
+
+impl<M: Model> DynModel for Cell<M> {
+    fn info(&self) -> &'static ModelInfo {
+        M::Vars::model_info()
+    }
+    fn index_of(&self, kind: VarKind, vr: u32) -> Option<usize> {
+        M::Vars::index_of(kind, vr)
+    }
+    fn get_real(&self, vr: u32) -> Option<f64> {
+        self.vars.get_real(vr)
+    }
+    fn set_real(&mut self, vr: u32, value: f64) -> bool {
+        self.vars.set_real(vr, value)
+    }
+    fn get_integer(&self, vr: u32) -> Option<i32> {
+        self.vars.get_integer(vr)
+    }
+    fn set_integer(&mut self, vr: u32, value: i32) -> bool {
+        self.vars.set_integer(vr, value)
+    }
+    fn get_boolean(&self, vr: u32) -> Option<bool> {
+        self.vars.get_boolean(vr)
+    }
+    fn set_boolean(&mut self, vr: u32, value: bool) -> bool {
+        self.vars.set_boolean(vr, value)
+    }
+    fn get_string(&self, vr: u32) -> Option<String> {
+        self.vars.get_string(vr).map(str::to_owned)
+    }
+    fn set_string(&mut self, vr: u32, value: &str) -> bool {
+        self.vars.set_string(vr, value)
+    }
+    fn exit_initialization(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        self.model.exit_initialization(&mut self.vars, ctx)
+    }
+    fn update_outputs(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        self.model.update_outputs(&mut self.vars, ctx)
+    }
+    fn do_step(&mut self, ctx: &mut Context, h: f64) -> Result<(), ModelError> {
+        self.model.do_step(&mut self.vars, ctx, h)
+    }
+    fn write_state(&self, w: &mut StateWriter) {
+        self.vars.write_state(w);
+        self.model.write_state(w);
+    }
+    fn read_state(
+        &self,
+        r: &mut StateReader,
+        ctx: &mut Context,
+    ) -> Result<Box<dyn DynModel>, StateError> {
+        let mut vars = M::Vars::default();
+        vars.read_state(r)?;
+        let mut model = self.model.clone();
+        model.read_state(r, &vars, ctx)?;
+        Ok(Box::new(Cell { model, vars }))
+    }
+}
+
+/// Check value of a live instance (guards against foreign pointers).
+pub(crate) const INSTANCE_MAGIC: u64 = 0x504e_464d_5532_494e;
+
+/// One instance, owned by the host through `fmi2Component`.
+pub struct Instance {
+    pub(crate) magic: u64,
+    pub(crate) state: FmiState,
+    pub(crate) logger: Logger,
+    args: InstantiateArgs,
+    create: fn(&InstantiateArgs) -> Result<Box<dyn DynModel>, String>,
+    model: Box<dyn DynModel>,
+    /// Communication point [s].
+    time: f64,
+    start_time: f64,
+    inputs_dirty: bool,
+    /// Strings handed out by the last `fmi2GetString`, kept alive until the next.
+    strings: Vec<CString>,
+}
+
+fn state_name(s: FmiState) -> &'static str {
+    match s {
+        FmiState::Instantiated => "Instantiated",
+        FmiState::InitializationMode => "InitializationMode",
+        FmiState::StepComplete => "StepComplete",
+        FmiState::StepInProgress => "StepInProgress",
+        FmiState::StepFailed => "StepFailed",
+        FmiState::StepCanceled => "StepCanceled",
+        FmiState::Terminated => "Terminated",
+        FmiState::Error => "Error",
+        FmiState::Fatal => "Fatal",
+    }
+}
+
+fn kind_name(k: VarKind) -> &'static str {
+    match k {
+        VarKind::Real => "Real",
+        VarKind::Integer => "Integer",
+        VarKind::Boolean => "Boolean",
+        VarKind::String => "String",
+    }
+}
+
+impl Instance {
+    pub(crate) fn new(
+        args: InstantiateArgs,
+        logger: Logger,
+        create: fn(&InstantiateArgs) -> Result<Box<dyn DynModel>, String>,
+    ) -> Result<Self, (String, Logger)> {
+        match create(&args) {
+            Ok(model) => Ok(Instance {
+                magic: INSTANCE_MAGIC,
+                state: FmiState::Instantiated,
+                logger,
+                args,
+                create,
+                model,
+                time: 0.0,
+                start_time: 0.0,
+                inputs_dirty: false,
+                strings: Vec::new(),
+            }),
+            Err(e) => Err((e, logger)),
+        }
+    }
+
+    pub fn state(&self) -> FmiState {
+        self.state
+    }
+
+    fn info(&self) -> &'static ModelInfo {
+        self.model.info()
+    }
+
+    /// `Err(Status::Error)` (and a log line naming function and state) when
+    /// `function` is not allowed now.
+    pub(crate) fn allow(&self, function: &str, allowed: u16) -> Result<(), Status> {
+        if allowed & self.state.bit() != 0 {
+            Ok(())
+        } else {
+            self.logger.error(&format!(
+                "{function}: not allowed in state {} (illegal call sequence)",
+                state_name(self.state)
+            ));
+            Err(Status::Error)
+        }
+    }
+
+    pub(crate) fn fail(&self, message: &str) -> Status {
+        self.logger.error(message);
+        Status::Error
+    }
+
+    pub(crate) fn log_call(&self, message: impl FnOnce() -> String) {
+        if self.logger.enabled(Status::Ok, "logCalls") {
+            self.logger.log(Status::Ok, "logCalls", &message());
+        }
+    }
+
+    fn context(&self) -> Context<'_> {
+        Context::new(self.args.resources.as_deref(), self.time, &self.logger)
+    }
+
+    /// Runs a model call with a context and maps its result to a status;
+    /// `fmi2Error` moves the instance to the `Error` state.
+    fn run_model(
+        &mut self,
+        function: &str,
+        f: impl FnOnce(&mut dyn DynModel, &mut Context) -> Result<(), ModelError>,
+    ) -> Status {
+        let mut ctx = Context::new(self.args.resources.as_deref(), self.time, &self.logger);
+        let result = f(self.model.as_mut(), &mut ctx);
+        let warned = ctx.warned;
+        match result {
+            Ok(()) if warned => Status::Warning,
+            Ok(()) => Status::Ok,
+            Err(ModelError::Discard(m)) => {
+                self.logger.log(
+                    Status::Discard,
+                    "logStatusWarning",
+                    &format!("{function}: {m}"),
+                );
+                Status::Discard
+            }
+            Err(ModelError::Error(m)) => {
+                self.logger.error(&format!("{function}: {m}"));
+                self.state = FmiState::Error;
+                Status::Error
+            }
+        }
+    }
+
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
+        match self.logger.set_debug_logging(on, categories) {
+            Ok(()) => Status::Ok,
+            Err(e) => self.fail(&format!("fmi2SetDebugLogging: {e}")),
+        }
+    }
+
+    pub(crate) fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        if !start_time.is_finite() {
+            return self.fail(&format!(
+                "fmi2SetupExperiment: startTime {start_time} is not finite"
+            ));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop >= start_time) {
+                return self.fail(&format!(
+                    "fmi2SetupExperiment: stopTime {stop} is before startTime {start_time}"
+                ));
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        Status::Ok
+    }
+
+    pub(crate) fn enter_initialization_mode(&mut self) -> Status {
+        self.state = FmiState::InitializationMode;
+        Status::Ok
+    }
+
+    pub(crate) fn exit_initialization_mode(&mut self) -> Status {
+        self.time = self.start_time;
+        let s = self.run_model("fmi2ExitInitializationMode", |m, ctx| {
+            m.exit_initialization(ctx)
+        });
+        if s <= Status::Warning {
+            self.inputs_dirty = false;
+            self.state = FmiState::StepComplete;
+        } else {
+            self.state = FmiState::Error;
+        }
+        s
+    }
+
+    pub(crate) fn terminate(&mut self) -> Status {
+        self.state = FmiState::Terminated;
+        Status::Ok
+    }
+
+    pub(crate) fn reset(&mut self) -> Status {
+        match (self.create)(&self.args) {
+            Ok(model) => {
+                self.model = model;
+                self.state = FmiState::Instantiated;
+                self.time = 0.0;
+                self.start_time = 0.0;
+                self.inputs_dirty = false;
+                Status::Ok
+            }
+            Err(e) => {
+                self.state = FmiState::Error;
+                self.fail(&format!("fmi2Reset: {e}"))
+            }
+        }
+    }
+
+    fn lookup(&self, function: &str, kind: VarKind, vr: u32) -> Result<&'static VarInfo, Status> {
+        match self.model.index_of(kind, vr) {
+            Some(i) => Ok(&self.info().variables[i]),
+            None => Err(self.fail(&format!(
+                "{function}: {vr} is not the value reference of a {} variable of {}",
+                kind_name(kind),
+                self.info().model_identifier
+            ))),
+        }
+    }
+
+    /// May the host set `v` now? (FMI 2.0 section 4.2.4 and the rules on
+    /// causality and variability.)
+    fn settable(&self, function: &str, v: &VarInfo) -> Result<(), Status> {
+        let ok = match self.state {
+            FmiState::Instantiated | FmiState::InitializationMode => {
+                matches!(v.causality, Causality::Parameter | Causality::Input)
+                    && v.variability != Variability::Constant
+            }
+            FmiState::StepComplete => {
+                v.causality == Causality::Input
+                    || (v.causality == Causality::Parameter
+                        && v.variability == Variability::Tunable)
+            }
+            _ => false,
+        };
+        if ok {
+            return Ok(());
+        }
+        let what = match (v.causality, v.variability) {
+            (Causality::Parameter, Variability::Fixed) => {
+                "a fixed parameter, settable only before fmi2ExitInitializationMode"
+            }
+            (Causality::Parameter, _) => "a parameter",
+            (Causality::CalculatedParameter, _) => "a calculated parameter, computed by the FMU",
+            (Causality::Output, _) => "an output, computed by the FMU",
+            (Causality::Local, _) => "a local variable",
+            (Causality::Input, _) => "an input",
+        };
+        Err(self.fail(&format!(
+            "{function}: cannot set `{}` in state {}: it is {what}",
+            v.name,
+            state_name(self.state)
+        )))
+    }
+
+    fn check_range(&self, function: &str, v: &VarInfo, x: f64) -> Result<(), Status> {
+        // Inputs are the model's to clamp and count; parameters are refused.
+        if v.causality != Causality::Parameter {
+            return Ok(());
+        }
+        let low = v.min.is_some_and(|lo| x < lo);
+        let high = v.max.is_some_and(|hi| x > hi);
+        if x.is_nan() || low || high {
+            let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+            return Err(self.fail(&format!(
+                "{function}: {x}{unit} is not a valid value of `{}` (range [{}, {}])",
+                v.name,
+                v.min.map_or("-inf".into(), |m| m.to_string()),
+                v.max.map_or("+inf".into(), |m| m.to_string()),
+            )));
+        }
+        Ok(())
+    }
+
+    /// Brings direct-feedthrough outputs up to date before the host reads.
+    fn refresh(&mut self, function: &str) -> Result<(), Status> {
+        if !self.inputs_dirty
+            || !matches!(
+                self.state,
+                FmiState::InitializationMode | FmiState::StepComplete
+            )
+        {
+            return Ok(());
+        }
+        if self.state == FmiState::InitializationMode {
+            return Ok(());
+        }
+        self.inputs_dirty = false;
+        let s = self.run_model(function, |m, ctx| m.update_outputs(ctx));
+        if s > Status::Warning {
+            Err(s)
+        } else {
+            Ok(())
+        }
+    }
+
+    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.refresh("fmi2GetReal") {
+            return s;
+        }
+        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
+            match self.model.get_real(*vr) {
+                Some(x) => *o = x,
+                None => {
+                    return self
+                        .lookup("fmi2GetReal", VarKind::Real, *vr)
+                        .err()
+                        .unwrap_or(Status::Error)
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        if let Err(s) = self.refresh("fmi2GetInteger") {
+            return s;
+        }
+        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
+            match self.model.get_integer(*vr) {
+                Some(x) => *o = x,
+                None => {
+                    return self
+                        .lookup("fmi2GetInteger", VarKind::Integer, *vr)
+                        .err()
+                        .unwrap_or(Status::Error)
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        if let Err(s) = self.refresh("fmi2GetBoolean") {
+            return s;
+        }
+        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
+            match self.model.get_boolean(*vr) {
+                Some(x) => *o = i32::from(x),
+                None => {
+                    return self
+                        .lookup("fmi2GetBoolean", VarKind::Boolean, *vr)
+                        .err()
+                        .unwrap_or(Status::Error)
+                }
+            }
+        }
+        Status::Ok
+    }
+
+    /// Returns the strings' pointers, valid until the next call to this instance.
+    pub(crate) fn get_string(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [*const std::ffi::c_char],
+    ) -> Status {
+        if let Err(s) = self.refresh("fmi2GetString") {
+            return s;
+        }
+        let mut strings = Vec::with_capacity(vrs.len());
+        for vr in vrs {
+            match self.model.get_string(*vr) {
+                Some(s) => strings.push(to_cstring(&s)),
+                None => {
+                    return self
+                        .lookup("fmi2GetString", VarKind::String, *vr)
+                        .err()
+                        .unwrap_or(Status::Error)
+                }
+            }
+        }
+        for (o, s) in out.iter_mut().zip(&strings) {
+            *o = s.as_ptr();
+        }
+        self.strings = strings;
+        Status::Ok
+    }
+
+    fn set_each<T: Copy>(
+        &mut self,
+        function: &str,
+        kind: VarKind,
+        vrs: &[u32],
+        values: &[T],
+        as_f64: impl Fn(T) -> Option<f64>,
+        mut set: impl FnMut(&mut dyn DynModel, u32, T) -> bool,
+    ) -> Status {
+        // Check all first, so that a refused call changes nothing.
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = match self.lookup(function, kind, *vr) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.settable(function, v) {
+                return s;
+            }
+            if let Some(x) = as_f64(*x) {
+                if let Err(s) = self.check_range(function, v, x) {
+                    return s;
+                }
+            }
+        }
+        for (vr, x) in vrs.iter().zip(values) {
+            set(self.model.as_mut(), *vr, *x);
+            if self.info().variables[self.model.index_of(kind, *vr).unwrap_or(0)].causality
+                == Causality::Input
+            {
+                self.inputs_dirty = true;
+            }
+        }
+        self.log_call(|| format!("{function}: {} value(s) set", vrs.len()));
+        Status::Ok
+    }
+
+    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.set_each(
+            "fmi2SetReal",
+            VarKind::Real,
+            vrs,
+            values,
+            Some,
+            |m, vr, x| m.set_real(vr, x),
+        )
+    }
+
+    pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_each(
+            "fmi2SetInteger",
+            VarKind::Integer,
+            vrs,
+            values,
+            |x| Some(f64::from(x)),
+            |m, vr, x| m.set_integer(vr, x),
+        )
+    }
+
+    pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_each(
+            "fmi2SetBoolean",
+            VarKind::Boolean,
+            vrs,
+            values,
+            |_| None,
+            |m, vr, x| m.set_boolean(vr, x != 0),
+        )
+    }
+
+    pub(crate) fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Status {
+        let idx: Vec<usize> = (0..values.len()).collect();
+        self.set_each(
+            "fmi2SetString",
+            VarKind::String,
+            vrs,
+            &idx,
+            |_| None,
+            |m, vr, i| m.set_string(vr, &values[i]),
+        )
+    }
+
+    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Status {
+        if !(h > 0.0) || !h.is_finite() {
+            return self.fail(&format!(
+                "fmi2DoStep: communicationStepSize {h} must be a finite number > 0"
+            ));
+        }
+        let tolerance = 1e-9 * t.abs().max(h).max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > tolerance {
+            return self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint {t} s is not the FMU's time {} s (restore an FMU state to go back)",
+                self.time
+            ));
+        }
+        self.time = t;
+        if self.inputs_dirty {
+            self.inputs_dirty = false;
+            let s = self.run_model("fmi2DoStep", |m, ctx| m.update_outputs(ctx));
+            if s > Status::Warning {
+                return s;
+            }
+        }
+        let s = self.run_model("fmi2DoStep", |m, ctx| m.do_step(ctx, h));
+        match s {
+            Status::Ok | Status::Warning => self.time = t + h,
+            Status::Discard => self.state = FmiState::StepFailed,
+            _ => {}
+        }
+        s
+    }
+
+    pub(crate) fn last_successful_time(&self) -> f64 {
+        self.time
+    }
+
+    /// Serialized FMU state of this instance.
+    pub(crate) fn save(&self) -> Vec<u8> {
+        let mut w = StateWriter::new();
+        w.u8(self.state as u8);
+        w.f64(self.time);
+        w.f64(self.start_time);
+        w.bool(self.inputs_dirty);
+        self.model.write_state(&mut w);
+        seal(self.info().guid, &w.into_payload())
+    }
+
+    /// Checks serialized bytes without restoring them.
+    pub(crate) fn check_bytes(&self, bytes: &[u8]) -> Result<(), StateError> {
+        unseal(self.info().guid, bytes).map(|_| ())
+    }
+
+    /// Restores a state saved by [`Instance::save`] (of this or another instance of the same FMU).
+    pub(crate) fn restore(&mut self, bytes: &[u8]) -> Result<(), StateError> {
+        let payload = unseal(self.info().guid, bytes)?;
+        let mut r = StateReader::new(payload);
+        let state = FmiState::from_u8(r.u8()?)
+            .filter(|s| !matches!(s, FmiState::Fatal | FmiState::StepInProgress))
+            .ok_or_else(|| StateError("FMU state is corrupted: state-machine state".into()))?;
+        let time = r.f64()?;
+        let start_time = r.f64()?;
+        let dirty = r.bool()?;
+        let model = {
+            let mut ctx = self.context();
+            self.model.read_state(&mut r, &mut ctx)?
+        };
+        r.finish()?;
+        self.model = model;
+        self.state = state;
+        self.time = time;
+        self.start_time = start_time;
+        self.inputs_dirty = dirty;
+        Ok(())
+    }
+}
+
+/// Builds a model's instance for the registry.
+pub(crate) fn create<M: Model>(args: &InstantiateArgs) -> Result<Box<dyn DynModel>, String> {
+    let mut vars = M::Vars::default();
+    let model = M::instantiate(args, &mut vars)?;
+    Ok(Box::new(Cell { model, vars }))
+}

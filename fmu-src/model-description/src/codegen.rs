@@ -1,0 +1,401 @@
+//! Rust variable tables generated from a model description, for the export
+//! layer (`fmi2_export`): per FMU a module with its [`ModelInfo`]-like
+//! constants, a `Vars` struct with one field per variable (named as in the
+//! XML, typed by its base type, defaulting to its start value), the
+//! value-reference dispatch, the FMU-state encoding of the variables, the
+//! value references as constants (`vr::NAME`) and one Rust enum per
+//! enumeration type.
+//!
+//! Model code reads and writes `vars.NAME`; a variable that the XML does not
+//! declare, or declares with another type, fails the build with an error that
+//! names the field.
+
+use crate::schema::{ModelDescription, VariableKind};
+use crate::validate::{field_name, BaseType};
+use std::fmt::Write;
+
+/// Module name of an FMU: the modelIdentifier in snake case.
+pub fn module_name(model_identifier: &str) -> String {
+    let mut out = String::new();
+    let mut prev_lower = false;
+    for c in model_identifier.chars() {
+        if c.is_ascii_uppercase() {
+            if prev_lower {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+            prev_lower = false;
+        } else {
+            out.push(c);
+            prev_lower = c.is_ascii_lowercase() || c.is_ascii_digit();
+        }
+    }
+    out
+}
+
+fn rust_str(s: &str) -> String {
+    format!("{s:?}")
+}
+
+fn f64_lit(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}_f64")
+    } else if x.is_nan() {
+        "f64::NAN".into()
+    } else if x > 0.0 {
+        "f64::INFINITY".into()
+    } else {
+        "f64::NEG_INFINITY".into()
+    }
+}
+
+fn opt_f64(x: Option<f64>) -> String {
+    x.map_or("None".into(), |x| format!("Some({})", f64_lit(x)))
+}
+
+/// Generates the module for one validated model description. `guid` is the
+/// GUID hashed from the XML text.
+pub fn generate(md: &ModelDescription, guid: &str) -> String {
+    let cs = md
+        .co_simulation
+        .as_ref()
+        .expect("validated: has CoSimulation");
+    let module = module_name(&cs.model_identifier);
+    let vars = &md.model_variables.variables;
+    let mut s = String::new();
+    let w = &mut s;
+    writeln!(
+        w,
+        "/// Variable tables of the `{}` FMU, generated from `modelDescription/{}.xml`.",
+        cs.model_identifier, cs.model_identifier
+    )
+    .unwrap();
+    writeln!(w, "#[allow(non_snake_case, non_camel_case_types, non_upper_case_globals, unused_variables, clippy::all)]").unwrap();
+    writeln!(w, "pub mod {module} {{").unwrap();
+    writeln!(w, "    use ::fmi2_export::{{Causality, ModelInfo, StateError, StateReader, StateWriter, VarInfo, VarKind, Variability}};").unwrap();
+    writeln!(
+        w,
+        "    pub const MODEL_IDENTIFIER: &str = {};",
+        rust_str(&cs.model_identifier)
+    )
+    .unwrap();
+    writeln!(w, "    pub const GUID: &str = {};", rust_str(guid)).unwrap();
+    let cats: Vec<String> = md
+        .log_categories
+        .categories
+        .iter()
+        .map(|c| rust_str(&c.name))
+        .collect();
+    let step = md.default_experiment.as_ref().and_then(|d| d.step_size);
+    writeln!(w, "    pub static INFO: ModelInfo = ModelInfo {{ model_identifier: MODEL_IDENTIFIER, model_name: {}, guid: GUID, log_categories: &[{}], variables: VARIABLES, default_step_size: {} }};",
+        rust_str(&md.model_name), cats.join(", "), opt_f64(step)).unwrap();
+
+    // Variable info table, in ModelVariables order (index = position + 1).
+    writeln!(w, "    pub static VARIABLES: &[VarInfo] = &[").unwrap();
+    for v in vars {
+        let kind = match BaseType::of(&v.kind) {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+        };
+        let causality = match v.causality.as_str() {
+            "parameter" => "Parameter",
+            "calculatedParameter" => "CalculatedParameter",
+            "input" => "Input",
+            "output" => "Output",
+            _ => "Local",
+        };
+        let variability = match v.variability.as_str() {
+            "constant" => "Constant",
+            "fixed" => "Fixed",
+            "tunable" => "Tunable",
+            "discrete" => "Discrete",
+            _ => "Continuous",
+        };
+        let (min, max, unit) = match &v.kind {
+            VariableKind::Real(a) => (a.min, a.max, a.unit.clone()),
+            VariableKind::Integer(a) => (a.min.map(f64::from), a.max.map(f64::from), None),
+            VariableKind::Enumeration(a) => {
+                let items = enum_values(md, &a.declared_type);
+                let lo = a.min.or_else(|| items.iter().copied().min());
+                let hi = a.max.or_else(|| items.iter().copied().max());
+                (lo.map(f64::from), hi.map(f64::from), None)
+            }
+            _ => (None, None, None),
+        };
+        writeln!(w, "        VarInfo {{ name: {}, vr: {}, kind: VarKind::{kind}, causality: Causality::{causality}, variability: Variability::{variability}, min: {}, max: {}, unit: {}, description: {} }},",
+            rust_str(&v.name), v.value_reference, opt_f64(min), opt_f64(max),
+            unit.map_or("None".into(), |u| format!("Some({})", rust_str(&u))),
+            rust_str(v.description.as_deref().unwrap_or(""))).unwrap();
+    }
+    writeln!(w, "    ];").unwrap();
+
+    // Value references.
+    writeln!(w, "    /// Value references by variable name.").unwrap();
+    writeln!(w, "    pub mod vr {{").unwrap();
+    for v in vars {
+        writeln!(
+            w,
+            "        pub const {}: u32 = {};",
+            field_name(&v.name),
+            v.value_reference
+        )
+        .unwrap();
+    }
+    writeln!(w, "    }}").unwrap();
+
+    // Enumerations.
+    for t in &md.type_definitions.simple_types {
+        let Some(e) = &t.enumeration else { continue };
+        if let Some(d) = &t.description {
+            writeln!(w, "    /// {d}").unwrap();
+        }
+        writeln!(w, "    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]").unwrap();
+        writeln!(w, "    #[repr(i32)]").unwrap();
+        writeln!(w, "    pub enum {} {{", t.name).unwrap();
+        for i in &e.items {
+            if let Some(d) = &i.description {
+                writeln!(w, "        /// {d}").unwrap();
+            }
+            writeln!(w, "        {} = {},", i.name, i.value).unwrap();
+        }
+        writeln!(w, "    }}").unwrap();
+        writeln!(w, "    impl {} {{", t.name).unwrap();
+        writeln!(
+            w,
+            "        pub const ALL: &'static [{0}] = &[{1}];",
+            t.name,
+            e.items
+                .iter()
+                .map(|i| format!("{}::{}", t.name, i.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+        .unwrap();
+        writeln!(w, "        pub fn from_i32(value: i32) -> Option<Self> {{ match value {{ {} _ => None }} }}",
+            e.items.iter().map(|i| format!("{} => Some({}::{}),", i.value, t.name, i.name)).collect::<String>()).unwrap();
+        writeln!(
+            w,
+            "        pub fn name(self) -> &'static str {{ match self {{ {} }} }}",
+            e.items
+                .iter()
+                .map(|i| format!("{}::{} => {},", t.name, i.name, rust_str(&i.name)))
+                .collect::<String>()
+        )
+        .unwrap();
+        writeln!(w, "    }}").unwrap();
+    }
+
+    // The Vars struct.
+    writeln!(
+        w,
+        "    /// Every variable of the FMU, named as in the model description."
+    )
+    .unwrap();
+    writeln!(w, "    #[derive(Clone, Debug, PartialEq)]").unwrap();
+    writeln!(w, "    pub struct Vars {{").unwrap();
+    for v in vars {
+        let ty = match BaseType::of(&v.kind) {
+            BaseType::Real => "f64",
+            BaseType::Integer => "i32",
+            BaseType::Boolean => "bool",
+            BaseType::String => "String",
+        };
+        if let Some(d) = &v.description {
+            let unit = match &v.kind {
+                VariableKind::Real(a) => a
+                    .unit
+                    .as_deref()
+                    .map(|u| format!(" [{u}]"))
+                    .unwrap_or_default(),
+                _ => String::new(),
+            };
+            writeln!(w, "        /// {d}{unit}").unwrap();
+        }
+        writeln!(w, "        pub {}: {ty},", field_name(&v.name)).unwrap();
+    }
+    writeln!(w, "    }}").unwrap();
+    writeln!(w, "    impl Default for Vars {{").unwrap();
+    writeln!(w, "        fn default() -> Self {{ Self {{").unwrap();
+    for v in vars {
+        let value = match &v.kind {
+            VariableKind::Real(a) => f64_lit(a.start.unwrap_or(0.0)),
+            VariableKind::Integer(a) => format!("{}", a.start.unwrap_or(0)),
+            VariableKind::Enumeration(a) => format!(
+                "{}",
+                a.start.unwrap_or_else(|| enum_values(md, &a.declared_type)
+                    .first()
+                    .copied()
+                    .unwrap_or(0))
+            ),
+            VariableKind::Boolean(a) => format!("{}", a.start.unwrap_or(false)),
+            VariableKind::String(a) => format!(
+                "String::from({})",
+                rust_str(a.start.as_deref().unwrap_or(""))
+            ),
+        };
+        writeln!(w, "            {}: {value},", field_name(&v.name)).unwrap();
+    }
+    writeln!(w, "        }} }}").unwrap();
+    writeln!(w, "    }}").unwrap();
+
+    // Dispatch.
+    let of = |b: BaseType| -> Vec<(usize, &crate::schema::ScalarVariable)> {
+        vars.iter()
+            .enumerate()
+            .filter(|(_, v)| BaseType::of(&v.kind) == b)
+            .collect()
+    };
+    writeln!(w, "    impl ::fmi2_export::Variables for Vars {{").unwrap();
+    writeln!(
+        w,
+        "        fn model_info() -> &'static ModelInfo {{ &INFO }}"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "        fn index_of(kind: VarKind, vr: u32) -> Option<usize> {{ match (kind, vr) {{"
+    )
+    .unwrap();
+    for (b, k) in [
+        (BaseType::Real, "Real"),
+        (BaseType::Integer, "Integer"),
+        (BaseType::Boolean, "Boolean"),
+        (BaseType::String, "String"),
+    ] {
+        for (i, v) in of(b) {
+            writeln!(
+                w,
+                "            (VarKind::{k}, {}) => Some({i}),",
+                v.value_reference
+            )
+            .unwrap();
+        }
+    }
+    writeln!(w, "            _ => None,").unwrap();
+    writeln!(w, "        }} }}").unwrap();
+    for (b, name, ty, get_expr) in [
+        (BaseType::Real, "real", "f64", "self.{f}"),
+        (BaseType::Integer, "integer", "i32", "self.{f}"),
+        (BaseType::Boolean, "boolean", "bool", "self.{f}"),
+    ] {
+        writeln!(
+            w,
+            "        fn get_{name}(&self, vr: u32) -> Option<{ty}> {{ match vr {{"
+        )
+        .unwrap();
+        for (_, v) in of(b) {
+            writeln!(
+                w,
+                "            {} => Some({}),",
+                v.value_reference,
+                get_expr.replace("{f}", &field_name(&v.name))
+            )
+            .unwrap();
+        }
+        writeln!(w, "            _ => None,").unwrap();
+        writeln!(w, "        }} }}").unwrap();
+        writeln!(
+            w,
+            "        fn set_{name}(&mut self, vr: u32, value: {ty}) -> bool {{ match vr {{"
+        )
+        .unwrap();
+        for (_, v) in of(b) {
+            writeln!(
+                w,
+                "            {} => {{ self.{} = value; true }}",
+                v.value_reference,
+                field_name(&v.name)
+            )
+            .unwrap();
+        }
+        writeln!(w, "            _ => false,").unwrap();
+        writeln!(w, "        }} }}").unwrap();
+    }
+    writeln!(
+        w,
+        "        fn get_string(&self, vr: u32) -> Option<&str> {{ match vr {{"
+    )
+    .unwrap();
+    for (_, v) in of(BaseType::String) {
+        writeln!(
+            w,
+            "            {} => Some(self.{}.as_str()),",
+            v.value_reference,
+            field_name(&v.name)
+        )
+        .unwrap();
+    }
+    writeln!(w, "            _ => None,").unwrap();
+    writeln!(w, "        }} }}").unwrap();
+    writeln!(
+        w,
+        "        fn set_string(&mut self, vr: u32, value: &str) -> bool {{ match vr {{"
+    )
+    .unwrap();
+    for (_, v) in of(BaseType::String) {
+        writeln!(
+            w,
+            "            {} => {{ self.{} = value.to_owned(); true }}",
+            v.value_reference,
+            field_name(&v.name)
+        )
+        .unwrap();
+    }
+    writeln!(w, "            _ => false,").unwrap();
+    writeln!(w, "        }} }}").unwrap();
+    writeln!(w, "        fn write_state(&self, w: &mut StateWriter) {{").unwrap();
+    for v in vars {
+        let m = match BaseType::of(&v.kind) {
+            BaseType::Real => "f64",
+            BaseType::Integer => "i32",
+            BaseType::Boolean => "bool",
+            BaseType::String => "str",
+        };
+        let amp = if m == "str" { "&" } else { "" };
+        writeln!(w, "            w.{m}({amp}self.{});", field_name(&v.name)).unwrap();
+    }
+    writeln!(w, "        }}").unwrap();
+    writeln!(
+        w,
+        "        fn read_state(&mut self, r: &mut StateReader) -> Result<(), StateError> {{"
+    )
+    .unwrap();
+    for v in vars {
+        let m = match BaseType::of(&v.kind) {
+            BaseType::Real => "f64",
+            BaseType::Integer => "i32",
+            BaseType::Boolean => "bool",
+            BaseType::String => "string",
+        };
+        writeln!(w, "            self.{} = r.{m}()?;", field_name(&v.name)).unwrap();
+    }
+    writeln!(w, "            Ok(())").unwrap();
+    writeln!(w, "        }}").unwrap();
+    writeln!(w, "    }}").unwrap();
+    writeln!(w, "}}").unwrap();
+    s
+}
+
+fn enum_values(md: &ModelDescription, type_name: &str) -> Vec<i32> {
+    md.type_definitions
+        .simple_types
+        .iter()
+        .find(|t| t.name == type_name)
+        .and_then(|t| t.enumeration.as_ref())
+        .map(|e| e.items.iter().map(|i| i.value).collect())
+        .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn module_names() {
+        assert_eq!(module_name("DriveCycle"), "drive_cycle");
+        assert_eq!(module_name("PowerSplitHevPlant"), "power_split_hev_plant");
+        assert_eq!(module_name("SeriesHevEm"), "series_hev_em");
+    }
+}

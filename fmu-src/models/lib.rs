@@ -1,0 +1,10 @@
+//! The product's FMU models, bound to the FMI 2.0 export layer
+//! (`fmi2_export`) through the variable tables that `build.rs` generates
+//! from `modelDescription/*.xml` (module [`md`]). One binary serves every
+//! model; `fmi2Instantiate` picks the model by GUID, and the packager ships
+//! the binary in each FMU under the FMU's model identifier.
+
+pub mod cycle_source;
+pub mod drive_cycle;
+
+include!(concat!(env!("OUT_DIR"), "/fmus.rs"));
