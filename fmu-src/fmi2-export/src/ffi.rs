@@ -154,7 +154,7 @@ unsafe fn with_instance(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: live instance; the host calls one instance from one thread at a time.
         let i = unsafe { &mut *inst };
-        i.log_call(|| format!("{function}"));
+        i.log_call(|| function.to_owned());
         match i.allow(function, allowed) {
             Ok(()) => body(i),
             Err(s) => s,
@@ -196,6 +196,7 @@ pub fn get_version() -> *const c_char {
 /// # Safety
 /// Pointers as the FMI 2.0 standard says (strings NUL-terminated, `functions`
 /// null or valid for the instance's lifetime).
+#[allow(clippy::too_many_arguments)] // the arguments of fmi2Instantiate
 pub unsafe fn instantiate(
     models: &[&dyn Factory],
     instance_name: *const c_char,

@@ -214,6 +214,8 @@ pub struct Instance {
     /// Communication point [s].
     time: f64,
     start_time: f64,
+    /// `stopTime` of `fmi2SetupExperiment`, when defined [s].
+    stop_time: Option<f64>,
     inputs_dirty: bool,
     /// Strings handed out by the last `fmi2GetString`, kept alive until the next.
     strings: Vec<CString>,
@@ -258,6 +260,7 @@ impl Instance {
                 model,
                 time: 0.0,
                 start_time: 0.0,
+                stop_time: None,
                 inputs_dirty: false,
                 strings: Vec::new(),
             }),
@@ -345,7 +348,7 @@ impl Instance {
             ));
         }
         if let Some(stop) = stop_time {
-            if !(stop >= start_time) {
+            if stop.is_nan() || stop < start_time {
                 return self.fail(&format!(
                     "fmi2SetupExperiment: stopTime {stop} is before startTime {start_time}"
                 ));
@@ -353,6 +356,7 @@ impl Instance {
         }
         self.start_time = start_time;
         self.time = start_time;
+        self.stop_time = stop_time;
         Status::Ok
     }
 
@@ -387,6 +391,7 @@ impl Instance {
                 self.state = FmiState::Instantiated;
                 self.time = 0.0;
                 self.start_time = 0.0;
+                self.stop_time = None;
                 self.inputs_dirty = false;
                 Status::Ok
             }
@@ -648,7 +653,7 @@ impl Instance {
     }
 
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Status {
-        if !(h > 0.0) || !h.is_finite() {
+        if h.is_nan() || h <= 0.0 || !h.is_finite() {
             return self.fail(&format!(
                 "fmi2DoStep: communicationStepSize {h} must be a finite number > 0"
             ));
@@ -659,6 +664,14 @@ impl Instance {
                 "fmi2DoStep: currentCommunicationPoint {t} s is not the FMU's time {} s (restore an FMU state to go back)",
                 self.time
             ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + tolerance {
+                return self.fail(&format!(
+                    "fmi2DoStep: the step to {} s goes past the stopTime {stop} s given to fmi2SetupExperiment",
+                    t + h
+                ));
+            }
         }
         self.time = t;
         if self.inputs_dirty {
@@ -687,6 +700,7 @@ impl Instance {
         w.u8(self.state as u8);
         w.f64(self.time);
         w.f64(self.start_time);
+        w.f64(self.stop_time.unwrap_or(f64::NAN));
         w.bool(self.inputs_dirty);
         self.model.write_state(&mut w);
         seal(self.info().guid, &w.into_payload())
@@ -706,6 +720,7 @@ impl Instance {
             .ok_or_else(|| StateError("FMU state is corrupted: state-machine state".into()))?;
         let time = r.f64()?;
         let start_time = r.f64()?;
+        let stop_time = Some(r.f64()?).filter(|s| !s.is_nan());
         let dirty = r.bool()?;
         let model = {
             let mut ctx = self.context();
@@ -716,6 +731,7 @@ impl Instance {
         self.state = state;
         self.time = time;
         self.start_time = start_time;
+        self.stop_time = stop_time;
         self.inputs_dirty = dirty;
         Ok(())
     }

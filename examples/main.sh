@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The main job: set-up, build every FMU into target/fmu/, then play the
+# built-in driving cycles through the DriveCycle FMU with fmpy.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash tests/setup.sh
+cargo fmu
+.venv/bin/python examples/drive_cycles.py "$@"
