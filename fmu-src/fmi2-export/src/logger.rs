@@ -4,11 +4,12 @@
 //! * `Error` and `Fatal` messages always reach the host: they say why a call
 //!   failed, which the standard requires.
 //! * With logging off (`loggingOn = fmi2False` at instantiation, or
-//!   `fmi2SetDebugLogging(c, fmi2False, …)`), only `Warning`, `Error` and
-//!   `Fatal` messages are delivered.
+//!   `fmi2SetDebugLogging(c, fmi2False, 0, NULL)`), only `Warning`, `Error`
+//!   and `Fatal` messages are delivered.
 //! * `fmi2SetDebugLogging(c, fmi2True, 0, NULL)` enables every category;
 //!   with categories, only messages of the listed categories (plus errors)
-//!   are delivered.
+//!   are delivered; `fmi2SetDebugLogging(c, fmi2False, n, categories)`
+//!   turns the listed categories off and leaves the others as they are.
 
 use crate::ffi::{LoggerFn, Status};
 use std::ffi::{c_void, CString};
@@ -72,11 +73,17 @@ impl Logger {
                 self.categories.join(", ")
             ));
         }
-        if !on || categories.is_empty() {
+        if categories.is_empty() {
             self.set_all(on);
-        } else {
+        } else if on {
             for (e, c) in self.enabled.iter_mut().zip(self.categories) {
                 *e = categories.iter().any(|x| x == c);
+            }
+        } else {
+            for (e, c) in self.enabled.iter_mut().zip(self.categories) {
+                if categories.iter().any(|x| x == c) {
+                    *e = false;
+                }
             }
         }
         Ok(())
