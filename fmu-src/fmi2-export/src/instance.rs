@@ -402,15 +402,19 @@ impl Instance {
         }
     }
 
+    fn unknown(&self, function: &str, kind: VarKind, vr: u32) -> Status {
+        self.fail(&format!(
+            "{function}: {vr} is not the value reference of a {} variable of {}",
+            kind_name(kind),
+            self.info().model_identifier
+        ))
+    }
+
     fn lookup(&self, function: &str, kind: VarKind, vr: u32) -> Result<&'static VarInfo, Status> {
-        match self.model.index_of(kind, vr) {
-            Some(i) => Ok(&self.info().variables[i]),
-            None => Err(self.fail(&format!(
-                "{function}: {vr} is not the value reference of a {} variable of {}",
-                kind_name(kind),
-                self.info().model_identifier
-            ))),
-        }
+        self.model
+            .index_of(kind, vr)
+            .map(|i| &self.info().variables[i])
+            .ok_or_else(|| self.unknown(function, kind, vr))
     }
 
     /// May the host set `v` now? (FMI 2.0 section 4.2.4 and the rules on
@@ -489,58 +493,42 @@ impl Instance {
         }
     }
 
-    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        if let Err(s) = self.refresh("fmi2GetReal") {
+    fn get_each<T>(
+        &mut self,
+        function: &str,
+        kind: VarKind,
+        vrs: &[u32],
+        out: &mut [T],
+        get: impl Fn(&dyn DynModel, u32) -> Option<T>,
+    ) -> Status {
+        if let Err(s) = self.refresh(function) {
             return s;
         }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.model.get_real(*vr) {
+            match get(self.model.as_ref(), *vr) {
                 Some(x) => *o = x,
-                None => {
-                    return self
-                        .lookup("fmi2GetReal", VarKind::Real, *vr)
-                        .err()
-                        .unwrap_or(Status::Error)
-                }
+                None => return self.unknown(function, kind, *vr),
             }
         }
         Status::Ok
+    }
+
+    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_each("fmi2GetReal", VarKind::Real, vrs, out, |m, vr| {
+            m.get_real(vr)
+        })
     }
 
     pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        if let Err(s) = self.refresh("fmi2GetInteger") {
-            return s;
-        }
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.model.get_integer(*vr) {
-                Some(x) => *o = x,
-                None => {
-                    return self
-                        .lookup("fmi2GetInteger", VarKind::Integer, *vr)
-                        .err()
-                        .unwrap_or(Status::Error)
-                }
-            }
-        }
-        Status::Ok
+        self.get_each("fmi2GetInteger", VarKind::Integer, vrs, out, |m, vr| {
+            m.get_integer(vr)
+        })
     }
 
     pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        if let Err(s) = self.refresh("fmi2GetBoolean") {
-            return s;
-        }
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.model.get_boolean(*vr) {
-                Some(x) => *o = i32::from(x),
-                None => {
-                    return self
-                        .lookup("fmi2GetBoolean", VarKind::Boolean, *vr)
-                        .err()
-                        .unwrap_or(Status::Error)
-                }
-            }
-        }
-        Status::Ok
+        self.get_each("fmi2GetBoolean", VarKind::Boolean, vrs, out, |m, vr| {
+            m.get_boolean(vr).map(i32::from)
+        })
     }
 
     /// Returns the strings' pointers, valid until the next call to this instance.
@@ -549,26 +537,21 @@ impl Instance {
         vrs: &[u32],
         out: &mut [*const std::ffi::c_char],
     ) -> Status {
-        if let Err(s) = self.refresh("fmi2GetString") {
-            return s;
-        }
-        let mut strings = Vec::with_capacity(vrs.len());
-        for vr in vrs {
-            match self.model.get_string(*vr) {
-                Some(s) => strings.push(to_cstring(&s)),
-                None => {
-                    return self
-                        .lookup("fmi2GetString", VarKind::String, *vr)
-                        .err()
-                        .unwrap_or(Status::Error)
-                }
+        let mut strings = vec![CString::default(); vrs.len()];
+        let s = self.get_each(
+            "fmi2GetString",
+            VarKind::String,
+            vrs,
+            &mut strings,
+            |m, vr| m.get_string(vr).map(|s| to_cstring(&s)),
+        );
+        if s == Status::Ok {
+            for (o, s) in out.iter_mut().zip(&strings) {
+                *o = s.as_ptr();
             }
+            self.strings = strings;
         }
-        for (o, s) in out.iter_mut().zip(&strings) {
-            *o = s.as_ptr();
-        }
-        self.strings = strings;
-        Status::Ok
+        s
     }
 
     fn set_each<T: Copy>(
@@ -581,6 +564,7 @@ impl Instance {
         mut set: impl FnMut(&mut dyn DynModel, u32, T) -> bool,
     ) -> Status {
         // Check all first, so that a refused call changes nothing.
+        let mut sets_input = false;
         for (vr, x) in vrs.iter().zip(values) {
             let v = match self.lookup(function, kind, *vr) {
                 Ok(v) => v,
@@ -594,15 +578,12 @@ impl Instance {
                     return s;
                 }
             }
+            sets_input |= v.causality == Causality::Input;
         }
         for (vr, x) in vrs.iter().zip(values) {
             set(self.model.as_mut(), *vr, *x);
-            if self.info().variables[self.model.index_of(kind, *vr).unwrap_or(0)].causality
-                == Causality::Input
-            {
-                self.inputs_dirty = true;
-            }
         }
+        self.inputs_dirty |= sets_input;
         self.log_call(|| format!("{function}: {} value(s) set", vrs.len()));
         Status::Ok
     }
