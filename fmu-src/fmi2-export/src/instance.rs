@@ -473,23 +473,14 @@ impl Instance {
 
     /// Brings direct-feedthrough outputs up to date before the host reads.
     fn refresh(&mut self, function: &str) -> Result<(), Status> {
-        if !self.inputs_dirty
-            || !matches!(
-                self.state,
-                FmiState::InitializationMode | FmiState::StepComplete
-            )
-        {
-            return Ok(());
-        }
-        if self.state == FmiState::InitializationMode {
+        // In InitializationMode the outputs are computed at its exit.
+        if !self.inputs_dirty || self.state != FmiState::StepComplete {
             return Ok(());
         }
         self.inputs_dirty = false;
-        let s = self.run_model(function, |m, ctx| m.update_outputs(ctx));
-        if s > Status::Warning {
-            Err(s)
-        } else {
-            Ok(())
+        match self.run_model(function, |m, ctx| m.update_outputs(ctx)) {
+            s if s > Status::Warning => Err(s),
+            _ => Ok(()),
         }
     }
 

@@ -411,4 +411,82 @@ impl Cycle {
         }
         (self.sample(t1).distance - self.sample(t0).distance) / span
     }
+
+    /// The pieces of `[t0, t1]` \[s\] on which the cycle is linear in speed
+    /// with constant slope and gear, for
+    /// [`DriveTrain::step`](crate::drivetrain::DriveTrain::step).
+    ///
+    /// Clears `out` and fills it in time order with one
+    /// [`Segment`](crate::drivetrain::Segment) per table interval that
+    /// overlaps `[t0, t1]`, cut at the table points. Outside
+    /// `[t_start, t_end]` the held values make one more piece each: constant
+    /// speed (first resp. last speed) with the slope and gear of that end
+    /// point. Speeds at the cuts are those of [`Cycle::sample`], so after
+    /// `t_start` the pieces' distances sum to
+    /// `sample(t1).distance − sample(t0).distance` up to rounding (before
+    /// `t_start`, `sample` counts no distance while the held speed may be
+    /// non-zero; cycles that start at rest agree there too).
+    ///
+    /// NaN bounds count as `t_start`; `t1 ≤ t0` leaves `out` empty; an
+    /// infinite bound gives an infinite first/last piece. Every piece has
+    /// `dt > 0`. Reuses the capacity of `out` (allocates only to grow it);
+    /// O(log n + pieces); never panics.
+    pub fn segments_into(&self, t0: f64, t1: f64, out: &mut Vec<crate::drivetrain::Segment>) {
+        use crate::drivetrain::Segment;
+        out.clear();
+        let clean = |t: f64| if t.is_nan() { self.t_start() } else { t };
+        let (t0, t1) = (clean(t0), clean(t1));
+        if t1 <= t0 {
+            return;
+        }
+        let last = self.t.len() - 1;
+        let mut a = t0;
+        if a < self.t[0] {
+            let b = t1.min(self.t[0]);
+            out.push(Segment {
+                dt: b - a,
+                v0: self.v[0],
+                v1: self.v[0],
+                alpha: self.alpha[0],
+                gear: self.gear[0],
+            });
+            a = b;
+        }
+        if a < t1 && a < self.t[last] {
+            // t_0 <= a < t_last, so 1 <= partition_point <= last.
+            let mut k = self.t.partition_point(|&tk| tk <= a) - 1;
+            // Speed inside segment k at time x, as in `sample`.
+            let speed = |k: usize, x: f64| {
+                let s = (x - self.t[k]) / (self.t[k + 1] - self.t[k]);
+                self.v[k] + (self.v[k + 1] - self.v[k]) * s
+            };
+            let mut v_a = speed(k, a);
+            while k < last && a < t1 {
+                let (b, v_b) = if t1 < self.t[k + 1] {
+                    (t1, speed(k, t1))
+                } else {
+                    (self.t[k + 1], self.v[k + 1])
+                };
+                out.push(Segment {
+                    dt: b - a,
+                    v0: v_a,
+                    v1: v_b,
+                    alpha: self.alpha[k],
+                    gear: self.gear[k],
+                });
+                a = b;
+                v_a = v_b;
+                k += 1;
+            }
+        }
+        if a < t1 {
+            out.push(Segment {
+                dt: t1 - a,
+                v0: self.v[last],
+                v1: self.v[last],
+                alpha: self.alpha[last],
+                gear: self.gear[last],
+            });
+        }
+    }
 }

@@ -1,0 +1,522 @@
+//! The plant FMUs `ConventionalPlant`, `SeriesHevPlant`, `ParallelHevPlant`
+//! and `PowerSplitHevPlant`: [`powernet::plant::Plant`] behind the signals
+//! of the controller–plant contract.
+//!
+//! * Measurements at a communication point `t` (`v`, `a`, `alpha`, `P_d`,
+//!   `w_d`, `gear`, `P_L`, `SOE`) depend on time and state only (in
+//!   `external` mode, on the inputs `v_ext`, `a_ext`, `alpha_ext`,
+//!   `gear_ext`), never on the setpoints: a master reads them, runs the
+//!   controller, sets the setpoints and steps, with no algebraic loop.
+//!   `v` and `a` are the values at `t`; `P_d`, `w_d` and `gear` describe
+//!   the coming step `[t, t + h]`, with `h` the last communication step size
+//!   (the default step size before the first step): its mean demand, the
+//!   machines' speed at its mean speed, and its gear. With a fixed step this
+//!   is exactly what the next `fmi2DoStep` uses, so a controller's setpoints
+//!   match the step they are applied to; as `h` shrinks it tends to the
+//!   instantaneous `v·F_d(v, a, α)` (2.6).
+//! * `fmi2DoStep(t, h)` simulates `[t, t + h]` as one operating point with
+//!   the setpoints held (see the step semantics of `powernet::plant`); the
+//!   results (`fuel_rate`, `P_m`, `tau_m`, `w_m`, `P_b`, …) describe that
+//!   step, the ledger and `m_fuel` are the totals up to `t + h`.
+//! * In `external` mode a step's speed rises linearly from `v_ext` by
+//!   `a_ext·h` (never below 0), with `alpha_ext` and `gear_ext`: fed by the
+//!   DriveCycle FMU, this is exactly the built-in cycle.
+
+use crate::cycle_source;
+use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
+use powernet::cycle::Cycle;
+use powernet::drivetrain::Segment;
+use powernet::ledger::Ledger;
+use powernet::plant::{clamp, Plant, Setpoints, StepReport};
+use powernet::vehicle::Vehicle;
+use std::sync::Arc;
+
+/// `CycleKind` value of the external mode.
+pub const KIND_EXTERNAL: i32 = 7;
+
+/// Clamp and unmet-demand events logged one by one before only counts are.
+const LOGGED_EVENTS: u32 = 5;
+
+/// What every plant FMU keeps besides its variables.
+#[derive(Clone, Default)]
+pub struct PlantCore {
+    pub plant: Option<Plant>,
+    /// The cycle with the parameters (`cycle`, `cycle_file`) it was loaded for.
+    cycle: Option<(Arc<Cycle>, i32, String)>,
+    segments: Vec<Segment>,
+    /// Length of the coming step as the measurements assume it [s].
+    h_next: f64,
+    clamp_events: u32,
+    unmet_events: u32,
+    /// Whether the warning for running past the cycle's end was given.
+    warned_end: bool,
+    /// Distance driven [m].
+    distance: f64,
+}
+
+/// The signals every plant FMU shares, read from and written to its
+/// generated `Vars` by [`plant_fmu!`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Inputs {
+    pub cycle: i32,
+    pub flexible_loads: bool,
+    pub setpoints: Setpoints,
+    pub v_ext: f64,
+    pub a_ext: f64,
+    pub alpha_ext: f64,
+    pub gear_ext: i32,
+}
+
+/// Measurements at a communication point.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Measurements {
+    pub v: f64,
+    pub a: f64,
+    pub alpha: f64,
+    pub p_d: f64,
+    pub w_d: f64,
+    pub gear: i32,
+    pub p_l: f64,
+    pub soe: f64,
+    pub distance: f64,
+}
+
+fn model_error(e: ModelError) -> StateError {
+    match e {
+        ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
+    }
+}
+
+impl PlantCore {
+    /// Builds the plant for `vehicle` and loads the cycle the parameters select.
+    pub fn initialize(
+        &mut self,
+        vehicle: Vehicle,
+        inputs: &Inputs,
+        cycle_file: &str,
+        h_default: f64,
+        ctx: &Context,
+    ) -> Result<(), ModelError> {
+        vehicle
+            .validate()
+            .map_err(|e| ModelError::error(format!("parameters make no physical sense: {e}")))?;
+        let data = ctx.resources.ok_or_else(|| {
+            ModelError::error("the engine map is read from the FMU's resources folder, but the host gave no fmuResourceLocation")
+        })?;
+        let mut plant = Plant::new(vehicle, data).map_err(ModelError::error)?;
+        plant.flexible_loads = inputs.flexible_loads;
+        self.plant = Some(plant);
+        self.load_cycle(inputs.cycle, cycle_file, ctx)?;
+        self.h_next = h_default;
+        self.clamp_events = 0;
+        self.unmet_events = 0;
+        self.warned_end = false;
+        self.distance = 0.0;
+        Ok(())
+    }
+
+    fn load_cycle(&mut self, kind: i32, cycle_file: &str, ctx: &Context) -> Result<(), ModelError> {
+        if kind == KIND_EXTERNAL {
+            self.cycle = None;
+            return Ok(());
+        }
+        let same = matches!(&self.cycle, Some((_, k, f)) if *k == kind && f == cycle_file);
+        if !same {
+            let c = cycle_source::load(kind, cycle_file, ctx)?;
+            self.cycle = Some((Arc::new(c), kind, cycle_file.to_owned()));
+        }
+        Ok(())
+    }
+
+    /// The speed profile of `[t, t + h]` into `self.segments`.
+    fn profile(&mut self, t: f64, h: f64, inputs: &Inputs) {
+        match &self.cycle {
+            Some((c, _, _)) => c.segments_into(t, t + h, &mut self.segments),
+            None => {
+                let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+                let v0 = finite(inputs.v_ext).max(0.0);
+                self.segments.clear();
+                self.segments.push(Segment {
+                    dt: h,
+                    v0,
+                    v1: (v0 + finite(inputs.a_ext) * h).max(0.0),
+                    alpha: finite(inputs.alpha_ext),
+                    gear: inputs.gear_ext,
+                });
+            }
+        }
+    }
+
+    /// The measurements at time `t`.
+    pub fn measure(&mut self, t: f64, inputs: &Inputs) -> Measurements {
+        if self.plant.is_none() {
+            return Measurements::default();
+        }
+        let h = self.h_next;
+        self.profile(t, h, inputs);
+        let Some(plant) = &self.plant else {
+            return Measurements::default();
+        };
+        let v = plant.vehicle();
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+        let (speed, a, alpha) = match &self.cycle {
+            Some((c, _, _)) => {
+                let s = c.sample(t);
+                (s.v, s.a, s.alpha)
+            }
+            None => (
+                finite(inputs.v_ext).max(0.0),
+                finite(inputs.a_ext),
+                finite(inputs.alpha_ext),
+            ),
+        };
+        let preview = plant.preview(&self.segments);
+        Measurements {
+            v: speed,
+            a,
+            alpha,
+            p_d: preview.p_d,
+            w_d: preview.omega_d,
+            gear: preview.gear,
+            p_l: if inputs.flexible_loads && inputs.setpoints.p_l.is_finite() {
+                inputs.setpoints.p_l.clamp(v.loads.p_l_min, v.loads.p_l_max)
+            } else {
+                v.loads.p_l
+            },
+            soe: plant.soe(),
+            distance: self.distance,
+        }
+    }
+
+    /// One step `[t, t + h]`.
+    pub fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        inputs: &Inputs,
+        ctx: &mut Context,
+    ) -> Result<StepReport, ModelError> {
+        if self.plant.is_none() {
+            return Err(ModelError::error("the plant is not initialized"));
+        }
+        self.profile(t, h, inputs);
+        self.h_next = h;
+        if let Some((c, _, _)) = &self.cycle {
+            if t + h > c.t_end() + 1e-9 && !self.warned_end {
+                self.warned_end = true;
+                ctx.warn(&format!(
+                    "t = {} s is past the end of cycle {} ({} s): the last speed is held",
+                    t + h,
+                    c.name(),
+                    c.t_end()
+                ));
+            }
+        } else if !(inputs.v_ext.is_finite()
+            && inputs.a_ext.is_finite()
+            && inputs.alpha_ext.is_finite())
+        {
+            ctx.warn("an external speed, acceleration or slope input is not finite: 0 is used");
+        }
+        let Some(plant) = self.plant.as_mut() else {
+            return Err(ModelError::error("the plant is not initialized"));
+        };
+        let report = plant.step(&self.segments, &inputs.setpoints);
+        self.distance += report.demand.distance;
+        if report.clamped != 0 {
+            self.clamp_events += 1;
+            if self.clamp_events <= LOGGED_EVENTS || self.clamp_events.is_power_of_two() {
+                let what: Vec<&str> = clamp::NAMES
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| report.clamped & (1 << i) != 0)
+                    .map(|(_, n)| *n)
+                    .collect();
+                ctx.warn(&format!(
+                    "step [{t}, {}] s: clamped {} (setpoints engine_on={}, P_em1={} W, P_em2={} W; applied P_em1={:.1} W, P_em2={:.1} W); {} step(s) with clamping so far{}",
+                    t + h,
+                    what.join(", "),
+                    inputs.setpoints.engine_on,
+                    inputs.setpoints.p_em1,
+                    inputs.setpoints.p_em2,
+                    report.p_em1,
+                    report.p_em2,
+                    self.clamp_events,
+                    if self.clamp_events == LOGGED_EVENTS { "; further ones are counted in clamp_count and logged at powers of two" } else { "" }
+                ));
+            }
+        }
+        if report.flows.p_unmet > 1e-6 || report.flows.p_unmet_load > 1e-6 {
+            self.unmet_events += 1;
+            if self.unmet_events <= LOGGED_EVENTS || self.unmet_events.is_power_of_two() {
+                ctx.warn(&format!(
+                    "step [{t}, {}] s: demand not met: traction {:.1} W, loads {:.1} W (ledger.E_unmet = {:.1} J so far)",
+                    t + h,
+                    report.flows.p_unmet,
+                    report.flows.p_unmet_load,
+                    plant.ledger.e_unmet
+                ));
+            }
+        }
+        Ok(report)
+    }
+
+    pub fn write_state(&self, w: &mut StateWriter) {
+        w.bool(self.plant.is_some());
+        if let Some(p) = &self.plant {
+            w.f64(p.e_s);
+            w.u64(p.clamp_count);
+            let l = &p.ledger;
+            for x in ledger_values(l) {
+                w.f64(x);
+            }
+        }
+        w.u32(self.clamp_events);
+        w.u32(self.unmet_events);
+        w.bool(self.warned_end);
+        w.f64(self.distance);
+        w.f64(self.h_next);
+    }
+
+    /// Restores the state; the plant and cycle are rebuilt from the restored
+    /// parameters (`vehicle`, `inputs`, `cycle_file`).
+    pub fn read_state(
+        &mut self,
+        r: &mut StateReader,
+        vehicle: Vehicle,
+        inputs: &Inputs,
+        cycle_file: &str,
+        ctx: &Context,
+    ) -> Result<(), StateError> {
+        if r.bool()? {
+            let same = self.plant.as_ref().is_some_and(|p| *p.vehicle() == vehicle);
+            if !same {
+                let data = ctx.resources.ok_or_else(|| {
+                    StateError("no resources folder to read the engine map from".into())
+                })?;
+                self.plant = Some(Plant::new(vehicle, data).map_err(StateError)?);
+            }
+            let p = self.plant.as_mut().expect("just built");
+            p.flexible_loads = inputs.flexible_loads;
+            p.e_s = r.f64()?;
+            p.clamp_count = r.u64()?;
+            let mut values = [0.0; LEDGER_FIELDS];
+            for v in values.iter_mut() {
+                *v = r.f64()?;
+            }
+            p.ledger = ledger_from(values);
+            self.load_cycle(inputs.cycle, cycle_file, ctx)
+                .map_err(model_error)?;
+        } else {
+            self.plant = None;
+            self.cycle = None;
+        }
+        self.clamp_events = r.u32()?;
+        self.unmet_events = r.u32()?;
+        self.warned_end = r.bool()?;
+        self.distance = r.f64()?;
+        self.h_next = r.f64()?;
+        Ok(())
+    }
+}
+
+const LEDGER_FIELDS: usize = 15;
+
+fn ledger_values(l: &Ledger) -> [f64; LEDGER_FIELDS] {
+    [
+        l.m_fuel,
+        l.e_fuel,
+        l.w_m,
+        l.e_clutch_loss,
+        l.e_machine_loss,
+        l.e_battery_loss,
+        l.de_s,
+        l.e_loads,
+        l.e_inertia,
+        l.e_aero,
+        l.e_roll,
+        l.e_slope,
+        l.e_brake,
+        l.e_unmet,
+        l.e_unmet_load,
+    ]
+}
+
+fn ledger_from(v: [f64; LEDGER_FIELDS]) -> Ledger {
+    Ledger {
+        m_fuel: v[0],
+        e_fuel: v[1],
+        w_m: v[2],
+        e_clutch_loss: v[3],
+        e_machine_loss: v[4],
+        e_battery_loss: v[5],
+        de_s: v[6],
+        e_loads: v[7],
+        e_inertia: v[8],
+        e_aero: v[9],
+        e_roll: v[10],
+        e_slope: v[11],
+        e_brake: v[12],
+        e_unmet: v[13],
+        e_unmet_load: v[14],
+    }
+}
+
+/// Defines a plant FMU type over its generated `Vars`: the shared signals
+/// are the same fields in every plant's model description; `$vehicle` builds
+/// the [`Vehicle`] from the class's parameters.
+macro_rules! plant_fmu {
+    ($name:ident, $vars:ty, $vehicle:expr) => {
+        #[derive(Clone, Default)]
+        pub struct $name {
+            core: $crate::plant::PlantCore,
+        }
+
+        impl $name {
+            fn inputs(v: &$vars) -> $crate::plant::Inputs {
+                $crate::plant::Inputs {
+                    cycle: v.cycle,
+                    flexible_loads: v.flexible_loads,
+                    setpoints: ::powernet::plant::Setpoints {
+                        engine_on: v.engine_on,
+                        p_em1: v.P_em1,
+                        p_em2: v.P_em2,
+                        p_l: v.P_L_set,
+                    },
+                    v_ext: v.v_ext,
+                    a_ext: v.a_ext,
+                    alpha_ext: v.alpha_ext,
+                    gear_ext: v.gear_ext,
+                }
+            }
+
+            fn write_measurements(&mut self, v: &mut $vars, t: f64) {
+                let m = self.core.measure(t, &Self::inputs(v));
+                v.v = m.v;
+                v.a = m.a;
+                v.alpha = m.alpha;
+                v.P_d = m.p_d;
+                v.w_d = m.w_d;
+                v.gear = m.gear;
+                v.P_L = m.p_l;
+                v.SOE = m.soe;
+                v.distance = m.distance;
+                if let Some(p) = &self.core.plant {
+                    let l = &p.ledger;
+                    v.E_s = p.e_s;
+                    v.m_fuel = l.m_fuel;
+                    v.clamp_count = i32::try_from(p.clamp_count).unwrap_or(i32::MAX);
+                    v.ledger_E_fuel = l.e_fuel;
+                    v.ledger_W_m = l.w_m;
+                    v.ledger_E_engine_loss = l.e_engine_loss();
+                    v.ledger_E_clutch_loss = l.e_clutch_loss;
+                    v.ledger_E_machine_loss = l.e_machine_loss;
+                    v.ledger_E_battery_loss = l.e_battery_loss;
+                    v.ledger_dE_s = l.de_s;
+                    v.ledger_E_loads = l.e_loads;
+                    v.ledger_E_inertia = l.e_inertia;
+                    v.ledger_E_aero = l.e_aero;
+                    v.ledger_E_roll = l.e_roll;
+                    v.ledger_E_slope = l.e_slope;
+                    v.ledger_E_brake = l.e_brake;
+                    v.ledger_E_unmet = l.e_unmet;
+                    v.ledger_E_unmet_load = l.e_unmet_load;
+                    v.ledger_residual = l.relative_residual();
+                }
+            }
+
+            fn write_step(v: &mut $vars, r: &::powernet::plant::StepReport) {
+                v.fuel_rate = r.flows.fuel_rate;
+                v.engine_running = r.engine_on;
+                v.P_m = r.flows.p_m;
+                v.tau_m = r.tau_m;
+                v.w_m = r.omega_m;
+                v.P_em1_act = r.p_em1;
+                v.P_em2_act = r.p_em2;
+                v.P_e1 = r.p_e1;
+                v.P_e2 = r.p_e2;
+                v.P_b = r.flows.p_b;
+                v.P_s = r.flows.p_s;
+                v.P_brake = r.flows.p_brake;
+                v.P_unmet = r.flows.p_unmet;
+            }
+
+            /// The vehicle the parameters describe.
+            pub fn vehicle(v: &$vars) -> Result<::powernet::vehicle::Vehicle, String> {
+                let f: fn(&$vars) -> Result<::powernet::vehicle::Vehicle, String> = $vehicle;
+                f(v)
+            }
+        }
+
+        impl ::fmi2_export::Model for $name {
+            type Vars = $vars;
+
+            fn instantiate(
+                _: &::fmi2_export::InstantiateArgs,
+                _: &mut $vars,
+            ) -> Result<Self, String> {
+                Ok(Self::default())
+            }
+
+            fn exit_initialization(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                let inputs = Self::inputs(v);
+                let vehicle = Self::vehicle(v).map_err(|e| {
+                    ::fmi2_export::ModelError::error(format!(
+                        "parameters make no physical sense: {e}"
+                    ))
+                })?;
+                let h = <$vars as ::fmi2_export::Variables>::model_info()
+                    .default_step_size
+                    .unwrap_or(1.0);
+                self.core
+                    .initialize(vehicle, &inputs, &v.cycle_file, h, ctx)?;
+                self.write_measurements(v, ctx.time);
+                Ok(())
+            }
+
+            fn update_outputs(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                // External inputs feed the measurements directly.
+                self.write_measurements(v, ctx.time);
+                Ok(())
+            }
+
+            fn do_step(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+                h: f64,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                let inputs = Self::inputs(v);
+                let t = ctx.time;
+                let r = self.core.step(t, h, &inputs, ctx)?;
+                Self::write_step(v, &r);
+                self.write_measurements(v, t + h);
+                Ok(())
+            }
+
+            fn write_state(&self, w: &mut ::fmi2_export::StateWriter) {
+                self.core.write_state(w);
+            }
+
+            fn read_state(
+                &mut self,
+                r: &mut ::fmi2_export::StateReader,
+                v: &$vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::StateError> {
+                let inputs = Self::inputs(v);
+                let vehicle = Self::vehicle(v).map_err(::fmi2_export::StateError)?;
+                self.core
+                    .read_state(r, vehicle, &inputs, &v.cycle_file, ctx)
+            }
+        }
+    };
+}
+pub(crate) use plant_fmu;

@@ -1,0 +1,887 @@
+//! Electric machines: the HEV motor/generator (2.7)–(2.10), the S-HEV
+//! generator (3.5) and the belt-driven alternator of the conventional vehicle
+//! (6.2), (6.17).
+//!
+//! Sign convention (thesis 2.1.3): a machine in generator mode has positive
+//! mechanical power `P_em` (taken from the shaft) and positive electric power
+//! `P_e` (delivered to the power net); in motor mode both are negative. All
+//! powers in W, speeds in rad/s. NaN arguments count as 0 (no power / no
+//! speed) everywhere in this module; no function panics.
+//!
+//! # The alternator
+//!
+//! The thesis prints no alternator data: it shows the efficiency map of a
+//! belt-driven 1.6 kW generator (Fig. 2.4) and states (6.4.1) that a
+//! conventional alternator is 40–80 % efficient, that the large variations
+//! come from friction losses that dominate at zero output, that the
+//! mechanical input rises almost proportionally with the output and more
+//! than proportionally at high output. [`Alternator`] is a *representative*
+//! 14 V claw-pole alternator of the 120 A class with those properties —
+//! representative, **not measured**: its numbers are chosen to reproduce the
+//! shape and level of typical published efficiency and output curves of
+//! such machines (manufacturers' data sheets and the alternator literature
+//! show peak efficiencies of 65–75 %, 50–60 % at rated output, and well
+//! under 50 % at light load and high speed), not fitted to a particular unit.
+//!
+//! Choices ([`AlternatorParams::mondeo_like`]) and why:
+//!
+//! * Output voltage `V` = 13.7 V: the regulated voltage of the thesis'
+//!   Mondeo tests (6.6.3). Powers are converted to the DC output current
+//!   `I = P_e / V`.
+//! * Pulley ratio `k` = 2.7 (alternator/engine speed): usual range 2.5–3;
+//!   engine idle (≈ 800 rpm) gives ≈ 2160 alternator rpm, 6667 engine rpm
+//!   the alternator's 18 000 rpm limit.
+//! * Output current limit (the "current–speed curve" of data sheets):
+//!   `I_max(ω_a) = I_∞·(ω_a − ω_0)/(ω_a − ω_0 + ω_k)` above the cut-in speed
+//!   `ω_0` = 1000 rpm (0 below), with knee `ω_k` = 1000 rpm and `I_∞` such
+//!   that `I_max` = 120 A at the rated 6000 rpm. That gives 1644 W rated
+//!   (≈ the 1.6 kW of Fig. 2.4), ≈ 1.05 kW at engine idle, 1.86 kW at
+//!   18 000 rpm.
+//! * Losses `P_g − P_e` (mechanical input minus electric output), each a
+//!   standard term of alternator loss analyses:
+//!   * bearings and brushes: constant friction torque 0.05 N·m → `T_f·ω_a`;
+//!   * fan and windage: `k_w·ω_a³`, 450 W at 18 000 rpm;
+//!   * iron (at nominal flux, a simplification): hysteresis `k_h·ω_a`
+//!     (0.05 W·s/rad) and eddy currents `k_e·ω_a²` (6·10⁻⁵ W·s²/rad²);
+//!   * stator copper: `R·I²` with 25 mΩ equivalent DC-side resistance (hot);
+//!   * rectifier: `V_d·I`, two diodes in the current path, 1.8 V;
+//!   * field: `V·i_f`, field current rising from 0.5 A at no load to 5 A at
+//!     the current limit as `i_f = i_f0 + (i_f,max − i_f0)·u²`,
+//!     `u = I/I_max(ω_a)` (clamped to 1): a low-speed machine needs full
+//!     excitation to deliver its limit.
+//!
+//!   The speed-only terms (friction, windage, iron; ≈ 58 W at 1500 engine
+//!   rpm, ≈ 287 W at 4000 rpm) are the "large relative losses at low power";
+//!   rectifier and field make the input rise almost proportionally, copper
+//!   and field more than proportionally near the limit.
+//! * Resulting efficiency `P_e/P_g` between 20 % and 100 % of the speed's
+//!   maximum output: 0.71–0.77 at 800–1500 engine rpm, 0.68–0.73 at 2000
+//!   rpm, 0.50–0.64 at 4000 rpm; below 0.4 only at light load and high
+//!   speed (0.36 at 10 % and 4000 rpm, 0.21 at 10 % and 6000 rpm).
+//!
+//! The map `P_g = g(P_e | ω)` (6.2) is tabulated from that loss model on a
+//! regular grid (engine speed × electric power) and evaluated bilinearly,
+//! as a measured map would be; [`Alternator::quadratic_fit`] gives the
+//! speed-dependent quadratic (6.17) of the thesis' QP strategy.
+
+use std::fmt;
+
+/// Treats NaN as 0 (the module's rule for NaN arguments).
+#[inline]
+fn nan0(x: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x
+    }
+}
+
+/// `Err` naming `field` unless `x` is finite and in `(0, 1]`.
+fn check_efficiency(what: &str, field: &str, x: f64) -> Result<(), String> {
+    if x.is_finite() && x > 0.0 && x <= 1.0 {
+        Ok(())
+    } else {
+        Err(format!("{what}: {field} = {x} must be in (0, 1]"))
+    }
+}
+
+/// `Err` naming `field` unless `x` is finite and `≥ lo` (or `> lo` when
+/// `strict`).
+fn check_at_least(what: &str, field: &str, x: f64, lo: f64, strict: bool) -> Result<(), String> {
+    let ok = x.is_finite() && if strict { x > lo } else { x >= lo };
+    if ok {
+        Ok(())
+    } else {
+        let op = if strict { ">" } else { ">=" };
+        Err(format!(
+            "{what}: {field} = {x} must be finite and {op} {lo}"
+        ))
+    }
+}
+
+// ------------------------------------------------------------ HEV machine
+
+/// Motor/generator of an HEV with constant efficiencies, (2.7)–(2.10): the
+/// losses of the machine and its power converter lumped into one average
+/// efficiency per direction; power limits on the mechanical side.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElectricMachine {
+    /// Motor-mode efficiency `η_mm = P_em/P_e` \[-\], (2.7), in (0, 1].
+    pub eta_mm: f64,
+    /// Generator-mode efficiency `η_gm = P_e/P_em` \[-\], (2.8), in (0, 1].
+    pub eta_gm: f64,
+    /// Lower mechanical power limit `P_em,min` \[W\], (2.10), ≤ 0 (motoring).
+    pub p_em_min: f64,
+    /// Upper mechanical power limit `P_em,max` \[W\], (2.10), ≥ 0 (generating).
+    pub p_em_max: f64,
+}
+
+impl ElectricMachine {
+    /// A machine whose limits are given on the electric side, as the thesis
+    /// sizes its machines (4.1.2): `P_em,max = P_e,max/η_gm`,
+    /// `P_em,min = η_mm·P_e,min` \[W\]. E.g. the P-HEV's ISG, ±5 kW electric
+    /// at η = 0.8: −4000 ≤ P_em ≤ 6250 W.
+    pub fn from_electric_limits(eta_mm: f64, eta_gm: f64, p_e_min: f64, p_e_max: f64) -> Self {
+        ElectricMachine {
+            eta_mm,
+            eta_gm,
+            p_em_min: eta_mm * p_e_min,
+            p_em_max: p_e_max / eta_gm,
+        }
+    }
+
+    /// Mechanical power `P_em = max(η_mm P_e, P_e/η_gm)` \[W\] for electric
+    /// power `p_e` \[W\], (2.9). Not limited (see [`ElectricMachine::clamp`]).
+    /// NaN counts as 0.
+    pub fn p_em_of_p_e(&self, p_e: f64) -> f64 {
+        let p_e = nan0(p_e);
+        (self.eta_mm * p_e).max(p_e / self.eta_gm)
+    }
+
+    /// Electric power `P_e = min(P_em/η_mm, η_gm P_em)` \[W\] for mechanical
+    /// power `p_em` \[W\]: the inverse of (2.9). NaN counts as 0.
+    pub fn p_e_of_p_em(&self, p_em: f64) -> f64 {
+        let p_em = nan0(p_em);
+        (p_em / self.eta_mm).min(self.eta_gm * p_em)
+    }
+
+    /// `p_em` \[W\] limited to `[P_em,min, P_em,max]`, (2.10); NaN gives 0.
+    pub fn clamp(&self, p_em: f64) -> f64 {
+        nan0(p_em).max(self.p_em_min).min(self.p_em_max)
+    }
+
+    /// Power lost in the machine `|P_em − P_e|` \[W\] at mechanical power
+    /// `p_em` \[W\], ≥ 0 for valid efficiencies. NaN counts as 0.
+    pub fn loss(&self, p_em: f64) -> f64 {
+        let p_em = nan0(p_em);
+        (p_em - self.p_e_of_p_em(p_em)).abs()
+    }
+
+    /// Checks `η_mm`, `η_gm` ∈ (0, 1] and finite limits with
+    /// `p_em_min ≤ 0 ≤ p_em_max`; the message names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        const WHAT: &str = "electric machine";
+        check_efficiency(WHAT, "eta_mm", self.eta_mm)?;
+        check_efficiency(WHAT, "eta_gm", self.eta_gm)?;
+        if !(self.p_em_min.is_finite() && self.p_em_min <= 0.0) {
+            return Err(format!(
+                "{WHAT}: p_em_min = {} must be finite and <= 0",
+                self.p_em_min
+            ));
+        }
+        check_at_least(WHAT, "p_em_max", self.p_em_max, 0.0, false)
+    }
+}
+
+// ------------------------------------------------------------ generator
+
+/// Generator of the S-HEV's engine–generator set, (3.5): one direction only,
+/// `P_g = η_g P_mg`, `0 ≤ P_mg ≤ P_max`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Generator {
+    /// Efficiency `η_g = P_g/P_mg` \[-\], (3.5), in (0, 1].
+    pub eta_g: f64,
+    /// Maximum mechanical input power `P_mg,max` \[W\], > 0.
+    pub p_max: f64,
+}
+
+impl Generator {
+    /// Electric output `P_g = η_g·P_mg` \[W\] for mechanical input `p_mg`
+    /// \[W\], (3.5). The generator cannot motor: negative input (and NaN)
+    /// counts as 0. Not limited above (see [`Generator::clamp`]).
+    pub fn p_g(&self, p_mg: f64) -> f64 {
+        self.eta_g * p_mg.max(0.0)
+    }
+
+    /// Mechanical input `P_mg = P_g/η_g` \[W\] for electric output `p_g`
+    /// \[W\]: the inverse of (3.5); negative output (and NaN) counts as 0.
+    pub fn p_mg_of_p_g(&self, p_g: f64) -> f64 {
+        p_g.max(0.0) / self.eta_g
+    }
+
+    /// `p_mg` \[W\] limited to `[0, P_mg,max]`; NaN gives 0.
+    pub fn clamp(&self, p_mg: f64) -> f64 {
+        nan0(p_mg).max(0.0).min(self.p_max)
+    }
+
+    /// Power lost `P_mg − P_g = (1 − η_g)·P_mg` \[W\] ≥ 0 at input `p_mg`
+    /// (negative input and NaN count as 0).
+    pub fn loss(&self, p_mg: f64) -> f64 {
+        let p_mg = p_mg.max(0.0);
+        p_mg - self.p_g(p_mg)
+    }
+
+    /// Checks `η_g` ∈ (0, 1] and a finite `p_max` > 0; the message names the
+    /// field.
+    pub fn validate(&self) -> Result<(), String> {
+        check_efficiency("generator", "eta_g", self.eta_g)?;
+        check_at_least("generator", "p_max", self.p_max, 0.0, true)
+    }
+}
+
+// ------------------------------------------------------------ alternator
+
+/// Physical loss model of a belt-driven claw-pole alternator (see the
+/// [module documentation](self) for the model, the numbers and their
+/// provenance). The parameters of an [`Alternator`]; serialised in its place.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AlternatorParams {
+    /// Regulated output voltage `V` \[V\]; `I = P_e/V`.
+    pub voltage: f64,
+    /// Pulley ratio `k = ω_a/ω` \[-\] (alternator speed over engine speed).
+    pub pulley_ratio: f64,
+    /// Rated output current `I_rated` \[A\] at `omega_rated`.
+    pub i_rated: f64,
+    /// Alternator speed of the rated current `ω_rated` \[rad/s\].
+    pub omega_rated: f64,
+    /// Cut-in speed `ω_0` \[rad/s\] (alternator shaft): no output below it.
+    pub omega_cut_in: f64,
+    /// Knee speed `ω_k` \[rad/s\] of the current curve
+    /// `I_max = I_∞(ω_a − ω_0)/(ω_a − ω_0 + ω_k)`.
+    pub omega_knee: f64,
+    /// Highest alternator speed `ω_a,max` \[rad/s\]; the map covers engine
+    /// speeds `0 ..= ω_a,max/k`.
+    pub omega_max: f64,
+    /// Bearing and brush friction torque `T_f` \[N·m\]: loss `T_f ω_a`.
+    pub t_friction: f64,
+    /// Fan and windage coefficient `k_w` \[W·s³/rad³\]: loss `k_w ω_a³`.
+    pub k_windage: f64,
+    /// Hysteresis coefficient `k_h` \[W·s/rad\]: iron loss `k_h ω_a`.
+    pub k_hysteresis: f64,
+    /// Eddy-current coefficient `k_e` \[W·s²/rad²\]: iron loss `k_e ω_a²`.
+    pub k_eddy: f64,
+    /// Equivalent stator resistance seen from the DC side `R` \[Ω\]: loss
+    /// `R I²`.
+    pub r_stator: f64,
+    /// Rectifier forward voltage `V_d` \[V\] (diodes in the current path):
+    /// loss `V_d I`.
+    pub v_rectifier: f64,
+    /// Field current at no load `i_f0` \[A\].
+    pub i_field_min: f64,
+    /// Field current at the current limit `i_f,max` \[A\]; field loss `V i_f`.
+    pub i_field_max: f64,
+}
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+impl AlternatorParams {
+    /// The representative 14 V / 120 A alternator of the module
+    /// documentation, at the thesis' 13.7 V.
+    pub fn mondeo_like() -> AlternatorParams {
+        AlternatorParams {
+            voltage: 13.7,
+            pulley_ratio: 2.7,
+            i_rated: 120.0,
+            omega_rated: 6000.0 * RPM,
+            omega_cut_in: 1000.0 * RPM,
+            omega_knee: 1000.0 * RPM,
+            omega_max: 18_000.0 * RPM,
+            t_friction: 0.05,
+            // 450 W at 18 000 rpm.
+            k_windage: 450.0 / (18_000.0 * RPM).powi(3),
+            k_hysteresis: 0.05,
+            k_eddy: 6e-5,
+            r_stator: 0.025,
+            v_rectifier: 1.8,
+            i_field_min: 0.5,
+            i_field_max: 5.0,
+        }
+    }
+
+    /// Checks every parameter (finite; voltage, pulley ratio, rated current,
+    /// knee speed > 0; `0 ≤ ω_0 < ω_rated ≤ ω_a,max`; loss coefficients ≥ 0;
+    /// `0 ≤ i_f0 ≤ i_f,max`); the message names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        const WHAT: &str = "alternator";
+        for (field, x) in [
+            ("voltage", self.voltage),
+            ("pulley_ratio", self.pulley_ratio),
+            ("i_rated", self.i_rated),
+            ("omega_knee", self.omega_knee),
+        ] {
+            check_at_least(WHAT, field, x, 0.0, true)?;
+        }
+        for (field, x) in [
+            ("omega_cut_in", self.omega_cut_in),
+            ("t_friction", self.t_friction),
+            ("k_windage", self.k_windage),
+            ("k_hysteresis", self.k_hysteresis),
+            ("k_eddy", self.k_eddy),
+            ("r_stator", self.r_stator),
+            ("v_rectifier", self.v_rectifier),
+            ("i_field_min", self.i_field_min),
+        ] {
+            check_at_least(WHAT, field, x, 0.0, false)?;
+        }
+        check_at_least(
+            WHAT,
+            "omega_rated",
+            self.omega_rated,
+            self.omega_cut_in,
+            true,
+        )?;
+        check_at_least(WHAT, "omega_max", self.omega_max, self.omega_rated, false)?;
+        check_at_least(
+            WHAT,
+            "i_field_max",
+            self.i_field_max,
+            self.i_field_min,
+            false,
+        )
+    }
+
+    /// Current–speed curve: the most DC current the alternator delivers at
+    /// alternator speed `omega_alt` \[rad/s\], `I_max` \[A\]; 0 at and below
+    /// cut-in (and for NaN).
+    pub fn i_max(&self, omega_alt: f64) -> f64 {
+        let shape = |w: f64| (w - self.omega_cut_in) / (w - self.omega_cut_in + self.omega_knee);
+        if omega_alt > self.omega_cut_in {
+            self.i_rated * shape(omega_alt) / shape(self.omega_rated)
+        } else {
+            0.0
+        }
+    }
+
+    /// Losses that depend on speed only (friction, windage, iron) \[W\] at
+    /// alternator speed `omega_alt` \[rad/s\] (negative and NaN count as 0).
+    pub fn p_loss_no_load(&self, omega_alt: f64) -> f64 {
+        let w = omega_alt.max(0.0);
+        (self.t_friction + self.k_hysteresis) * w + self.k_eddy * w * w + self.k_windage * w * w * w
+    }
+
+    /// The loss model itself, untabulated: mechanical input `P_g` \[W\] for
+    /// electric output `p_e` \[W\] at alternator speed `omega_alt` \[rad/s\],
+    /// (6.2). Defined also beyond `V·I_max(ω_a)` (not reachable by the
+    /// machine). Negative `p_e`, negative speed and NaN count as 0.
+    pub fn p_g_model(&self, p_e: f64, omega_alt: f64) -> f64 {
+        let p_e = p_e.max(0.0);
+        let w = omega_alt.max(0.0);
+        let i = p_e / self.voltage;
+        let i_max = self.i_max(w);
+        let u = if i_max > 0.0 {
+            (i / i_max).min(1.0)
+        } else if i > 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        let i_field = self.i_field_min + (self.i_field_max - self.i_field_min) * u * u;
+        p_e + self.p_loss_no_load(w)
+            + self.r_stator * i * i
+            + self.v_rectifier * i
+            + self.voltage * i_field
+    }
+}
+
+/// Rows (engine speeds) of the alternator map.
+const MAP_SPEEDS: usize = 91;
+/// Columns (electric powers) of the alternator map.
+const MAP_POWERS: usize = 49;
+/// Sample points of the least-squares fit (6.17).
+const FIT_POINTS: usize = 41;
+
+/// Belt-driven alternator of the conventional vehicle: the static map
+/// `P_g = g(P_e | ω)` (6.2), tabulated from an [`AlternatorParams`] loss
+/// model on a grid of engine speed `ω` (`0 ..= ω_a,max/k`, 91 rows) × electric
+/// output `P_e` (`0 ..= V·I_max(ω_a,max)`, 49 columns), with the maximum
+/// output per row.
+///
+/// Serialises as its [`AlternatorParams`]; deserialising validates them and
+/// builds the table.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "AlternatorParams", into = "AlternatorParams")]
+pub struct Alternator {
+    params: AlternatorParams,
+    /// Engine speed step between rows \[rad/s\].
+    d_omega: f64,
+    /// Electric power step between columns \[W\].
+    d_p: f64,
+    /// Maximum electric output of each row \[W\].
+    p_e_max: Vec<f64>,
+    /// Mechanical input `P_g` \[W\], row-major `MAP_SPEEDS × MAP_POWERS`.
+    p_g: Vec<f64>,
+}
+
+impl TryFrom<AlternatorParams> for Alternator {
+    type Error = String;
+    fn try_from(params: AlternatorParams) -> Result<Self, String> {
+        Alternator::new(params)
+    }
+}
+
+impl From<Alternator> for AlternatorParams {
+    fn from(a: Alternator) -> Self {
+        a.params
+    }
+}
+
+impl fmt::Display for Alternator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = &self.params;
+        write!(
+            f,
+            "alternator {} V, {} A at {:.0} rpm, pulley {}",
+            p.voltage,
+            p.i_rated,
+            p.omega_rated / RPM,
+            p.pulley_ratio
+        )
+    }
+}
+
+/// Cell index and fraction of `x ≥ 0` on a grid of `n` points with unit
+/// spacing: `(i, s)` with `i ≤ n − 2`; `s ∈ [0, 1]` inside, `s > 1` past the
+/// last point.
+#[inline]
+fn cell(x: f64, n: usize) -> (usize, f64) {
+    let last = (n - 2) as f64;
+    let i = x.floor().clamp(0.0, last);
+    (i as usize, x - i)
+}
+
+impl Alternator {
+    /// Validates `params` and tabulates the map.
+    pub fn new(params: AlternatorParams) -> Result<Alternator, String> {
+        params.validate()?;
+        let a = Alternator::tabulate(params);
+        if !(a.d_omega.is_finite() && a.d_omega > 0.0 && a.d_p.is_finite() && a.d_p > 0.0) {
+            return Err(format!(
+                "alternator: no usable map (speed step {} rad/s, power step {} W)",
+                a.d_omega, a.d_p
+            ));
+        }
+        Ok(a)
+    }
+
+    /// The map of `params` (assumed valid; invalid ones give a meaningless
+    /// but harmless table).
+    fn tabulate(params: AlternatorParams) -> Alternator {
+        let k = params.pulley_ratio;
+        let d_omega = params.omega_max / k / (MAP_SPEEDS - 1) as f64;
+        let p_top = params.voltage * params.i_max(params.omega_max);
+        let d_p = p_top / (MAP_POWERS - 1) as f64;
+        let mut p_e_max = Vec::with_capacity(MAP_SPEEDS);
+        let mut p_g = Vec::with_capacity(MAP_SPEEDS * MAP_POWERS);
+        for i in 0..MAP_SPEEDS {
+            let omega_alt = k * d_omega * i as f64;
+            p_e_max.push(params.voltage * params.i_max(omega_alt));
+            for j in 0..MAP_POWERS {
+                p_g.push(params.p_g_model(d_p * j as f64, omega_alt));
+            }
+        }
+        Alternator {
+            params,
+            d_omega,
+            d_p,
+            p_e_max,
+            p_g,
+        }
+    }
+
+    /// [`AlternatorParams::mondeo_like`], tabulated (the preset is valid;
+    /// tested).
+    pub fn mondeo_like() -> Alternator {
+        Alternator::tabulate(AlternatorParams::mondeo_like())
+    }
+
+    /// The loss-model parameters the map was built from.
+    pub fn params(&self) -> &AlternatorParams {
+        &self.params
+    }
+
+    /// Alternator shaft speed `ω_a = k·ω` \[rad/s\] at engine speed
+    /// `omega_engine` \[rad/s\] (NaN counts as 0).
+    pub fn omega_alt(&self, omega_engine: f64) -> f64 {
+        self.params.pulley_ratio * nan0(omega_engine)
+    }
+
+    /// Highest engine speed of the map \[rad/s\] (`ω_a,max/k`); faster
+    /// engine speeds are evaluated at it.
+    pub fn omega_engine_max(&self) -> f64 {
+        self.d_omega * (MAP_SPEEDS - 1) as f64
+    }
+
+    /// Row cell of an engine speed: clamped to `[0, ω_max]`, NaN → 0.
+    #[inline]
+    fn row(&self, omega_engine: f64) -> (usize, f64) {
+        let w = nan0(omega_engine).clamp(0.0, self.omega_engine_max());
+        let (i, s) = cell(w / self.d_omega, MAP_SPEEDS);
+        (i, s.min(1.0))
+    }
+
+    /// Mechanical input power `P_g = g(P_e | ω)` \[W\], (6.2), for electric
+    /// output `p_e` \[W\] at engine speed `omega_engine` \[rad/s\]: bilinear in
+    /// the table. `p_e` is meant to lie in `[0, p_e_max(ω)]` (6.10); above it
+    /// the map continues the loss model (linear extrapolation beyond the
+    /// table), which stays increasing but is not reachable — callers enforce
+    /// the limit. Negative `p_e` and NaN count as 0; the engine speed is
+    /// clamped to `[0, omega_engine_max]` (NaN → 0). No allocation.
+    pub fn p_g(&self, p_e: f64, omega_engine: f64) -> f64 {
+        let p_e = p_e.max(0.0);
+        let (i, s) = self.row(omega_engine);
+        let (j, t) = cell(p_e / self.d_p, MAP_POWERS);
+        let at = |r: usize| {
+            let a = self.p_g[r * MAP_POWERS + j];
+            let b = self.p_g[r * MAP_POWERS + j + 1];
+            a + (b - a) * t
+        };
+        let lo = at(i);
+        let hi = at(i + 1);
+        lo + (hi - lo) * s
+    }
+
+    /// Maximum electric output `P_e,max` \[W\] at engine speed `omega_engine`
+    /// \[rad/s\]: linear in the table; 0 below cut-in. Speed handling as in
+    /// [`Alternator::p_g`].
+    pub fn p_e_max(&self, omega_engine: f64) -> f64 {
+        let (i, s) = self.row(omega_engine);
+        let (a, b) = (self.p_e_max[i], self.p_e_max[i + 1]);
+        a + (b - a) * s
+    }
+
+    /// Efficiency `P_e/P_g` \[-\] at output `p_e` \[W\] and engine speed
+    /// `omega_engine` \[rad/s\]; 0 for `p_e ≤ 0` (and NaN).
+    pub fn efficiency(&self, p_e: f64, omega_engine: f64) -> f64 {
+        if p_e > 0.0 {
+            p_e / self.p_g(p_e, omega_engine)
+        } else {
+            0.0
+        }
+    }
+
+    /// Quadratic approximation (6.17) `P_g ≈ γ2 P_e² + γ1 P_e + γ0` of the map
+    /// at engine speed `omega_engine` \[rad/s\]: least squares over 41 evenly
+    /// spaced points of `[0, p_e_max(ω)]`. Returns `[γ2, γ1, γ0]` in
+    /// \[1/W, -, W\]. Where the alternator delivers nothing (below cut-in)
+    /// the range is the single point 0 and the result is `[0, 0, P_g(0|ω)]`.
+    /// No allocation.
+    pub fn quadratic_fit(&self, omega_engine: f64) -> [f64; 3] {
+        let p_max = self.p_e_max(omega_engine);
+        let y0 = self.p_g(0.0, omega_engine);
+        if p_max <= 0.0 {
+            return [0.0, 0.0, y0];
+        }
+        // Fit in x = P_e/P_e,max ∈ [0, 1] (well conditioned), then rescale.
+        let mut s = [0.0; 5]; // Σ x^k
+        let mut r = [0.0; 3]; // Σ x^k y
+        for n in 0..FIT_POINTS {
+            let x = n as f64 / (FIT_POINTS - 1) as f64;
+            let y = self.p_g(x * p_max, omega_engine);
+            let mut xk = 1.0;
+            for (k, sk) in s.iter_mut().enumerate() {
+                *sk += xk;
+                if k < 3 {
+                    r[k] += xk * y;
+                }
+                xk *= x;
+            }
+        }
+        // Normal equations [[s4 s3 s2], [s3 s2 s1], [s2 s1 s0]]·[a b c] = [r2 r1 r0].
+        let m = [[s[4], s[3], s[2]], [s[3], s[2], s[1]], [s[2], s[1], s[0]]];
+        let rhs = [r[2], r[1], r[0]];
+        let det3 = |m: &[[f64; 3]; 3]| {
+            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+        };
+        let d = det3(&m);
+        let mut abc = [0.0; 3];
+        for (col, out) in abc.iter_mut().enumerate() {
+            let mut mc = m;
+            for row in 0..3 {
+                mc[row][col] = rhs[row];
+            }
+            *out = det3(&mc) / d;
+        }
+        [abc[0] / (p_max * p_max), abc[1] / p_max, abc[2]]
+    }
+
+    /// Validates the parameters (the table is always built from valid ones).
+    pub fn validate(&self) -> Result<(), String> {
+        self.params.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::de::value::{Error as DeError, MapDeserializer};
+    use serde::Deserialize;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+    }
+
+    fn isg() -> ElectricMachine {
+        ElectricMachine::from_electric_limits(0.8, 0.8, -5000.0, 5000.0)
+    }
+
+    #[test]
+    fn machine_follows_2_9_and_its_inverse() {
+        let m = ElectricMachine {
+            eta_mm: 0.85,
+            eta_gm: 0.9,
+            p_em_min: -10e3,
+            p_em_max: 12e3,
+        };
+        assert_eq!(m.validate(), Ok(()));
+        // Generator mode: P_em = P_e/η_gm; motor mode: P_em = η_mm P_e.
+        assert!(rel(m.p_em_of_p_e(900.0), 1000.0) < 1e-15);
+        assert!(rel(m.p_em_of_p_e(-1000.0), -850.0) < 1e-15);
+        assert_eq!(m.p_em_of_p_e(0.0), 0.0);
+        for k in -50..=50 {
+            let p = 317.0 * k as f64;
+            assert!((m.p_e_of_p_em(m.p_em_of_p_e(p)) - p).abs() <= 1e-12 * p.abs());
+            assert!((m.p_em_of_p_e(m.p_e_of_p_em(p)) - p).abs() <= 1e-12 * p.abs());
+            assert!(m.loss(p) >= 0.0);
+            assert!((m.loss(p) - (p - m.p_e_of_p_em(p)).abs()).abs() < 1e-9);
+        }
+        assert_eq!(m.clamp(20e3), 12e3);
+        assert_eq!(m.clamp(-20e3), -10e3);
+        assert_eq!(m.clamp(500.0), 500.0);
+        assert_eq!(m.clamp(f64::NAN), 0.0);
+        assert_eq!(m.p_em_of_p_e(f64::NAN), 0.0);
+        assert_eq!(m.loss(f64::NAN), 0.0);
+    }
+
+    #[test]
+    fn machine_limits_from_the_electric_side() {
+        // 4.1.2: ±5 kW electric, η = 0.8 → −4000 ≤ P_em ≤ 6250 W.
+        let m = isg();
+        assert!((m.p_em_min + 4000.0).abs() < 1e-9);
+        assert!((m.p_em_max - 6250.0).abs() < 1e-9);
+        assert!((m.p_e_of_p_em(m.p_em_max) - 5000.0).abs() < 1e-9);
+        assert!((m.p_e_of_p_em(m.p_em_min) + 5000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn machine_validate_names_the_field() {
+        type Spoil = fn(&mut ElectricMachine);
+        let cases: [(&str, Spoil); 5] = [
+            ("eta_mm", |m| m.eta_mm = 1.2),
+            ("eta_gm", |m| m.eta_gm = 0.0),
+            ("eta_gm", |m| m.eta_gm = f64::NAN),
+            ("p_em_min", |m| m.p_em_min = 10.0),
+            ("p_em_max", |m| m.p_em_max = -10.0),
+        ];
+        for (field, spoil) in cases {
+            let mut m = isg();
+            spoil(&mut m);
+            let e = m.validate().expect_err(field);
+            assert!(e.contains(field), "`{e}` lacks `{field}`");
+        }
+    }
+
+    #[test]
+    fn generator_3_5() {
+        let g = Generator {
+            eta_g: 0.9,
+            p_max: 50e3,
+        };
+        assert_eq!(g.validate(), Ok(()));
+        assert!(rel(g.p_g(10e3), 9e3) < 1e-15);
+        assert!(rel(g.p_mg_of_p_g(g.p_g(12_345.0)), 12_345.0) < 1e-15);
+        assert!(rel(g.loss(10e3), 1e3) < 1e-12);
+        assert_eq!(g.p_g(-5.0), 0.0);
+        assert_eq!(g.loss(-5.0), 0.0);
+        assert_eq!(g.p_g(f64::NAN), 0.0);
+        assert_eq!(g.clamp(60e3), 50e3);
+        assert_eq!(g.clamp(-1.0), 0.0);
+        assert_eq!(g.clamp(f64::NAN), 0.0);
+        let bad = Generator {
+            eta_g: 1.1,
+            p_max: 1.0,
+        };
+        assert!(bad.validate().expect_err("eta").contains("eta_g"));
+        let bad = Generator {
+            eta_g: 0.9,
+            p_max: 0.0,
+        };
+        assert!(bad.validate().expect_err("p_max").contains("p_max"));
+    }
+
+    #[test]
+    fn alternator_preset_is_valid_and_sized() {
+        let a = Alternator::mondeo_like();
+        assert_eq!(a.validate(), Ok(()));
+        let p = a.params();
+        // Rated: 120 A at 6000 alternator rpm = 1644 W.
+        let w_rated = p.omega_rated / p.pulley_ratio;
+        assert!(
+            (a.p_e_max(w_rated) - 1644.0).abs() < 10.0,
+            "{}",
+            a.p_e_max(w_rated)
+        );
+        // Nothing below cut-in (1000 alternator rpm = 370 engine rpm).
+        assert_eq!(a.p_e_max(300.0 * RPM), 0.0);
+        assert_eq!(a.p_e_max(0.0), 0.0);
+        // Output rises with speed to ≈ 1.86 kW.
+        let mut last = 0.0;
+        for n in 0..=70 {
+            let pm = a.p_e_max(100.0 * n as f64 * RPM);
+            assert!(pm >= last);
+            last = pm;
+        }
+        assert!((1800.0..1900.0).contains(&last), "{last}");
+        // Speeds beyond the map and NaN are defined.
+        assert_eq!(a.p_e_max(1e9), a.p_e_max(a.omega_engine_max()));
+        assert_eq!(a.p_g(f64::NAN, f64::NAN), a.p_g(0.0, 0.0));
+        assert_eq!(a.p_g(-100.0, 200.0), a.p_g(0.0, 200.0));
+    }
+
+    #[test]
+    fn alternator_efficiency_in_the_normal_range() {
+        let a = Alternator::mondeo_like();
+        let (mut lo, mut hi) = (1.0_f64, 0.0_f64);
+        for n in (1500..=4000).step_by(100) {
+            let w = n as f64 * RPM;
+            let pm = a.p_e_max(w);
+            for f in 4..=20 {
+                let p_e = 0.05 * f as f64 * pm; // 20 % .. 100 %
+                let eta = a.efficiency(p_e, w);
+                assert!((0.4..=0.8).contains(&eta), "{n} rpm, {p_e} W: {eta}");
+                lo = lo.min(eta);
+                hi = hi.max(eta);
+            }
+        }
+        // The span is wide, as in the thesis (40–80 %).
+        assert!(lo < 0.5 && hi > 0.7, "{lo}..{hi}");
+    }
+
+    #[test]
+    fn alternator_map_is_increasing_and_close_to_the_model() {
+        let a = Alternator::mondeo_like();
+        let p = a.params();
+        for n in (0..=7000).step_by(50) {
+            let w = n as f64 * RPM;
+            let pm = a.p_e_max(w).max(500.0);
+            let mut last = a.p_g(0.0, w);
+            assert!(last > 0.0 || n == 0);
+            for k in 1..=200 {
+                let p_e = 1.2 * pm * k as f64 / 200.0;
+                let y = a.p_g(p_e, w);
+                assert!(y > last, "{n} rpm, {p_e} W");
+                assert!(y > p_e);
+                last = y;
+                if n >= 800 && p_e <= a.p_e_max(w) && n as f64 * RPM <= a.omega_engine_max() {
+                    let model = p.p_g_model(p_e, a.omega_alt(w));
+                    assert!(rel(y, model) < 0.01, "{n} rpm, {p_e} W: {y} vs {model}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn alternator_losses_large_at_low_power_and_superlinear_at_high() {
+        let a = Alternator::mondeo_like();
+        let w = 2000.0 * RPM;
+        let pm = a.p_e_max(w);
+        // Friction etc. at zero output.
+        assert!(a.p_g(0.0, w) > 50.0);
+        // Marginal input per W rises with output (convex).
+        let slope = |x: f64| (a.p_g(x + 20.0, w) - a.p_g(x, w)) / 20.0;
+        assert!(slope(0.9 * pm) > slope(0.1 * pm) * 1.1);
+        assert!(slope(0.1 * pm) > 1.0);
+    }
+
+    #[test]
+    fn alternator_quadratic_fit_6_17() {
+        let a = Alternator::mondeo_like();
+        for n in (800..=6000).step_by(200) {
+            let w = n as f64 * RPM;
+            let [g2, g1, g0] = a.quadratic_fit(w);
+            assert!(g2 > 0.0 && g1 > 1.0 && g0 > 0.0, "{n}: {g2} {g1} {g0}");
+            let pm = a.p_e_max(w);
+            for k in 0..=100 {
+                let p_e = pm * k as f64 / 100.0;
+                let fit = (g2 * p_e + g1) * p_e + g0;
+                let y = a.p_g(p_e, w);
+                assert!(rel(fit, y) < 0.03, "{n} rpm, {p_e} W: {fit} vs {y}");
+            }
+        }
+        assert_eq!(a.quadratic_fit(0.0), [0.0, 0.0, a.p_g(0.0, 0.0)]);
+    }
+
+    #[test]
+    fn alternator_validate_names_the_field() {
+        type Spoil = fn(&mut AlternatorParams);
+        let cases: [(&str, Spoil); 7] = [
+            ("voltage", |p| p.voltage = 0.0),
+            ("pulley_ratio", |p| p.pulley_ratio = f64::NAN),
+            ("omega_rated", |p| p.omega_rated = p.omega_cut_in),
+            ("omega_max", |p| p.omega_max = 0.5 * p.omega_rated),
+            ("r_stator", |p| p.r_stator = -0.1),
+            ("i_field_max", |p| p.i_field_max = 0.1),
+            ("k_windage", |p| p.k_windage = f64::INFINITY),
+        ];
+        for (field, spoil) in cases {
+            let mut p = AlternatorParams::mondeo_like();
+            spoil(&mut p);
+            let e = Alternator::new(p).expect_err(field);
+            assert!(e.contains(field), "`{e}` lacks `{field}`");
+        }
+    }
+
+    /// The preset's fields as (name, value) pairs, in declaration order.
+    fn preset_fields() -> Vec<(&'static str, f64)> {
+        let p = AlternatorParams::mondeo_like();
+        vec![
+            ("voltage", p.voltage),
+            ("pulley_ratio", p.pulley_ratio),
+            ("i_rated", p.i_rated),
+            ("omega_rated", p.omega_rated),
+            ("omega_cut_in", p.omega_cut_in),
+            ("omega_knee", p.omega_knee),
+            ("omega_max", p.omega_max),
+            ("t_friction", p.t_friction),
+            ("k_windage", p.k_windage),
+            ("k_hysteresis", p.k_hysteresis),
+            ("k_eddy", p.k_eddy),
+            ("r_stator", p.r_stator),
+            ("v_rectifier", p.v_rectifier),
+            ("i_field_min", p.i_field_min),
+            ("i_field_max", p.i_field_max),
+        ]
+    }
+
+    fn from_fields(fields: Vec<(&'static str, f64)>) -> Result<Alternator, DeError> {
+        Alternator::deserialize(MapDeserializer::<_, DeError>::new(fields.into_iter()))
+    }
+
+    #[test]
+    fn alternator_deserialises_from_its_parameters() {
+        let a = from_fields(preset_fields()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(a, Alternator::mondeo_like());
+        let mut extra = preset_fields();
+        extra.push(("colour", 1.0));
+        let e = from_fields(extra).expect_err("unknown field").to_string();
+        assert!(e.contains("colour"), "{e}");
+        let mut bad = preset_fields();
+        bad[0].1 = -13.7;
+        let e = from_fields(bad).expect_err("bad voltage").to_string();
+        assert!(e.contains("voltage"), "{e}");
+    }
+
+    #[test]
+    #[ignore = "prints the alternator's numbers"]
+    fn alternator_print_numbers() {
+        let a = Alternator::mondeo_like();
+        for n in [800, 1000, 1500, 2000, 3000, 4000, 5000, 6000] {
+            let w = n as f64 * RPM;
+            let pm = a.p_e_max(w);
+            let etas: Vec<String> = [0.1, 0.2, 0.5, 0.8, 1.0]
+                .iter()
+                .map(|f| format!("{:.3}", a.efficiency(f * pm, w)))
+                .collect();
+            let [g2, g1, g0] = a.quadratic_fit(w);
+            println!(
+                "{n} rpm: P_e,max {pm:.0} W, P_g(0) {:.1} W, eta(10/20/50/80/100 %) {}, fit [{g2:.4e}, {g1:.4}, {g0:.2}]",
+                a.p_g(0.0, w),
+                etas.join(" ")
+            );
+        }
+    }
+}

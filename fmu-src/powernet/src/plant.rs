@@ -1,0 +1,780 @@
+//! The vehicle plant: the quasi-static simulation model of thesis 2.1 for
+//! the four vehicle classes, driven by setpoints.
+//!
+//! # Step semantics
+//!
+//! A step `[t, t + h]` is one quasi-static operating point.
+//!
+//! * **Demand.** The drive train's demand is the exact work of (2.5) over
+//!   the step, from the speed profile's pieces ([`DriveTrain::step`]); the
+//!   step's mean demand `P_d = E_d/h` and mean speed `v̄ = distance/h` (which
+//!   gives the machine and engine speeds (2.3)) define the operating point;
+//!   the gear is the one engaged longest in the step.
+//! * **Setpoints** (`engine_on`, `P_em1`, `P_em2`, mechanical,
+//!   generator-positive; `P_L` for flexible loads) are held over the step. A
+//!   setpoint decides how the demand is split; the component that physically
+//!   follows the driver closes the balance: the engine (conventional, P-HEV
+//!   and S/P-HEV with the engine on), MG2 (S-HEV; S/P-HEV with the engine
+//!   off), the ISG (P-HEV with the engine off), and in braking the friction
+//!   brakes. So a setpoint computed from the demand at `t` stays valid while
+//!   the speed changes inside the step, and results converge as `h` shrinks.
+//! * **Braking.** At most `regen_fraction` (0.6) of a braking demand goes
+//!   through the powertrain (3.49), (3.72), (3.105); the rest, and whatever
+//!   the powertrain does not absorb, goes to the friction brakes.
+//! * **Limits.** A setpoint outside its component's limits, NaN or infinite,
+//!   or one the battery cannot take (power limits, or the SOE limits within
+//!   the step) is clamped to the nearest feasible value and counted. A
+//!   demand the vehicle cannot meet (engine at full torque, MG2 or ISG at its
+//!   limit, an empty battery) is recorded as unmet energy, never dropped.
+//!
+//! # Manual gearbox, clutch and idle (conventional and P-HEV)
+//!
+//! The engine speed follows the gear (2.3) while it is at or above idle.
+//! Below idle speed (launch, crawling in gear) the clutch slips: the engine
+//! turns at idle speed and passes the drive train's torque, and the slip
+//! power `τ·(ω_idle − ω_gear)` is a clutch loss in the ledger. Below idle
+//! speed with a braking demand, and in neutral (gear 0) or at standstill,
+//! the clutch is open: the engine idles, carrying only its accessories
+//! (alternator, ISG). A braking demand beyond the engine's drag torque
+//! (fuel cut-off) goes to the friction brakes.
+
+use crate::drivetrain::{Segment, StepDemand};
+use crate::engine::{ELine, EngineMap, H_F};
+use crate::ledger::{Ledger, StepFlows};
+use crate::vehicle::{Vehicle, VehicleClass};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Setpoints of one step, as a controller sends them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Setpoints {
+    /// Engine running `S` (3.11).
+    pub engine_on: bool,
+    /// Machine 1 mechanical power [W]: alternator input `P_g` (conventional),
+    /// generator input `P_mg` (S-HEV), ISG `P_em` (P-HEV), MG1 `P_em1` (S/P-HEV).
+    pub p_em1: f64,
+    /// Machine 2 mechanical power [W]: MG2 `P_em` (S-HEV) or `P_em2` (S/P-HEV).
+    pub p_em2: f64,
+    /// Flexible load power `P_L` [W] (used when the plant's loads are flexible).
+    pub p_l: f64,
+}
+
+/// A clamped setpoint or limit, as bit flags in [`StepReport::clamped`].
+pub mod clamp {
+    pub const ENGINE_ON: u32 = 1;
+    pub const P_EM1: u32 = 2;
+    pub const P_EM2: u32 = 4;
+    pub const P_L: u32 = 8;
+    pub const BATTERY: u32 = 16;
+    pub const ENGINE: u32 = 32;
+    /// Names of the flags, in bit order.
+    pub const NAMES: [&str; 6] = [
+        "engine_on",
+        "P_em1",
+        "P_em2",
+        "P_L_set",
+        "battery power or SOE limit",
+        "engine torque or speed limit",
+    ];
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepReport {
+    pub demand: StepDemand,
+    pub flows: StepFlows,
+    /// Whether the engine ran.
+    pub engine_on: bool,
+    /// Engine torque `τ_m` [N·m] and speed `ω` [rad/s] (0 when off).
+    pub tau_m: f64,
+    pub omega_m: f64,
+    /// Applied machine powers, mechanical, generator-positive [W].
+    pub p_em1: f64,
+    pub p_em2: f64,
+    /// Their electric powers [W] (2.9); for the conventional vehicle `p_e1`
+    /// is the alternator's output `P_e` (6.2).
+    pub p_e1: f64,
+    pub p_e2: f64,
+    /// Speed at the drive-train side of the machines `ω_d` [rad/s]: wheel
+    /// speed through the final drive and the engaged gear (2.3).
+    pub omega_d: f64,
+    /// Setpoints and limits that were clamped in this step ([`clamp`] flags).
+    pub clamped: u32,
+}
+
+/// What a step will ask of the vehicle, known before it is taken: the
+/// controller's measurement of the coming step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Preview {
+    /// Mean drive-train demand of the step `P_d` [W] (2.6).
+    pub p_d: f64,
+    /// Mean speed [m/s].
+    pub v_mean: f64,
+    /// Drive-train side speed of the machines `ω_d` [rad/s] (2.3) at the
+    /// mean speed in the step's gear (0 in neutral).
+    pub omega_d: f64,
+    /// The step's gear.
+    pub gear: i32,
+}
+
+/// One vehicle being simulated: parameters, maps and the battery's state.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    vehicle: Vehicle,
+    engine: Arc<EngineMap>,
+    eline: Option<Arc<ELine>>,
+    /// Whether `Setpoints::p_l` is used (PDM) or the base load applies.
+    pub flexible_loads: bool,
+    /// Stored battery energy `E_s` [J] (2.11).
+    pub e_s: f64,
+    pub ledger: Ledger,
+    /// Number of clamped setpoints and limits so far.
+    pub clamp_count: u64,
+}
+
+/// The outcome of one operating point before the ledger.
+#[derive(Clone, Copy, Debug, Default)]
+struct Outcome {
+    on: bool,
+    tau_m: f64,
+    omega_m: f64,
+    p_m: f64,
+    fuel_rate: f64,
+    p_em1: f64,
+    p_em2: f64,
+    p_e1: f64,
+    p_e2: f64,
+    /// Power the powertrain delivers to the wheels (negative: absorbs) [W].
+    p_wheels: f64,
+    p_clutch_loss: f64,
+    p_machine_loss: f64,
+    p_b: f64,
+    p_l: f64,
+    p_unmet_load: f64,
+    omega_d: f64,
+    clamped: u32,
+}
+
+/// Per-step quantities every class uses.
+struct Ctx {
+    /// Share of it the powertrain handles (all of a traction demand,
+    /// `regen_fraction` of a braking one) [W].
+    p_pt: f64,
+    /// Battery terminal power bounds for this step [W].
+    p_b_lo: f64,
+    p_b_hi: f64,
+    /// Load power asked for [W].
+    p_l: f64,
+}
+
+const SMALL: f64 = 1e-9;
+
+fn finite_or(x: f64, default: f64, flag: u32, clamped: &mut u32) -> f64 {
+    if x.is_finite() {
+        x
+    } else {
+        *clamped |= flag;
+        default
+    }
+}
+
+fn clamp_to(x: f64, lo: f64, hi: f64, flag: u32, clamped: &mut u32) -> f64 {
+    if x < lo - SMALL {
+        *clamped |= flag;
+        lo
+    } else if x > hi + SMALL {
+        *clamped |= flag;
+        hi
+    } else {
+        x.clamp(lo, hi.max(lo))
+    }
+}
+
+/// `target` within what the machine can physically do now
+/// (`[phys_lo, phys_hi]`) and, as far as that allows, within what the
+/// battery takes (`[bat_lo, bat_hi]`); a battery limit that cuts the target
+/// is flagged. Where the two ranges do not meet, the physical one wins (the
+/// loads then go short).
+fn limit(
+    target: f64,
+    phys_lo: f64,
+    phys_hi: f64,
+    bat_lo: f64,
+    bat_hi: f64,
+    clamped: &mut u32,
+) -> f64 {
+    let x = target.clamp(phys_lo, phys_hi);
+    let y = x.clamp(bat_lo.min(bat_hi), bat_hi).clamp(phys_lo, phys_hi);
+    if (y - x).abs() > SMALL {
+        *clamped |= clamp::BATTERY;
+    }
+    y
+}
+
+/// The largest `x` in `[lo, hi]` with `g(x) ≤ 0` for increasing `g`
+/// (`lo` when none), by bisection.
+fn largest_feasible(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
+    if g(hi) <= 0.0 {
+        return hi;
+    }
+    if g(lo) > 0.0 {
+        return lo;
+    }
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..80 {
+        let m = 0.5 * (a + b);
+        if g(m) <= 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
+}
+
+impl Plant {
+    /// A plant for `vehicle`, with the engine map from `<data_dir>/engine/`.
+    pub fn new(vehicle: Vehicle, data_dir: &Path) -> Result<Plant, String> {
+        vehicle.validate()?;
+        let base = EngineMap::saturn_1_9(data_dir).map_err(|e| e.to_string())?;
+        let engine = Arc::new(base.scaled_to_power(vehicle.engine.p_max));
+        let eline =
+            (vehicle.class == VehicleClass::SeriesHev).then(|| Arc::new(ELine::new(&engine, 50.0)));
+        let e_s = vehicle.soe_0 * vehicle.battery.e_cap;
+        Ok(Plant {
+            vehicle,
+            engine,
+            eline,
+            flexible_loads: false,
+            e_s,
+            ledger: Ledger::default(),
+            clamp_count: 0,
+        })
+    }
+
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    pub fn engine(&self) -> &EngineMap {
+        &self.engine
+    }
+
+    /// The e-line the S-HEV's engine runs on (3.8).
+    pub fn eline(&self) -> Option<&ELine> {
+        self.eline.as_deref()
+    }
+
+    /// State of energy `SOE = E_s/E_cap` as a fraction (2.12).
+    pub fn soe(&self) -> f64 {
+        self.e_s / self.vehicle.battery.e_cap
+    }
+
+    /// Battery terminal power bounds for a step of `h` [s]: the power limits
+    /// and the SOE limits reached at the end of the step.
+    fn p_b_bounds(&self, h: f64) -> (f64, f64) {
+        let b = &self.vehicle.battery;
+        let p_s_lo = (b.soe_min * b.e_cap - self.e_s) / h;
+        let p_s_hi = (b.soe_max * b.e_cap - self.e_s) / h;
+        let lo = b.p_b_min.max(b.p_b_of_p_s(p_s_lo.min(0.0)));
+        let hi = b.p_b_max.min(b.p_b_of_p_s(p_s_hi.max(0.0)));
+        (lo.min(hi), hi)
+    }
+
+    /// The demand and speeds of a step over `segments`, without taking it.
+    pub fn preview(&self, segments: &[Segment]) -> Preview {
+        let d = self.vehicle.drivetrain.step(segments);
+        Preview {
+            p_d: d.p_d,
+            v_mean: d.v_mean,
+            omega_d: self.gear_speed(&d).unwrap_or(0.0),
+            gear: d.gear,
+        }
+    }
+
+    /// Simulates one step whose speed profile is `segments` (from
+    /// [`crate::cycle::Cycle::segments_into`], or one segment built from
+    /// external speed and acceleration inputs).
+    pub fn step(&mut self, segments: &[Segment], sp: &Setpoints) -> StepReport {
+        let d = self.vehicle.drivetrain.step(segments);
+        let mut report = StepReport {
+            demand: d,
+            ..StepReport::default()
+        };
+        if d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite() {
+            return report;
+        }
+        let h = d.h;
+        let mut clamped = 0;
+        let loads = &self.vehicle.loads;
+        let p_l = if self.flexible_loads {
+            let x = finite_or(sp.p_l, loads.p_l, clamp::P_L, &mut clamped);
+            clamp_to(x, loads.p_l_min, loads.p_l_max, clamp::P_L, &mut clamped)
+        } else {
+            loads.p_l
+        };
+        let p_d = d.p_d;
+        let p_pt = if p_d < 0.0 {
+            self.vehicle.regen_fraction * p_d
+        } else {
+            p_d
+        };
+        let (p_b_lo, p_b_hi) = self.p_b_bounds(h);
+        let ctx = Ctx {
+            p_pt,
+            p_b_lo,
+            p_b_hi,
+            p_l,
+        };
+        let sp = Setpoints {
+            engine_on: sp.engine_on,
+            p_em1: finite_or(sp.p_em1, 0.0, clamp::P_EM1, &mut clamped),
+            p_em2: finite_or(sp.p_em2, 0.0, clamp::P_EM2, &mut clamped),
+            p_l,
+        };
+        let mut o = match self.vehicle.class {
+            VehicleClass::Conventional => self.conventional(&d, &ctx, &sp),
+            VehicleClass::SeriesHev => self.series(&d, &ctx, &sp),
+            VehicleClass::ParallelHev => self.parallel(&d, &ctx, &sp),
+            VehicleClass::PowerSplitHev => self.power_split(&d, &ctx, &sp),
+        };
+        o.clamped |= clamped;
+
+        let battery = &self.vehicle.battery;
+        let p_s = battery.p_s_of_p_b(o.p_b);
+        let diff = o.p_wheels - p_d;
+        let flows = StepFlows {
+            fuel_rate: o.fuel_rate,
+            p_m: o.p_m,
+            p_clutch_loss: o.p_clutch_loss,
+            p_machine_loss: o.p_machine_loss,
+            p_b: o.p_b,
+            p_s,
+            p_l: o.p_l,
+            p_brake: diff.max(0.0),
+            p_unmet: (-diff).max(0.0),
+            p_unmet_load: o.p_unmet_load,
+        };
+        self.ledger.add(h, H_F, &flows, &d);
+        self.e_s += p_s * h;
+        self.clamp_count += u64::from(o.clamped.count_ones());
+        report.flows = flows;
+        report.engine_on = o.on;
+        report.tau_m = o.tau_m;
+        report.omega_m = o.omega_m;
+        report.p_em1 = o.p_em1;
+        report.p_em2 = o.p_em2;
+        report.p_e1 = o.p_e1;
+        report.p_e2 = o.p_e2;
+        report.omega_d = o.omega_d;
+        report.clamped = o.clamped;
+        report
+    }
+
+    /// Drive-train side speed for the step's gear [rad/s] (`None` in neutral).
+    fn gear_speed(&self, d: &StepDemand) -> Option<f64> {
+        let dt = &self.vehicle.drivetrain;
+        let ratio = if dt.g_r.len() == 1 {
+            Some(dt.g_r[0])
+        } else {
+            dt.gear_ratio(d.gear)
+        };
+        ratio.map(|r| dt.omega(d.v_mean, r))
+    }
+
+    /// The engine on the crank of a manual gearbox with a clutch, driving
+    /// the wheels' share `p_pt` and an accessory taking `p_aux` from the
+    /// crank (alternator `P_g`, ISG `P_em`). Sets the engine point, wheel
+    /// power, clutch loss and fuel of `o`, and returns the power the
+    /// accessory gets: `p_aux`, unless the clutch is open and the engine's
+    /// torque range cannot carry it.
+    fn crank(&self, d: &StepDemand, p_pt: f64, p_aux: f64, o: &mut Outcome) -> f64 {
+        let map = &self.engine;
+        let w_idle = map.omega_idle();
+        let gear = self.gear_speed(d).filter(|w| *w > SMALL);
+        // Speed of the crank and of the gear side of the clutch; None: open.
+        let (omega, omega_g) = match gear {
+            Some(wg) if wg >= w_idle => (wg.min(map.omega_max()), Some(wg.min(map.omega_max()))),
+            Some(wg) if p_pt > 0.0 => (w_idle, Some(wg)),
+            _ => (w_idle, None),
+        };
+        let tau_aux = p_aux / omega;
+        let tau_w_req = omega_g.map_or(0.0, |wg| p_pt / wg);
+        let tau_total = tau_w_req + tau_aux;
+        let (lo, hi) = (map.tau_drag(omega), map.tau_max(omega));
+        let tau = if tau_total > hi {
+            o.clamped |= clamp::ENGINE;
+            hi
+        } else if tau_total < lo {
+            lo
+        } else {
+            tau_total
+        };
+        let (tau_w, p_aux) = if omega_g.is_some() {
+            (tau - tau_aux, p_aux)
+        } else {
+            if (tau - tau_aux).abs() > SMALL {
+                o.clamped |= clamp::ENGINE;
+            }
+            (0.0, tau * omega)
+        };
+        let wg = omega_g.unwrap_or(0.0);
+        o.on = true;
+        o.omega_m = omega;
+        o.tau_m = tau;
+        o.p_m = tau * omega;
+        o.p_wheels = tau_w * wg;
+        o.p_clutch_loss = tau_w * (omega - wg);
+        o.fuel_rate = map.fuel_rate(tau, omega);
+        o.omega_d = gear.unwrap_or(0.0);
+        p_aux
+    }
+
+    fn conventional(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
+        let alt = self
+            .vehicle
+            .alternator
+            .as_ref()
+            .expect("validated: alternator");
+        let mut o = Outcome::default();
+        if !sp.engine_on {
+            o.clamped |= clamp::ENGINE_ON; // no stop-start: the engine runs
+        }
+        // Engine speed first: the alternator's map depends on it.
+        let mut probe = Outcome::default();
+        let _ = self.crank(d, c.p_pt, 0.0, &mut probe);
+        let omega = probe.omega_m;
+        let p_e_max = alt.p_e_max(omega);
+        let p_g_min = alt.p_g(0.0, omega);
+        let p_g_req = clamp_to(
+            sp.p_em1,
+            p_g_min,
+            alt.p_g(p_e_max, omega),
+            clamp::P_EM1,
+            &mut o.clamped,
+        );
+        let mut p_e = largest_feasible(0.0, p_e_max, |p_e| alt.p_g(p_e, omega) - p_g_req);
+        // The battery takes P_b = P_e − P_L within its bounds.
+        let lo = (c.p_l + c.p_b_lo).clamp(0.0, p_e_max);
+        let hi = (c.p_l + c.p_b_hi).clamp(lo, p_e_max.max(lo));
+        p_e = clamp_to(p_e, lo, hi, clamp::BATTERY, &mut o.clamped);
+        let p_g_want = alt.p_g(p_e, omega);
+        let p_g = self.crank(d, c.p_pt, p_g_want, &mut o);
+        if p_g < p_g_want - SMALL {
+            p_e = largest_feasible(0.0, p_e, |x| alt.p_g(x, omega) - p_g);
+        }
+        let mut p_l = c.p_l;
+        if p_e - p_l < c.p_b_lo - SMALL {
+            // Alternator at its limit and the battery empty: loads go short.
+            o.p_unmet_load = (c.p_b_lo - (p_e - p_l)).min(p_l);
+            p_l -= o.p_unmet_load;
+        }
+        o.p_em1 = p_g;
+        o.p_e1 = p_e;
+        o.p_machine_loss = p_g - p_e;
+        o.p_b = p_e - p_l;
+        o.p_l = p_l;
+        o
+    }
+
+    fn series(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
+        let v = &self.vehicle;
+        let gen = v.generator.as_ref().expect("validated: generator");
+        let mg2 = v.machine2.as_ref().expect("validated: machine2");
+        let eline = self.eline.as_ref().expect("series HEV has an e-line");
+        let mut o = Outcome {
+            omega_d: self.gear_speed(d).unwrap_or(0.0),
+            ..Outcome::default()
+        };
+        // Engine-generator set.
+        let mut p_m = if sp.engine_on {
+            clamp_to(
+                sp.p_em1,
+                0.0,
+                gen.p_max.min(eline.p_max()),
+                clamp::P_EM1,
+                &mut o.clamped,
+            )
+        } else {
+            if sp.p_em1.abs() > 1.0 {
+                o.clamped |= clamp::P_EM1;
+            }
+            0.0
+        };
+        // MG2 follows the traction demand; in braking it recovers what the
+        // setpoint asks within its share.
+        let mut p_em2 = if c.p_pt >= 0.0 {
+            -c.p_pt
+        } else {
+            clamp_to(sp.p_em2, 0.0, -c.p_pt, clamp::P_EM2, &mut o.clamped)
+        };
+        if p_em2 < mg2.p_em_min || p_em2 > mg2.p_em_max {
+            if c.p_pt < 0.0 {
+                o.clamped |= clamp::P_EM2;
+            }
+            p_em2 = mg2.clamp(p_em2);
+        }
+        let mut p_l = c.p_l;
+        let balance = |p_m: f64, p_em2: f64, p_l: f64| gen.p_g(p_m) + mg2.p_e_of_p_em(p_em2) - p_l;
+        let mut p_b = balance(p_m, p_em2, p_l);
+        if p_b < c.p_b_lo - SMALL {
+            o.clamped |= clamp::BATTERY;
+            // Less traction from MG2 (unmet), then less load.
+            if p_em2 < 0.0 {
+                let need_e2 = c.p_b_lo + p_l - gen.p_g(p_m);
+                p_em2 = mg2.p_em_of_p_e(need_e2.min(0.0)).max(p_em2);
+            }
+            p_b = balance(p_m, p_em2, p_l);
+            if p_b < c.p_b_lo {
+                let short = (c.p_b_lo - p_b).min(p_l);
+                p_l -= short;
+                o.p_unmet_load = short;
+                p_b = balance(p_m, p_em2, p_l);
+            }
+        } else if p_b > c.p_b_hi + SMALL {
+            o.clamped |= clamp::BATTERY;
+            // Less regeneration (more friction braking), then less generation.
+            if p_em2 > 0.0 {
+                let allow_e2 = c.p_b_hi + p_l - gen.p_g(p_m);
+                p_em2 = mg2.p_em_of_p_e(allow_e2.max(0.0)).min(p_em2);
+            }
+            p_b = balance(p_m, p_em2, p_l);
+            if p_b > c.p_b_hi {
+                let allow_g = (c.p_b_hi + p_l - mg2.p_e_of_p_em(p_em2)).max(0.0);
+                p_m = (allow_g / gen.eta_g).min(p_m);
+                p_b = balance(p_m, p_em2, p_l);
+            }
+        }
+        if sp.engine_on {
+            let (tau, omega) = eline.operating_point(p_m);
+            o.on = true;
+            o.tau_m = tau;
+            o.omega_m = omega;
+            o.fuel_rate = eline.fuel_rate(p_m);
+        }
+        o.p_m = p_m;
+        o.p_em1 = p_m;
+        o.p_e1 = gen.p_g(p_m);
+        o.p_em2 = p_em2;
+        o.p_e2 = mg2.p_e_of_p_em(p_em2);
+        o.p_wheels = -p_em2;
+        o.p_machine_loss = gen.loss(p_m) + mg2.loss(p_em2);
+        o.p_b = p_b;
+        o.p_l = p_l;
+        o
+    }
+
+    fn parallel(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
+        let isg = self.vehicle.machine1.as_ref().expect("validated: machine1");
+        let mut o = Outcome::default();
+        if sp.p_em2.abs() > 1.0 {
+            o.clamped |= clamp::P_EM2; // a P-HEV has no second machine
+        }
+        let mut p_l = c.p_l;
+        // ISG power that keeps the battery within its bounds: P_e = P_L + P_b.
+        let p_em_lo = isg.p_em_of_p_e(p_l + c.p_b_lo).max(isg.p_em_min);
+        let p_em_hi = isg.p_em_of_p_e(p_l + c.p_b_hi).min(isg.p_em_max);
+        let gear = self.gear_speed(d).filter(|w| *w > SMALL);
+        let p_em;
+        if sp.engine_on {
+            let want = clamp_to(
+                sp.p_em1,
+                isg.p_em_min,
+                isg.p_em_max,
+                clamp::P_EM1,
+                &mut o.clamped,
+            );
+            let allowed = clamp_to(
+                want,
+                p_em_lo,
+                p_em_hi.max(p_em_lo),
+                clamp::BATTERY,
+                &mut o.clamped,
+            );
+            p_em = self.crank(d, c.p_pt, allowed, &mut o);
+        } else {
+            // Engine off, no drag (3.58): the ISG alone drives or recovers
+            // through the clutch and gearbox, within what the battery allows.
+            o.omega_d = gear.unwrap_or(0.0);
+            let (target, phys_lo, phys_hi) = match gear {
+                None => (0.0, 0.0, 0.0),
+                Some(_) if c.p_pt >= 0.0 => (-c.p_pt, isg.p_em_min, 0.0),
+                Some(_) => (
+                    clamp_to(sp.p_em1, 0.0, -c.p_pt, clamp::P_EM1, &mut o.clamped),
+                    0.0,
+                    isg.p_em_max.min(-c.p_pt),
+                ),
+            };
+            p_em = limit(target, phys_lo, phys_hi, p_em_lo, p_em_hi, &mut o.clamped);
+            o.p_wheels = if gear.is_some() { -p_em } else { 0.0 };
+        }
+        let p_e = isg.p_e_of_p_em(p_em);
+        let mut p_b = p_e - p_l;
+        if p_b < c.p_b_lo - SMALL {
+            let short = (c.p_b_lo - p_b).min(p_l);
+            p_l -= short;
+            o.p_unmet_load = short;
+            p_b = p_e - p_l;
+        }
+        o.p_em1 = p_em;
+        o.p_e1 = p_e;
+        o.p_machine_loss = isg.loss(p_em);
+        o.p_b = p_b;
+        o.p_l = p_l;
+        o
+    }
+
+    fn power_split(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
+        let v = &self.vehicle;
+        let mg1 = v.machine1.as_ref().expect("validated: machine1");
+        let mg2 = v.machine2.as_ref().expect("validated: machine2");
+        let z = v.planetary.as_ref().expect("validated: planetary").z;
+        let map = &self.engine;
+        let omega_r = self.gear_speed(d).unwrap_or(0.0);
+        let mut o = Outcome {
+            omega_d: omega_r,
+            ..Outcome::default()
+        };
+        let mut p_l = c.p_l;
+        if sp.engine_on && omega_r > SMALL {
+            let p_em1_set = clamp_to(
+                sp.p_em1,
+                mg1.p_em_min,
+                mg1.p_em_max,
+                clamp::P_EM1,
+                &mut o.clamped,
+            );
+            let p_em2_set = clamp_to(
+                sp.p_em2,
+                mg2.p_em_min,
+                mg2.p_em_max,
+                clamp::P_EM2,
+                &mut o.clamped,
+            );
+            // Table 3.1 with engine limits, for a given MG2 power.
+            let point = |p_em2: f64, flags: &mut u32| -> Outcome {
+                let mut q = Outcome {
+                    on: true,
+                    omega_d: omega_r,
+                    p_em2,
+                    ..Outcome::default()
+                };
+                let tau_r = (c.p_pt + p_em2) / omega_r;
+                let tau_s = tau_r / z;
+                let mut tau_m = (z + 1.0) * tau_s;
+                // MG1 sets the sun's speed, hence the engine's (3.82).
+                let mut omega_m = if tau_s.abs() > SMALL {
+                    (p_em1_set / tau_s + z * omega_r) / (z + 1.0)
+                } else {
+                    map.omega_idle()
+                };
+                if omega_m < map.omega_idle() || omega_m > map.omega_max() {
+                    *flags |= clamp::P_EM1;
+                    omega_m = omega_m.clamp(map.omega_idle(), map.omega_max());
+                }
+                let (lo, hi) = (map.tau_drag(omega_m), map.tau_max(omega_m));
+                if tau_m > hi {
+                    *flags |= clamp::ENGINE;
+                    tau_m = hi;
+                } else if tau_m < lo {
+                    tau_m = lo;
+                }
+                let tau_s = tau_m / (z + 1.0);
+                let omega_s = (z + 1.0) * omega_m - z * omega_r;
+                q.tau_m = tau_m;
+                q.omega_m = omega_m;
+                q.p_m = tau_m * omega_m;
+                q.p_em1 = tau_s * omega_s;
+                // Ring power to the wheels and MG2: P_r = τ_r ω_r = P_wheels + P_em2.
+                q.p_wheels = z * tau_s * omega_r - p_em2;
+                q.p_e1 = mg1.p_e_of_p_em(q.p_em1);
+                q.p_e2 = mg2.p_e_of_p_em(p_em2);
+                q.fuel_rate = map.fuel_rate(tau_m, omega_m);
+                q
+            };
+            let mut flags = 0;
+            let mut q = point(p_em2_set, &mut flags);
+            let p_b_of = |q: &Outcome, p_l: f64| q.p_e1 + q.p_e2 - p_l;
+            let p_b = p_b_of(&q, p_l);
+            if p_b < c.p_b_lo - SMALL || p_b > c.p_b_hi + SMALL {
+                flags |= clamp::BATTERY;
+                // MG2 generates more (or less) and the engine follows.
+                let target = if p_b < c.p_b_lo { c.p_b_lo } else { c.p_b_hi };
+                let g = |x: f64| {
+                    let mut f = 0;
+                    target - p_b_of(&point(x, &mut f), p_l)
+                };
+                let x = if p_b < c.p_b_lo {
+                    // smallest x ≥ set with P_b ≥ lo: g decreasing in x when MG2 generates more
+                    let xs = largest_feasible(-mg2.p_em_max, -p_em2_set, |y| g(-y));
+                    -xs
+                } else {
+                    largest_feasible(mg2.p_em_min, p_em2_set, |y| -g(y))
+                };
+                let mut f2 = 0;
+                q = point(x, &mut f2);
+                flags |= f2;
+            }
+            let mut p_b = p_b_of(&q, p_l);
+            if p_b < c.p_b_lo - SMALL {
+                let short = (c.p_b_lo - p_b).min(p_l);
+                p_l -= short;
+                o.p_unmet_load = short;
+                p_b = p_b_of(&q, p_l);
+            }
+            q.clamped = o.clamped | flags;
+            q.p_unmet_load = o.p_unmet_load;
+            q.p_machine_loss = mg1.loss(q.p_em1) + mg2.loss(q.p_em2);
+            q.p_b = p_b;
+            q.p_l = p_l;
+            return q;
+        }
+        // Engine off (or the vehicle stands still): no carrier torque, so no
+        // sun torque (3.88): MG1 carries nothing, MG2 drives or recovers.
+        if sp.p_em1.abs() > 1.0 {
+            o.clamped |= clamp::P_EM1;
+        }
+        let (target, phys_lo, phys_hi) = if c.p_pt >= 0.0 {
+            (-c.p_pt, mg2.p_em_min, 0.0)
+        } else {
+            (
+                clamp_to(sp.p_em2, 0.0, -c.p_pt, clamp::P_EM2, &mut o.clamped),
+                0.0,
+                mg2.p_em_max.min(-c.p_pt),
+            )
+        };
+        let p_em2_lo = mg2.p_em_of_p_e(p_l + c.p_b_lo);
+        let p_em2_hi = mg2.p_em_of_p_e(p_l + c.p_b_hi);
+        let p_em2 = limit(target, phys_lo, phys_hi, p_em2_lo, p_em2_hi, &mut o.clamped);
+        let p_e2 = mg2.p_e_of_p_em(p_em2);
+        let mut p_b = p_e2 - p_l;
+        if p_b < c.p_b_lo - SMALL {
+            let short = (c.p_b_lo - p_b).min(p_l);
+            p_l -= short;
+            o.p_unmet_load = short;
+            p_b = p_e2 - p_l;
+        }
+        if sp.engine_on {
+            // Standing still with the engine on: it idles, the sun turns freely.
+            o.on = true;
+            o.omega_m = map.omega_idle();
+            o.fuel_rate = map.fuel_rate(0.0, o.omega_m);
+        }
+        o.p_em2 = p_em2;
+        o.p_e2 = p_e2;
+        o.p_wheels = -p_em2;
+        o.p_machine_loss = mg2.loss(p_em2);
+        o.p_b = p_b;
+        o.p_l = p_l;
+        o
+    }
+
+    /// Fuel of the run so far [g].
+    pub fn m_fuel(&self) -> f64 {
+        self.ledger.m_fuel
+    }
+}
+
+#[cfg(test)]
+#[path = "plant_tests.rs"]
+mod tests;

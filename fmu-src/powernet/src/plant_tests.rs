@@ -1,0 +1,225 @@
+use super::*;
+use crate::cycle::{BuiltinCycle, Cycle};
+use std::path::PathBuf;
+
+fn data() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+}
+
+fn plant(class: VehicleClass) -> Plant {
+    Plant::new(Vehicle::builtin(class, &data()).unwrap(), &data()).unwrap()
+}
+
+fn cycle(which: BuiltinCycle) -> Cycle {
+    Cycle::builtin(which, &data().join("cycles")).unwrap()
+}
+
+/// Baseline setpoints (engine on, no battery power) computed, as a
+/// controller would, from the measurements of the coming step.
+fn baseline(p: &Plant, m: &Preview) -> Setpoints {
+    let v = p.vehicle();
+    let p_l = v.loads.p_l;
+    let (p_em1, p_em2) = match v.class {
+        VehicleClass::Conventional => {
+            let w = m.omega_d.max(p.engine().omega_idle());
+            (v.alternator.as_ref().unwrap().p_g(p_l, w), 0.0)
+        }
+        VehicleClass::SeriesHev => {
+            let mg2 = v.machine2.as_ref().unwrap();
+            let p_e2 = mg2.p_e_of_p_em(-m.p_d.max(0.0));
+            (
+                (p_l - p_e2).max(0.0) / v.generator.as_ref().unwrap().eta_g,
+                0.0,
+            )
+        }
+        VehicleClass::ParallelHev | VehicleClass::PowerSplitHev => {
+            (v.machine1.as_ref().unwrap().p_em_of_p_e(p_l), 0.0)
+        }
+    };
+    Setpoints {
+        engine_on: true,
+        p_em1,
+        p_em2,
+        p_l,
+    }
+}
+
+/// Runs `c` at step `h` with setpoints from `policy`; returns the plant.
+fn run(mut p: Plant, c: &Cycle, h: f64, policy: impl Fn(&Plant, &Preview) -> Setpoints) -> Plant {
+    let mut segs = Vec::new();
+    let n = (c.t_end() / h).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * h;
+        let t1 = if k + 1 == n {
+            c.t_end()
+        } else {
+            (k + 1) as f64 * h
+        };
+        c.segments_into(t, t1, &mut segs);
+        let sp = policy(&p, &p.preview(&segs));
+        p.step(&segs, &sp);
+    }
+    p
+}
+
+#[test]
+fn builtin_vehicles_validate_and_round_trip_through_toml() {
+    for class in VehicleClass::ALL {
+        let v = Vehicle::builtin(class, &data()).unwrap();
+        let again = Vehicle::from_toml(&v.to_toml(), "round trip").unwrap();
+        assert_eq!(v, again, "{class:?}");
+    }
+    let mut bad = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+    bad.drivetrain.m = -1.0;
+    assert!(bad.validate().unwrap_err().contains("m"), "negative mass");
+    let mut bad = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+    bad.battery.soe_min = 0.9;
+    bad.battery.soe_max = 0.1;
+    assert!(bad.validate().is_err(), "SOE limits reversed");
+    let mut bad = Vehicle::builtin(VehicleClass::ParallelHev, &data()).unwrap();
+    bad.machine1.as_mut().unwrap().eta_mm = 1.2;
+    assert!(
+        bad.validate().unwrap_err().contains("eta_mm"),
+        "efficiency above 1"
+    );
+    let mut bad = Vehicle::builtin(VehicleClass::ParallelHev, &data()).unwrap();
+    bad.machine2 = bad.machine1.clone();
+    assert!(
+        bad.validate().unwrap_err().contains("machine2"),
+        "a P-HEV has one machine"
+    );
+}
+
+#[test]
+fn ledger_closes_on_every_cycle_and_step_size() {
+    for class in VehicleClass::ALL {
+        for which in [
+            BuiltinCycle::Nedc,
+            BuiltinCycle::Wltc3b,
+            BuiltinCycle::Ftp75,
+        ] {
+            let c = cycle(which);
+            for h in [1.0, 0.37, 7.0] {
+                let p = run(plant(class), &c, h, baseline);
+                let l = &p.ledger;
+                assert!(
+                    l.relative_residual() < 1e-9,
+                    "{class:?} {} h={h}: residual {} J of {} J",
+                    which.name(),
+                    l.residual(),
+                    l.e_fuel
+                );
+                let wheel_exact = l.e_wheel();
+                assert!(l.m_fuel > 0.0 && wheel_exact.is_finite());
+            }
+        }
+    }
+}
+
+#[test]
+fn wheel_work_is_independent_of_the_step_size() {
+    let c = cycle(BuiltinCycle::Nedc);
+    let a = run(plant(VehicleClass::ParallelHev), &c, 1.0, baseline).ledger;
+    let b = run(plant(VehicleClass::ParallelHev), &c, 0.1, baseline).ledger;
+    for (x, y) in [
+        (a.e_aero, b.e_aero),
+        (a.e_roll, b.e_roll),
+        (a.e_inertia, b.e_inertia),
+    ] {
+        assert!((x - y).abs() <= 1e-12 * a.e_aero, "{x} vs {y}");
+    }
+}
+
+#[test]
+fn nedc_baseline_fuel_converges_with_the_step() {
+    let c = cycle(BuiltinCycle::Nedc);
+    for class in VehicleClass::ALL {
+        let f1 = run(plant(class), &c, 1.0, baseline).m_fuel();
+        let f01 = run(plant(class), &c, 0.1, baseline).m_fuel();
+        eprintln!("{class:?}: NEDC baseline fuel {f1:.1} g at h = 1 s, {f01:.1} g at h = 0.1 s");
+        assert!(
+            (f1 - f01).abs() / f01 < 0.01,
+            "{class:?}: {f1} g vs {f01} g"
+        );
+    }
+}
+
+#[test]
+fn baseline_keeps_the_battery_and_meets_the_demand() {
+    let c = cycle(BuiltinCycle::Nedc);
+    // The thesis defines no baseline for the S/P-HEV: with MG2 idle the
+    // engine alone cannot carry the ring torque of a launch.
+    for class in [
+        VehicleClass::Conventional,
+        VehicleClass::SeriesHev,
+        VehicleClass::ParallelHev,
+    ] {
+        let p = run(plant(class), &c, 1.0, baseline);
+        let l = &p.ledger;
+        assert!(l.e_unmet < 1.0, "{class:?}: unmet {} J", l.e_unmet);
+        assert_eq!(l.e_unmet_load, 0.0, "{class:?}");
+        // P_b = 0 up to the controller's one-point view of the step.
+        assert!(
+            l.de_s.abs() < 0.02 * p.vehicle().battery.e_cap,
+            "{class:?}: ΔE_s = {} J",
+            l.de_s
+        );
+    }
+}
+
+#[test]
+fn bad_setpoints_are_clamped_counted_and_accounted_for() {
+    let c = cycle(BuiltinCycle::Nedc);
+    for class in VehicleClass::ALL {
+        let bad = |p: &Plant, _: &Preview| {
+            let k = (p.ledger.e_roll as i64 / 1000) % 7;
+            Setpoints {
+                engine_on: k != 0,
+                p_em1: if k % 3 == 0 { f64::NAN } else { 1e9 },
+                p_em2: if k % 2 == 0 { -1e9 } else { f64::INFINITY },
+                p_l: f64::NAN,
+            }
+        };
+        let p = run(plant(class), &c, 1.0, bad);
+        assert!(p.clamp_count > 100, "{class:?}: {} clamps", p.clamp_count);
+        assert!(
+            p.ledger.relative_residual() < 1e-9,
+            "{class:?}: residual {}",
+            p.ledger.relative_residual()
+        );
+        let soe = p.soe();
+        let b = &p.vehicle().battery;
+        assert!(
+            soe >= b.soe_min - 1e-12 && soe <= b.soe_max + 1e-12,
+            "{class:?}: SOE {soe}"
+        );
+        assert!(p.m_fuel().is_finite());
+    }
+}
+
+#[test]
+fn an_empty_battery_leaves_demand_unmet_but_counted() {
+    let c = cycle(BuiltinCycle::Nedc);
+    for class in [
+        VehicleClass::SeriesHev,
+        VehicleClass::ParallelHev,
+        VehicleClass::PowerSplitHev,
+    ] {
+        let mut v = Vehicle::builtin(class, &data()).unwrap();
+        v.soe_0 = 0.0;
+        let p = Plant::new(v, &data()).unwrap();
+        // Engine off all the time: only the battery could drive.
+        let off = |_: &Plant, _: &Preview| Setpoints {
+            engine_on: false,
+            p_em1: 0.0,
+            p_em2: 0.0,
+            p_l: 0.0,
+        };
+        let p = run(p, &c, 1.0, off);
+        let l = &p.ledger;
+        assert!(l.e_unmet > 1e5, "{class:?}: unmet {} J", l.e_unmet);
+        assert!(p.soe() >= -1e-12, "{class:?}: SOE {}", p.soe());
+        assert!(l.relative_residual() < 1e-9, "{class:?}");
+        assert_eq!(l.m_fuel, 0.0);
+    }
+}

@@ -1,0 +1,242 @@
+//! Vehicle definitions: the components of one vehicle with their parameters,
+//! kept as TOML files in `data/vehicles/` (the thesis' values: Table 2.1,
+//! Table 4.1, chapter 6) and overridable field by field.
+
+use crate::battery::Battery;
+use crate::drivetrain::DriveTrain;
+use crate::machine::{Alternator, ElectricMachine, Generator};
+use crate::planetary::Planetary;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The four vehicle classes of the thesis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VehicleClass {
+    /// Engine, manual gearbox, belt-driven alternator, 12 V battery (ch. 6).
+    Conventional,
+    /// Engine–generator set, MG2 on the drive train (3.1.1).
+    SeriesHev,
+    /// Engine and ISG on one shaft, clutch, manual gearbox (3.2.1).
+    ParallelHev,
+    /// Planetary gear: engine on the carrier, MG1 on the sun, MG2 on the ring (3.3.3).
+    PowerSplitHev,
+}
+
+impl VehicleClass {
+    pub const ALL: [VehicleClass; 4] = [
+        VehicleClass::Conventional,
+        VehicleClass::SeriesHev,
+        VehicleClass::ParallelHev,
+        VehicleClass::PowerSplitHev,
+    ];
+
+    /// File stem of the class's definition in `data/vehicles/`.
+    pub fn file_stem(self) -> &'static str {
+        match self {
+            VehicleClass::Conventional => "conventional",
+            VehicleClass::SeriesHev => "series_hev",
+            VehicleClass::ParallelHev => "parallel_hev",
+            VehicleClass::PowerSplitHev => "power_split_hev",
+        }
+    }
+}
+
+/// Which fuel map, at which size.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineSpec {
+    /// The base map: `saturn_1_9` (ADVISOR Saturn 1.9 L, `data/engine/`).
+    pub map: String,
+    /// Maximum power the base map is scaled to in torque [W].
+    pub p_max: f64,
+}
+
+/// Electric loads.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Loads {
+    /// Load power when no setpoint says otherwise `P_L` [W] (Table 4.1: 645 W).
+    pub p_l: f64,
+    /// Least power a flexible load may take `P_L,min` [W] (6.13).
+    pub p_l_min: f64,
+    /// Most power a flexible load may take `P_L,max` [W] (6.13).
+    pub p_l_max: f64,
+}
+
+/// One vehicle: its class and components. Components a class does not have
+/// are absent.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    pub name: String,
+    pub class: VehicleClass,
+    pub drivetrain: DriveTrain,
+    pub engine: EngineSpec,
+    /// ISG (P-HEV) or MG1 (S/P-HEV).
+    #[serde(default)]
+    pub machine1: Option<ElectricMachine>,
+    /// MG2 (S-HEV, S/P-HEV).
+    #[serde(default)]
+    pub machine2: Option<ElectricMachine>,
+    /// Generator of the engine–generator set (S-HEV) (3.5).
+    #[serde(default)]
+    pub generator: Option<Generator>,
+    /// Belt-driven alternator (conventional) (6.2).
+    #[serde(default)]
+    pub alternator: Option<Alternator>,
+    /// Planetary gear (S/P-HEV) (3.80)–(3.88).
+    #[serde(default)]
+    pub planetary: Option<Planetary>,
+    pub battery: Battery,
+    pub loads: Loads,
+    /// Share of a braking demand the powertrain may recover or absorb; the
+    /// rest goes to the friction brakes (3.49), (3.72), (3.105): 0.6.
+    pub regen_fraction: f64,
+    /// Initial state of energy `SOE(0)` as a fraction (ch. 4: 0.75).
+    pub soe_0: f64,
+}
+
+fn finite_in(name: &str, x: f64, lo: f64, hi: f64) -> Result<(), String> {
+    if x.is_finite() && x >= lo && x <= hi {
+        Ok(())
+    } else {
+        Err(format!("{name} = {x} is outside [{lo}, {hi}]"))
+    }
+}
+
+impl Vehicle {
+    /// Reads a vehicle definition (TOML).
+    pub fn from_toml(text: &str, source: &str) -> Result<Vehicle, String> {
+        let v: Vehicle = toml::from_str(text).map_err(|e| format!("{source}: {e}"))?;
+        v.validate().map_err(|e| format!("{source}: {e}"))?;
+        Ok(v)
+    }
+
+    /// The built-in definition of a class from `<data_dir>/vehicles/`.
+    pub fn builtin(class: VehicleClass, data_dir: &Path) -> Result<Vehicle, String> {
+        let path = data_dir
+            .join("vehicles")
+            .join(format!("{}.toml", class.file_stem()));
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let v = Vehicle::from_toml(&text, &path.display().to_string())?;
+        if v.class != class {
+            return Err(format!(
+                "{}: class is {:?}, expected {class:?}",
+                path.display(),
+                v.class
+            ));
+        }
+        Ok(v)
+    }
+
+    /// The definition as TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Rejects parameters that make no physical sense, naming the field.
+    pub fn validate(&self) -> Result<(), String> {
+        self.drivetrain
+            .validate()
+            .map_err(|e| format!("drivetrain: {e}"))?;
+        self.battery
+            .validate()
+            .map_err(|e| format!("battery: {e}"))?;
+        if self.engine.map != "saturn_1_9" {
+            return Err(format!(
+                "engine.map `{}` is not a known map (saturn_1_9)",
+                self.engine.map
+            ));
+        }
+        finite_in("engine.p_max", self.engine.p_max, 1e3, 1e6)?;
+        finite_in("loads.p_l_min", self.loads.p_l_min, 0.0, 1e6)?;
+        finite_in("loads.p_l_max", self.loads.p_l_max, self.loads.p_l_min, 1e6)?;
+        finite_in(
+            "loads.p_l",
+            self.loads.p_l,
+            self.loads.p_l_min,
+            self.loads.p_l_max,
+        )?;
+        finite_in("regen_fraction", self.regen_fraction, 0.0, 1.0)?;
+        finite_in(
+            "soe_0",
+            self.soe_0,
+            self.battery.soe_min,
+            self.battery.soe_max,
+        )?;
+        let need = |present: bool, what: &str| -> Result<(), String> {
+            if present {
+                Ok(())
+            } else {
+                Err(format!("a {:?} needs `{what}`", self.class))
+            }
+        };
+        let refuse = |present: bool, what: &str| -> Result<(), String> {
+            if present {
+                Err(format!("a {:?} has no `{what}`", self.class))
+            } else {
+                Ok(())
+            }
+        };
+        let (m1, m2, gen, alt, pg) = (
+            self.machine1.is_some(),
+            self.machine2.is_some(),
+            self.generator.is_some(),
+            self.alternator.is_some(),
+            self.planetary.is_some(),
+        );
+        match self.class {
+            VehicleClass::Conventional => {
+                need(alt, "alternator")?;
+                refuse(m1, "machine1")?;
+                refuse(m2, "machine2")?;
+                refuse(gen, "generator")?;
+                refuse(pg, "planetary")?;
+            }
+            VehicleClass::SeriesHev => {
+                need(gen, "generator")?;
+                need(m2, "machine2")?;
+                refuse(m1, "machine1")?;
+                refuse(alt, "alternator")?;
+                refuse(pg, "planetary")?;
+            }
+            VehicleClass::ParallelHev => {
+                need(m1, "machine1")?;
+                refuse(m2, "machine2")?;
+                refuse(gen, "generator")?;
+                refuse(alt, "alternator")?;
+                refuse(pg, "planetary")?;
+            }
+            VehicleClass::PowerSplitHev => {
+                need(m1, "machine1")?;
+                need(m2, "machine2")?;
+                need(pg, "planetary")?;
+                refuse(gen, "generator")?;
+                refuse(alt, "alternator")?;
+                if self.drivetrain.g_r.len() != 1 {
+                    return Err(
+                        "a PowerSplitHev has one fixed ratio: drivetrain.g_r = [1.0] (3.90)".into(),
+                    );
+                }
+            }
+        }
+        if let Some(m) = &self.machine1 {
+            m.validate().map_err(|e| format!("machine1: {e}"))?;
+        }
+        if let Some(m) = &self.machine2 {
+            m.validate().map_err(|e| format!("machine2: {e}"))?;
+        }
+        if let Some(g) = &self.generator {
+            g.validate().map_err(|e| format!("generator: {e}"))?;
+        }
+        if let Some(a) = &self.alternator {
+            a.validate().map_err(|e| format!("alternator: {e}"))?;
+        }
+        if let Some(p) = &self.planetary {
+            p.validate().map_err(|e| format!("planetary: {e}"))?;
+        }
+        Ok(())
+    }
+}
