@@ -83,367 +83,371 @@
       description="Initial state of energy SOE(0) as a fraction (2.12)">
       <Real unit="1" min="0" max="1" start="0.75"/>
     </ScalarVariable>
-    <!-- 4 --><ScalarVariable name="flexible_loads" valueReference="0" causality="parameter" variability="fixed"
+    <!-- 4 --><ScalarVariable name="external_gear" valueReference="0" causality="parameter" variability="fixed"
+      description="In external mode: whether gear_ext is the gear (true) or the plant chooses it (false); built-in and CSV cycles without a gear schedule always use the plant choice (highest gear at or above 1200 rpm within 90 % of the maximum torque); ignored without a gearbox">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 5 --><ScalarVariable name="flexible_loads" valueReference="1" causality="parameter" variability="fixed"
       description="Whether the load power follows the input P_L_set within [P_L_min, P_L_max] (PDM, 6.13); otherwise P_L = P_L_base">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 5 --><ScalarVariable name="m" valueReference="1" causality="parameter" variability="fixed"
+    <!-- 6 --><ScalarVariable name="m" valueReference="1" causality="parameter" variability="fixed"
       description="Vehicle mass m (Table 2.1)">
       <Real unit="kg" min="0.001" start="1400"/>
     </ScalarVariable>
-    <!-- 6 --><ScalarVariable name="A_d" valueReference="2" causality="parameter" variability="fixed"
+    <!-- 7 --><ScalarVariable name="A_d" valueReference="2" causality="parameter" variability="fixed"
       description="Frontal area A_d (Table 2.1)">
       <Real unit="m2" min="0" start="2.0"/>
     </ScalarVariable>
-    <!-- 7 --><ScalarVariable name="C_d" valueReference="3" causality="parameter" variability="fixed"
+    <!-- 8 --><ScalarVariable name="C_d" valueReference="3" causality="parameter" variability="fixed"
       description="Air drag coefficient C_d (Table 2.1)">
       <Real unit="1" min="0" start="0.3"/>
     </ScalarVariable>
-    <!-- 8 --><ScalarVariable name="C_r" valueReference="4" causality="parameter" variability="fixed"
+    <!-- 9 --><ScalarVariable name="C_r" valueReference="4" causality="parameter" variability="fixed"
       description="Rolling resistance coefficient C_r (Table 2.1)">
       <Real unit="1" min="0" start="0.015"/>
     </ScalarVariable>
-    <!-- 9 --><ScalarVariable name="rho" valueReference="5" causality="parameter" variability="fixed"
+    <!-- 10 --><ScalarVariable name="rho" valueReference="5" causality="parameter" variability="fixed"
       description="Air density rho (Table 2.1)">
       <Real unit="kg/m3" min="0" start="1.2"/>
     </ScalarVariable>
-    <!-- 10 --><ScalarVariable name="g" valueReference="6" causality="parameter" variability="fixed"
+    <!-- 11 --><ScalarVariable name="g" valueReference="6" causality="parameter" variability="fixed"
       description="Gravity g (Table 2.1)">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
-    <!-- 11 --><ScalarVariable name="w_r" valueReference="7" causality="parameter" variability="fixed"
+    <!-- 12 --><ScalarVariable name="w_r" valueReference="7" causality="parameter" variability="fixed"
       description="Wheel radius w_r (Table 2.1)">
       <Real unit="m" min="0.001" start="0.3"/>
     </ScalarVariable>
-    <!-- 12 --><ScalarVariable name="f_r" valueReference="8" causality="parameter" variability="fixed"
+    <!-- 13 --><ScalarVariable name="f_r" valueReference="8" causality="parameter" variability="fixed"
       description="Final drive ratio f_r (Table 2.1)">
       <Real unit="1" min="0.001" start="4.0"/>
     </ScalarVariable>
-    <!-- 13 --><ScalarVariable name="g_r1" valueReference="9" causality="parameter" variability="fixed"
+    <!-- 14 --><ScalarVariable name="g_r1" valueReference="9" causality="parameter" variability="fixed"
       description="Gear ratio of gear 1 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="3.4"/>
     </ScalarVariable>
-    <!-- 14 --><ScalarVariable name="g_r2" valueReference="10" causality="parameter" variability="fixed"
+    <!-- 15 --><ScalarVariable name="g_r2" valueReference="10" causality="parameter" variability="fixed"
       description="Gear ratio of gear 2 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="2.1"/>
     </ScalarVariable>
-    <!-- 15 --><ScalarVariable name="g_r3" valueReference="11" causality="parameter" variability="fixed"
+    <!-- 16 --><ScalarVariable name="g_r3" valueReference="11" causality="parameter" variability="fixed"
       description="Gear ratio of gear 3 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="1.4"/>
     </ScalarVariable>
-    <!-- 16 --><ScalarVariable name="g_r4" valueReference="12" causality="parameter" variability="fixed"
+    <!-- 17 --><ScalarVariable name="g_r4" valueReference="12" causality="parameter" variability="fixed"
       description="Gear ratio of gear 4 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="1.0"/>
     </ScalarVariable>
-    <!-- 17 --><ScalarVariable name="g_r5" valueReference="13" causality="parameter" variability="fixed"
+    <!-- 18 --><ScalarVariable name="g_r5" valueReference="13" causality="parameter" variability="fixed"
       description="Gear ratio of gear 5 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="0.77"/>
     </ScalarVariable>
-    <!-- 18 --><ScalarVariable name="P_m_max" valueReference="14" causality="parameter" variability="fixed"
+    <!-- 19 --><ScalarVariable name="P_m_max" valueReference="14" causality="parameter" variability="fixed"
       description="Maximum engine power: the ADVISOR Saturn 1.9 L map scaled in torque to it (Table 4.1)">
       <Real unit="W" min="1000.0" max="1000000.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- 19 --><ScalarVariable name="alt_voltage" valueReference="15" causality="parameter" variability="fixed"
+    <!-- 20 --><ScalarVariable name="alt_voltage" valueReference="15" causality="parameter" variability="fixed"
       description="Alternator regulated output voltage (6.6.2: 13.7 V)">
       <Real unit="V" min="0.001" start="13.7"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="alt_pulley_ratio" valueReference="16" causality="parameter" variability="fixed"
+    <!-- 21 --><ScalarVariable name="alt_pulley_ratio" valueReference="16" causality="parameter" variability="fixed"
       description="Alternator pulley ratio (alternator over engine speed)">
       <Real unit="1" min="0.001" start="2.7"/>
     </ScalarVariable>
-    <!-- 21 --><ScalarVariable name="alt_i_rated" valueReference="17" causality="parameter" variability="fixed"
+    <!-- 22 --><ScalarVariable name="alt_i_rated" valueReference="17" causality="parameter" variability="fixed"
       description="Alternator rated output current at alt_omega_rated">
       <Real unit="A" min="0.001" start="120.0"/>
     </ScalarVariable>
-    <!-- 22 --><ScalarVariable name="alt_omega_rated" valueReference="18" causality="parameter" variability="fixed"
+    <!-- 23 --><ScalarVariable name="alt_omega_rated" valueReference="18" causality="parameter" variability="fixed"
       description="Alternator shaft speed of the rated current">
       <Real unit="rad/s" min="0" start="628.3185307179587"/>
     </ScalarVariable>
-    <!-- 23 --><ScalarVariable name="alt_omega_cut_in" valueReference="19" causality="parameter" variability="fixed"
+    <!-- 24 --><ScalarVariable name="alt_omega_cut_in" valueReference="19" causality="parameter" variability="fixed"
       description="Alternator cut-in speed (no output below it)">
       <Real unit="rad/s" min="0" start="104.71975511965977"/>
     </ScalarVariable>
-    <!-- 24 --><ScalarVariable name="alt_omega_knee" valueReference="20" causality="parameter" variability="fixed"
+    <!-- 25 --><ScalarVariable name="alt_omega_knee" valueReference="20" causality="parameter" variability="fixed"
       description="Knee speed of the alternator current curve">
       <Real unit="rad/s" min="0.001" start="104.71975511965977"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="alt_omega_max" valueReference="21" causality="parameter" variability="fixed"
+    <!-- 26 --><ScalarVariable name="alt_omega_max" valueReference="21" causality="parameter" variability="fixed"
       description="Highest alternator shaft speed">
       <Real unit="rad/s" min="0" start="1884.9555921538758"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="alt_t_friction" valueReference="22" causality="parameter" variability="fixed"
+    <!-- 27 --><ScalarVariable name="alt_t_friction" valueReference="22" causality="parameter" variability="fixed"
       description="Alternator bearing and brush friction torque">
       <Real unit="N.m" min="0" start="0.05"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="alt_k_windage" valueReference="23" causality="parameter" variability="fixed"
+    <!-- 28 --><ScalarVariable name="alt_k_windage" valueReference="23" causality="parameter" variability="fixed"
       description="Alternator fan and windage loss coefficient (loss k w^3)">
       <Real unit="W.s3" min="0" start="6.719069673583228e-08"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="alt_k_hysteresis" valueReference="24" causality="parameter" variability="fixed"
+    <!-- 29 --><ScalarVariable name="alt_k_hysteresis" valueReference="24" causality="parameter" variability="fixed"
       description="Alternator hysteresis loss coefficient (loss k w)">
       <Real unit="W.s" min="0" start="0.05"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="alt_k_eddy" valueReference="25" causality="parameter" variability="fixed"
+    <!-- 30 --><ScalarVariable name="alt_k_eddy" valueReference="25" causality="parameter" variability="fixed"
       description="Alternator eddy-current loss coefficient (loss k w^2)">
       <Real unit="W.s2" min="0" start="6e-05"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="alt_r_stator" valueReference="26" causality="parameter" variability="fixed"
+    <!-- 31 --><ScalarVariable name="alt_r_stator" valueReference="26" causality="parameter" variability="fixed"
       description="Alternator stator resistance seen from the DC side">
       <Real unit="Ohm" min="0" start="0.025"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="alt_v_rectifier" valueReference="27" causality="parameter" variability="fixed"
+    <!-- 32 --><ScalarVariable name="alt_v_rectifier" valueReference="27" causality="parameter" variability="fixed"
       description="Alternator rectifier voltage drop">
       <Real unit="V" min="0" start="1.8"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="alt_i_field_min" valueReference="28" causality="parameter" variability="fixed"
+    <!-- 33 --><ScalarVariable name="alt_i_field_min" valueReference="28" causality="parameter" variability="fixed"
       description="Alternator field current at no load">
       <Real unit="A" min="0" start="0.5"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="alt_i_field_max" valueReference="29" causality="parameter" variability="fixed"
+    <!-- 34 --><ScalarVariable name="alt_i_field_max" valueReference="29" causality="parameter" variability="fixed"
       description="Alternator field current at the current limit">
       <Real unit="A" min="0" start="5.0"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="E_cap" valueReference="30" causality="parameter" variability="fixed"
+    <!-- 35 --><ScalarVariable name="E_cap" valueReference="30" causality="parameter" variability="fixed"
       description="Battery energy capacity E_cap (2.12), (4.1)">
       <Real unit="J" min="1" start="2592000.0"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="eta_plus" valueReference="31" causality="parameter" variability="fixed"
+    <!-- 36 --><ScalarVariable name="eta_plus" valueReference="31" causality="parameter" variability="fixed"
       description="Battery charge efficiency eta+ (2.13); eta_bat = eta+ eta- = 0.85 split evenly">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="eta_minus" valueReference="32" causality="parameter" variability="fixed"
+    <!-- 37 --><ScalarVariable name="eta_minus" valueReference="32" causality="parameter" variability="fixed"
       description="Battery discharge efficiency eta- (2.13)">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="beta" valueReference="33" causality="parameter" variability="fixed"
+    <!-- 38 --><ScalarVariable name="beta" valueReference="33" causality="parameter" variability="fixed"
       description="Quadratic battery loss coefficient beta (2.15)">
       <Real unit="1/W" min="0" start="0.0"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="P_b_min" valueReference="34" causality="parameter" variability="fixed"
+    <!-- 39 --><ScalarVariable name="P_b_min" valueReference="34" causality="parameter" variability="fixed"
       description="Least battery terminal power (most discharge) P_b,min (3.67)">
       <Real unit="W" max="0" start="-3000"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="P_b_max" valueReference="35" causality="parameter" variability="fixed"
+    <!-- 40 --><ScalarVariable name="P_b_max" valueReference="35" causality="parameter" variability="fixed"
       description="Largest battery terminal power (most charge) P_b,max (3.67)">
       <Real unit="W" min="0" start="3000"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="SOE_min" valueReference="36" causality="parameter" variability="fixed"
+    <!-- 41 --><ScalarVariable name="SOE_min" valueReference="36" causality="parameter" variability="fixed"
       description="Lower SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="0.0"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="SOE_max" valueReference="37" causality="parameter" variability="fixed"
+    <!-- 42 --><ScalarVariable name="SOE_max" valueReference="37" causality="parameter" variability="fixed"
       description="Upper SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="1.0"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="P_L_base" valueReference="38" causality="parameter" variability="fixed"
+    <!-- 43 --><ScalarVariable name="P_L_base" valueReference="38" causality="parameter" variability="fixed"
       description="Electric load power P_L when loads are not flexible (Table 4.1)">
       <Real unit="W" min="0" start="220.0"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="P_L_min" valueReference="39" causality="parameter" variability="fixed"
+    <!-- 44 --><ScalarVariable name="P_L_min" valueReference="39" causality="parameter" variability="fixed"
       description="Least power of a flexible load P_L,min (6.13)">
       <Real unit="W" min="0" start="220.0"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="P_L_max" valueReference="40" causality="parameter" variability="fixed"
+    <!-- 45 --><ScalarVariable name="P_L_max" valueReference="40" causality="parameter" variability="fixed"
       description="Most power of a flexible load P_L,max (6.13)">
       <Real unit="W" min="0" start="220.0"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="regen_fraction" valueReference="41" causality="parameter" variability="fixed"
+    <!-- 46 --><ScalarVariable name="regen_fraction" valueReference="41" causality="parameter" variability="fixed"
       description="Share of a braking demand the powertrain may take; the rest goes to the friction brakes (3.49), (3.72)">
       <Real unit="1" min="0" max="1" start="0.6"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="engine_on" valueReference="1" causality="input" variability="discrete"
+    <!-- 47 --><ScalarVariable name="engine_on" valueReference="2" causality="input" variability="discrete"
       description="Engine running S (3.11) (the conventional vehicle has no stop/start: false is refused and counted)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="P_em1" valueReference="42" causality="input" variability="continuous"
+    <!-- 48 --><ScalarVariable name="P_em1" valueReference="42" causality="input" variability="continuous"
       description="Alternator mechanical input power P_g setpoint (6.2), generator-positive">
       <Real unit="W" start="0.0"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="P_em2" valueReference="43" causality="input" variability="continuous"
+    <!-- 49 --><ScalarVariable name="P_em2" valueReference="43" causality="input" variability="continuous"
       description="Unused (the conventional vehicle has one machine); keep 0">
       <Real unit="W" start="0.0"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="P_L_set" valueReference="44" causality="input" variability="continuous"
+    <!-- 50 --><ScalarVariable name="P_L_set" valueReference="44" causality="input" variability="continuous"
       description="Flexible load power setpoint P_L (6.43); used when flexible_loads is true">
       <Real unit="W" start="220.0"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="v_ext" valueReference="45" causality="input" variability="continuous"
+    <!-- 51 --><ScalarVariable name="v_ext" valueReference="45" causality="input" variability="continuous"
       description="Vehicle speed when cycle = external">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="a_ext" valueReference="46" causality="input" variability="continuous"
+    <!-- 52 --><ScalarVariable name="a_ext" valueReference="46" causality="input" variability="continuous"
       description="Acceleration when cycle = external (held over the step: v rises by a_ext h)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- 52 --><ScalarVariable name="alpha_ext" valueReference="47" causality="input" variability="continuous"
+    <!-- 53 --><ScalarVariable name="alpha_ext" valueReference="47" causality="input" variability="continuous"
       description="Road slope when cycle = external">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="gear_ext" valueReference="1" causality="input" variability="discrete"
+    <!-- 54 --><ScalarVariable name="gear_ext" valueReference="1" causality="input" variability="discrete"
       description="Manual gear when cycle = external (0 neutral)">
       <Integer start="0"/>
     </ScalarVariable>
-    <!-- 54 --><ScalarVariable name="v" valueReference="48" causality="output" variability="continuous"
+    <!-- 55 --><ScalarVariable name="v" valueReference="48" causality="output" variability="continuous"
       description="Vehicle speed v at the communication point">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 55 --><ScalarVariable name="a" valueReference="49" causality="output" variability="continuous"
+    <!-- 56 --><ScalarVariable name="a" valueReference="49" causality="output" variability="continuous"
       description="Acceleration at the communication point (slope of the current speed segment)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="alpha" valueReference="50" causality="output" variability="continuous"
+    <!-- 57 --><ScalarVariable name="alpha" valueReference="50" causality="output" variability="continuous"
       description="Road slope alpha (2.5)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 57 --><ScalarVariable name="P_d" valueReference="51" causality="output" variability="continuous"
+    <!-- 58 --><ScalarVariable name="P_d" valueReference="51" causality="output" variability="continuous"
       description="Drive-train power demand at the communication point P_d = v F_d (2.6), (3.1)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 58 --><ScalarVariable name="w_d" valueReference="52" causality="output" variability="continuous"
+    <!-- 59 --><ScalarVariable name="w_d" valueReference="52" causality="output" variability="continuous"
       description="Speed at the drive-train side of the machines w_d (2.3): wheel speed through the final drive and the engaged gear">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 59 --><ScalarVariable name="gear" valueReference="2" causality="output" variability="discrete"
+    <!-- 60 --><ScalarVariable name="gear" valueReference="2" causality="output" variability="discrete"
       description="Engaged gear (0 neutral)">
       <Integer />
     </ScalarVariable>
-    <!-- 60 --><ScalarVariable name="P_L" valueReference="53" causality="output" variability="continuous"
+    <!-- 61 --><ScalarVariable name="P_L" valueReference="53" causality="output" variability="continuous"
       description="Electric load power demand P_L">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 61 --><ScalarVariable name="SOE" valueReference="54" causality="output" variability="continuous"
+    <!-- 62 --><ScalarVariable name="SOE" valueReference="54" causality="output" variability="continuous"
       description="State of energy SOE = E_s/E_cap as a fraction (2.12)">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 62 --><ScalarVariable name="distance" valueReference="55" causality="output" variability="continuous"
+    <!-- 63 --><ScalarVariable name="distance" valueReference="55" causality="output" variability="continuous"
       description="Distance driven">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 63 --><ScalarVariable name="m_fuel" valueReference="56" causality="output" variability="continuous"
+    <!-- 64 --><ScalarVariable name="m_fuel" valueReference="56" causality="output" variability="continuous"
       description="Fuel used m_fuel">
       <Real unit="g"/>
     </ScalarVariable>
-    <!-- 64 --><ScalarVariable name="fuel_rate" valueReference="57" causality="output" variability="continuous"
+    <!-- 65 --><ScalarVariable name="fuel_rate" valueReference="57" causality="output" variability="continuous"
       description="Fuel rate over the last step">
       <Real unit="g/s"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="engine_running" valueReference="2" causality="output" variability="discrete"
+    <!-- 66 --><ScalarVariable name="engine_running" valueReference="3" causality="output" variability="discrete"
       description="Whether the engine ran in the last step">
       <Boolean />
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="P_m" valueReference="58" causality="output" variability="continuous"
+    <!-- 67 --><ScalarVariable name="P_m" valueReference="58" causality="output" variability="continuous"
       description="Engine power P_m over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="tau_m" valueReference="59" causality="output" variability="continuous"
+    <!-- 68 --><ScalarVariable name="tau_m" valueReference="59" causality="output" variability="continuous"
       description="Engine torque tau_m over the last step">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="w_m" valueReference="60" causality="output" variability="continuous"
+    <!-- 69 --><ScalarVariable name="w_m" valueReference="60" causality="output" variability="continuous"
       description="Engine speed over the last step">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="P_em1_act" valueReference="61" causality="output" variability="continuous"
+    <!-- 70 --><ScalarVariable name="P_em1_act" valueReference="61" causality="output" variability="continuous"
       description="Machine 1 mechanical power applied over the last step (after clamping)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 70 --><ScalarVariable name="P_em2_act" valueReference="62" causality="output" variability="continuous"
+    <!-- 71 --><ScalarVariable name="P_em2_act" valueReference="62" causality="output" variability="continuous"
       description="Machine 2 mechanical power applied over the last step (after clamping)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 71 --><ScalarVariable name="P_e1" valueReference="63" causality="output" variability="continuous"
+    <!-- 72 --><ScalarVariable name="P_e1" valueReference="63" causality="output" variability="continuous"
       description="Machine 1 electric power over the last step (2.9)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 72 --><ScalarVariable name="P_e2" valueReference="64" causality="output" variability="continuous"
+    <!-- 73 --><ScalarVariable name="P_e2" valueReference="64" causality="output" variability="continuous"
       description="Machine 2 electric power over the last step (2.9)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 73 --><ScalarVariable name="P_b" valueReference="65" causality="output" variability="continuous"
+    <!-- 74 --><ScalarVariable name="P_b" valueReference="65" causality="output" variability="continuous"
       description="Battery terminal power P_b over the last step (charging positive)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 74 --><ScalarVariable name="P_s" valueReference="66" causality="output" variability="continuous"
+    <!-- 75 --><ScalarVariable name="P_s" valueReference="66" causality="output" variability="continuous"
       description="Net internal battery power P_s over the last step (2.11)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 75 --><ScalarVariable name="E_s" valueReference="67" causality="output" variability="continuous"
+    <!-- 76 --><ScalarVariable name="E_s" valueReference="67" causality="output" variability="continuous"
       description="Stored battery energy E_s (2.11)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 76 --><ScalarVariable name="P_brake" valueReference="68" causality="output" variability="continuous"
+    <!-- 77 --><ScalarVariable name="P_brake" valueReference="68" causality="output" variability="continuous"
       description="Friction-brake power over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 77 --><ScalarVariable name="P_unmet" valueReference="69" causality="output" variability="continuous"
+    <!-- 78 --><ScalarVariable name="P_unmet" valueReference="69" causality="output" variability="continuous"
       description="Traction power not delivered over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 78 --><ScalarVariable name="clamp_count" valueReference="3" causality="output" variability="discrete"
+    <!-- 79 --><ScalarVariable name="clamp_count" valueReference="3" causality="output" variability="discrete"
       description="Number of setpoints and limits clamped so far">
       <Integer />
     </ScalarVariable>
-    <!-- 79 --><ScalarVariable name="ledger.E_fuel" valueReference="70" causality="output" variability="continuous"
+    <!-- 80 --><ScalarVariable name="ledger.E_fuel" valueReference="70" causality="output" variability="continuous"
       description="Fuel chemical energy h_f m_fuel (h_f = 44.5 kJ/g)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 80 --><ScalarVariable name="ledger.W_m" valueReference="71" causality="output" variability="continuous"
+    <!-- 81 --><ScalarVariable name="ledger.W_m" valueReference="71" causality="output" variability="continuous"
       description="Engine shaft work">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 81 --><ScalarVariable name="ledger.E_engine_loss" valueReference="72" causality="output" variability="continuous"
+    <!-- 82 --><ScalarVariable name="ledger.E_engine_loss" valueReference="72" causality="output" variability="continuous"
       description="Engine losses E_fuel - W_m">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 82 --><ScalarVariable name="ledger.E_clutch_loss" valueReference="73" causality="output" variability="continuous"
+    <!-- 83 --><ScalarVariable name="ledger.E_clutch_loss" valueReference="73" causality="output" variability="continuous"
       description="Clutch slip losses">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 83 --><ScalarVariable name="ledger.E_machine_loss" valueReference="74" causality="output" variability="continuous"
+    <!-- 84 --><ScalarVariable name="ledger.E_machine_loss" valueReference="74" causality="output" variability="continuous"
       description="Losses of machines, generator and alternator">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 84 --><ScalarVariable name="ledger.E_battery_loss" valueReference="75" causality="output" variability="continuous"
+    <!-- 85 --><ScalarVariable name="ledger.E_battery_loss" valueReference="75" causality="output" variability="continuous"
       description="Battery losses">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 85 --><ScalarVariable name="ledger.dE_s" valueReference="76" causality="output" variability="continuous"
+    <!-- 86 --><ScalarVariable name="ledger.dE_s" valueReference="76" causality="output" variability="continuous"
       description="Change of stored battery energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 86 --><ScalarVariable name="ledger.E_loads" valueReference="77" causality="output" variability="continuous"
+    <!-- 87 --><ScalarVariable name="ledger.E_loads" valueReference="77" causality="output" variability="continuous"
       description="Electric load energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 87 --><ScalarVariable name="ledger.E_inertia" valueReference="78" causality="output" variability="continuous"
+    <!-- 88 --><ScalarVariable name="ledger.E_inertia" valueReference="78" causality="output" variability="continuous"
       description="Wheel work for inertia">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 88 --><ScalarVariable name="ledger.E_aero" valueReference="79" causality="output" variability="continuous"
+    <!-- 89 --><ScalarVariable name="ledger.E_aero" valueReference="79" causality="output" variability="continuous"
       description="Wheel work against air drag">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 89 --><ScalarVariable name="ledger.E_roll" valueReference="80" causality="output" variability="continuous"
+    <!-- 90 --><ScalarVariable name="ledger.E_roll" valueReference="80" causality="output" variability="continuous"
       description="Wheel work against rolling resistance">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 90 --><ScalarVariable name="ledger.E_slope" valueReference="81" causality="output" variability="continuous"
+    <!-- 91 --><ScalarVariable name="ledger.E_slope" valueReference="81" causality="output" variability="continuous"
       description="Wheel work against the slope">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 91 --><ScalarVariable name="ledger.E_brake" valueReference="82" causality="output" variability="continuous"
+    <!-- 92 --><ScalarVariable name="ledger.E_brake" valueReference="82" causality="output" variability="continuous"
       description="Friction-brake energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 92 --><ScalarVariable name="ledger.E_unmet" valueReference="83" causality="output" variability="continuous"
+    <!-- 93 --><ScalarVariable name="ledger.E_unmet" valueReference="83" causality="output" variability="continuous"
       description="Traction energy demanded but not delivered">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 93 --><ScalarVariable name="ledger.E_unmet_load" valueReference="84" causality="output" variability="continuous"
+    <!-- 94 --><ScalarVariable name="ledger.E_unmet_load" valueReference="84" causality="output" variability="continuous"
       description="Load energy demanded but not supplied">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 94 --><ScalarVariable name="ledger.residual" valueReference="85" causality="output" variability="continuous"
+    <!-- 95 --><ScalarVariable name="ledger.residual" valueReference="85" causality="output" variability="continuous"
       description="Energy balance residual relative to the largest flow (closes to about 1e-15)">
       <Real unit="1"/>
     </ScalarVariable>
@@ -451,13 +455,12 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="54" dependencies="50 51 52 53"/>
-      <Unknown index="55" dependencies="50 51 52 53"/>
-      <Unknown index="56" dependencies="50 51 52 53"/>
-      <Unknown index="57" dependencies="50 51 52 53"/>
-      <Unknown index="58" dependencies="50 51 52 53"/>
-      <Unknown index="59" dependencies="50 51 52 53"/>
-      <Unknown index="60" dependencies=""/>
+      <Unknown index="55" dependencies="51 52 53 54"/>
+      <Unknown index="56" dependencies="51 52 53 54"/>
+      <Unknown index="57" dependencies="51 52 53 54"/>
+      <Unknown index="58" dependencies="51 52 53 54"/>
+      <Unknown index="59" dependencies="51 52 53 54"/>
+      <Unknown index="60" dependencies="51 52 53 54"/>
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
@@ -492,9 +495,9 @@
       <Unknown index="92" dependencies=""/>
       <Unknown index="93" dependencies=""/>
       <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="54"/>
       <Unknown index="55"/>
       <Unknown index="56"/>
       <Unknown index="57"/>
@@ -535,6 +538,7 @@
       <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
+      <Unknown index="95"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -77,323 +77,327 @@
       description="Initial state of energy SOE(0) as a fraction (2.12)">
       <Real unit="1" min="0" max="1" start="0.75"/>
     </ScalarVariable>
-    <!-- 4 --><ScalarVariable name="flexible_loads" valueReference="0" causality="parameter" variability="fixed"
+    <!-- 4 --><ScalarVariable name="external_gear" valueReference="0" causality="parameter" variability="fixed"
+      description="In external mode: whether gear_ext is the gear (true) or the plant chooses it (false); built-in and CSV cycles without a gear schedule always use the plant choice (highest gear at or above 1200 rpm within 90 % of the maximum torque); ignored without a gearbox">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 5 --><ScalarVariable name="flexible_loads" valueReference="1" causality="parameter" variability="fixed"
       description="Whether the load power follows the input P_L_set within [P_L_min, P_L_max] (PDM, 6.13); otherwise P_L = P_L_base">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 5 --><ScalarVariable name="m" valueReference="1" causality="parameter" variability="fixed"
+    <!-- 6 --><ScalarVariable name="m" valueReference="1" causality="parameter" variability="fixed"
       description="Vehicle mass m (Table 2.1)">
       <Real unit="kg" min="0.001" start="1400"/>
     </ScalarVariable>
-    <!-- 6 --><ScalarVariable name="A_d" valueReference="2" causality="parameter" variability="fixed"
+    <!-- 7 --><ScalarVariable name="A_d" valueReference="2" causality="parameter" variability="fixed"
       description="Frontal area A_d (Table 2.1)">
       <Real unit="m2" min="0" start="2.0"/>
     </ScalarVariable>
-    <!-- 7 --><ScalarVariable name="C_d" valueReference="3" causality="parameter" variability="fixed"
+    <!-- 8 --><ScalarVariable name="C_d" valueReference="3" causality="parameter" variability="fixed"
       description="Air drag coefficient C_d (Table 2.1)">
       <Real unit="1" min="0" start="0.3"/>
     </ScalarVariable>
-    <!-- 8 --><ScalarVariable name="C_r" valueReference="4" causality="parameter" variability="fixed"
+    <!-- 9 --><ScalarVariable name="C_r" valueReference="4" causality="parameter" variability="fixed"
       description="Rolling resistance coefficient C_r (Table 2.1)">
       <Real unit="1" min="0" start="0.015"/>
     </ScalarVariable>
-    <!-- 9 --><ScalarVariable name="rho" valueReference="5" causality="parameter" variability="fixed"
+    <!-- 10 --><ScalarVariable name="rho" valueReference="5" causality="parameter" variability="fixed"
       description="Air density rho (Table 2.1)">
       <Real unit="kg/m3" min="0" start="1.2"/>
     </ScalarVariable>
-    <!-- 10 --><ScalarVariable name="g" valueReference="6" causality="parameter" variability="fixed"
+    <!-- 11 --><ScalarVariable name="g" valueReference="6" causality="parameter" variability="fixed"
       description="Gravity g (Table 2.1)">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
-    <!-- 11 --><ScalarVariable name="w_r" valueReference="7" causality="parameter" variability="fixed"
+    <!-- 12 --><ScalarVariable name="w_r" valueReference="7" causality="parameter" variability="fixed"
       description="Wheel radius w_r (Table 2.1)">
       <Real unit="m" min="0.001" start="0.3"/>
     </ScalarVariable>
-    <!-- 12 --><ScalarVariable name="f_r" valueReference="8" causality="parameter" variability="fixed"
+    <!-- 13 --><ScalarVariable name="f_r" valueReference="8" causality="parameter" variability="fixed"
       description="Final drive ratio f_r (Table 2.1)">
       <Real unit="1" min="0.001" start="4.0"/>
     </ScalarVariable>
-    <!-- 13 --><ScalarVariable name="P_m_max" valueReference="9" causality="parameter" variability="fixed"
+    <!-- 14 --><ScalarVariable name="P_m_max" valueReference="9" causality="parameter" variability="fixed"
       description="Maximum engine power: the ADVISOR Saturn 1.9 L map scaled in torque to it (Table 4.1)">
       <Real unit="W" min="1000.0" max="1000000.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- 14 --><ScalarVariable name="eta_mm1" valueReference="10" causality="parameter" variability="fixed"
+    <!-- 15 --><ScalarVariable name="eta_mm1" valueReference="10" causality="parameter" variability="fixed"
       description="MG1 motor-mode efficiency eta_mm (2.7), (2.9)">
       <Real unit="1" min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
-    <!-- 15 --><ScalarVariable name="eta_gm1" valueReference="11" causality="parameter" variability="fixed"
+    <!-- 16 --><ScalarVariable name="eta_gm1" valueReference="11" causality="parameter" variability="fixed"
       description="MG1 generator-mode efficiency eta_gm (2.8), (2.9)">
       <Real unit="1" min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
-    <!-- 16 --><ScalarVariable name="P_em1_min" valueReference="12" causality="parameter" variability="fixed"
+    <!-- 17 --><ScalarVariable name="P_em1_min" valueReference="12" causality="parameter" variability="fixed"
       description="MG1 least mechanical power (most motoring) P_em,min (2.10)">
       <Real unit="W" max="0" start="-4800.0"/>
     </ScalarVariable>
-    <!-- 17 --><ScalarVariable name="P_em1_max" valueReference="13" causality="parameter" variability="fixed"
+    <!-- 18 --><ScalarVariable name="P_em1_max" valueReference="13" causality="parameter" variability="fixed"
       description="MG1 largest mechanical power (most generating) P_em,max (2.10)">
       <Real unit="W" min="0" start="7500.0"/>
     </ScalarVariable>
-    <!-- 18 --><ScalarVariable name="eta_mm2" valueReference="14" causality="parameter" variability="fixed"
+    <!-- 19 --><ScalarVariable name="eta_mm2" valueReference="14" causality="parameter" variability="fixed"
       description="MG2 motor-mode efficiency eta_mm (2.7), (2.9)">
       <Real unit="1" min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
-    <!-- 19 --><ScalarVariable name="eta_gm2" valueReference="15" causality="parameter" variability="fixed"
+    <!-- 20 --><ScalarVariable name="eta_gm2" valueReference="15" causality="parameter" variability="fixed"
       description="MG2 generator-mode efficiency eta_gm (2.8), (2.9)">
       <Real unit="1" min="0.001" max="1" start="0.8"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="P_em2_min" valueReference="16" causality="parameter" variability="fixed"
+    <!-- 21 --><ScalarVariable name="P_em2_min" valueReference="16" causality="parameter" variability="fixed"
       description="MG2 least mechanical power (most motoring) P_em,min (2.10)">
       <Real unit="W" max="0" start="-12000.0"/>
     </ScalarVariable>
-    <!-- 21 --><ScalarVariable name="P_em2_max" valueReference="17" causality="parameter" variability="fixed"
+    <!-- 22 --><ScalarVariable name="P_em2_max" valueReference="17" causality="parameter" variability="fixed"
       description="MG2 largest mechanical power (most generating) P_em,max (2.10)">
       <Real unit="W" min="0" start="18750.0"/>
     </ScalarVariable>
-    <!-- 22 --><ScalarVariable name="Z" valueReference="18" causality="parameter" variability="fixed"
+    <!-- 23 --><ScalarVariable name="Z" valueReference="18" causality="parameter" variability="fixed"
       description="Basic ratio of the planetary gear Z = R_r/R_s (3.81), 78/30">
       <Real unit="1" min="0.001" start="2.6"/>
     </ScalarVariable>
-    <!-- 23 --><ScalarVariable name="E_cap" valueReference="19" causality="parameter" variability="fixed"
+    <!-- 24 --><ScalarVariable name="E_cap" valueReference="19" causality="parameter" variability="fixed"
       description="Battery energy capacity E_cap (2.12), (4.1)">
       <Real unit="J" min="1" start="4000000.0"/>
     </ScalarVariable>
-    <!-- 24 --><ScalarVariable name="eta_plus" valueReference="20" causality="parameter" variability="fixed"
+    <!-- 25 --><ScalarVariable name="eta_plus" valueReference="20" causality="parameter" variability="fixed"
       description="Battery charge efficiency eta+ (2.13); eta_bat = eta+ eta- = 0.85 split evenly">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="eta_minus" valueReference="21" causality="parameter" variability="fixed"
+    <!-- 26 --><ScalarVariable name="eta_minus" valueReference="21" causality="parameter" variability="fixed"
       description="Battery discharge efficiency eta- (2.13)">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="beta" valueReference="22" causality="parameter" variability="fixed"
+    <!-- 27 --><ScalarVariable name="beta" valueReference="22" causality="parameter" variability="fixed"
       description="Quadratic battery loss coefficient beta (2.15)">
       <Real unit="1/W" min="0" start="0.0"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="P_b_min" valueReference="23" causality="parameter" variability="fixed"
+    <!-- 28 --><ScalarVariable name="P_b_min" valueReference="23" causality="parameter" variability="fixed"
       description="Least battery terminal power (most discharge) P_b,min (3.67)">
       <Real unit="W" max="0" start="-25000.0"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="P_b_max" valueReference="24" causality="parameter" variability="fixed"
+    <!-- 29 --><ScalarVariable name="P_b_max" valueReference="24" causality="parameter" variability="fixed"
       description="Largest battery terminal power (most charge) P_b,max (3.67)">
       <Real unit="W" min="0" start="25000.0"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="SOE_min" valueReference="25" causality="parameter" variability="fixed"
+    <!-- 30 --><ScalarVariable name="SOE_min" valueReference="25" causality="parameter" variability="fixed"
       description="Lower SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="0.0"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="SOE_max" valueReference="26" causality="parameter" variability="fixed"
+    <!-- 31 --><ScalarVariable name="SOE_max" valueReference="26" causality="parameter" variability="fixed"
       description="Upper SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="1.0"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="P_L_base" valueReference="27" causality="parameter" variability="fixed"
+    <!-- 32 --><ScalarVariable name="P_L_base" valueReference="27" causality="parameter" variability="fixed"
       description="Electric load power P_L when loads are not flexible (Table 4.1)">
       <Real unit="W" min="0" start="645.0"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="P_L_min" valueReference="28" causality="parameter" variability="fixed"
+    <!-- 33 --><ScalarVariable name="P_L_min" valueReference="28" causality="parameter" variability="fixed"
       description="Least power of a flexible load P_L,min (6.13)">
       <Real unit="W" min="0" start="645.0"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="P_L_max" valueReference="29" causality="parameter" variability="fixed"
+    <!-- 34 --><ScalarVariable name="P_L_max" valueReference="29" causality="parameter" variability="fixed"
       description="Most power of a flexible load P_L,max (6.13)">
       <Real unit="W" min="0" start="645.0"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="regen_fraction" valueReference="30" causality="parameter" variability="fixed"
+    <!-- 35 --><ScalarVariable name="regen_fraction" valueReference="30" causality="parameter" variability="fixed"
       description="Share of a braking demand the powertrain may take; the rest goes to the friction brakes (3.49), (3.72)">
       <Real unit="1" min="0" max="1" start="0.6"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="engine_on" valueReference="1" causality="input" variability="discrete"
+    <!-- 36 --><ScalarVariable name="engine_on" valueReference="2" causality="input" variability="discrete"
       description="Engine running S (3.11)">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="P_em1" valueReference="31" causality="input" variability="continuous"
+    <!-- 37 --><ScalarVariable name="P_em1" valueReference="31" causality="input" variability="continuous"
       description="MG1 mechanical power P_em1 setpoint (3.91), generator-positive">
       <Real unit="W" start="0.0"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="P_em2" valueReference="32" causality="input" variability="continuous"
+    <!-- 38 --><ScalarVariable name="P_em2" valueReference="32" causality="input" variability="continuous"
       description="MG2 mechanical power P_em2 setpoint (3.92), generator-positive">
       <Real unit="W" start="0.0"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="P_L_set" valueReference="33" causality="input" variability="continuous"
+    <!-- 39 --><ScalarVariable name="P_L_set" valueReference="33" causality="input" variability="continuous"
       description="Flexible load power setpoint P_L (6.43); used when flexible_loads is true">
       <Real unit="W" start="645.0"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="v_ext" valueReference="34" causality="input" variability="continuous"
+    <!-- 40 --><ScalarVariable name="v_ext" valueReference="34" causality="input" variability="continuous"
       description="Vehicle speed when cycle = external">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="a_ext" valueReference="35" causality="input" variability="continuous"
+    <!-- 41 --><ScalarVariable name="a_ext" valueReference="35" causality="input" variability="continuous"
       description="Acceleration when cycle = external (held over the step: v rises by a_ext h)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="alpha_ext" valueReference="36" causality="input" variability="continuous"
+    <!-- 42 --><ScalarVariable name="alpha_ext" valueReference="36" causality="input" variability="continuous"
       description="Road slope when cycle = external">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="gear_ext" valueReference="1" causality="input" variability="discrete"
+    <!-- 43 --><ScalarVariable name="gear_ext" valueReference="1" causality="input" variability="discrete"
       description="Manual gear when cycle = external (0 neutral)">
       <Integer start="0"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="v" valueReference="37" causality="output" variability="continuous"
+    <!-- 44 --><ScalarVariable name="v" valueReference="37" causality="output" variability="continuous"
       description="Vehicle speed v at the communication point">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="a" valueReference="38" causality="output" variability="continuous"
+    <!-- 45 --><ScalarVariable name="a" valueReference="38" causality="output" variability="continuous"
       description="Acceleration at the communication point (slope of the current speed segment)">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="alpha" valueReference="39" causality="output" variability="continuous"
+    <!-- 46 --><ScalarVariable name="alpha" valueReference="39" causality="output" variability="continuous"
       description="Road slope alpha (2.5)">
       <Real unit="rad"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="P_d" valueReference="40" causality="output" variability="continuous"
+    <!-- 47 --><ScalarVariable name="P_d" valueReference="40" causality="output" variability="continuous"
       description="Drive-train power demand at the communication point P_d = v F_d (2.6), (3.1)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="w_d" valueReference="41" causality="output" variability="continuous"
+    <!-- 48 --><ScalarVariable name="w_d" valueReference="41" causality="output" variability="continuous"
       description="Speed at the drive-train side of the machines w_d (2.3): wheel speed through the final drive and the engaged gear">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="gear" valueReference="2" causality="output" variability="discrete"
+    <!-- 49 --><ScalarVariable name="gear" valueReference="2" causality="output" variability="discrete"
       description="Engaged gear (0 neutral)">
       <Integer />
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="P_L" valueReference="42" causality="output" variability="continuous"
+    <!-- 50 --><ScalarVariable name="P_L" valueReference="42" causality="output" variability="continuous"
       description="Electric load power demand P_L">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="SOE" valueReference="43" causality="output" variability="continuous"
+    <!-- 51 --><ScalarVariable name="SOE" valueReference="43" causality="output" variability="continuous"
       description="State of energy SOE = E_s/E_cap as a fraction (2.12)">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="distance" valueReference="44" causality="output" variability="continuous"
+    <!-- 52 --><ScalarVariable name="distance" valueReference="44" causality="output" variability="continuous"
       description="Distance driven">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 52 --><ScalarVariable name="m_fuel" valueReference="45" causality="output" variability="continuous"
+    <!-- 53 --><ScalarVariable name="m_fuel" valueReference="45" causality="output" variability="continuous"
       description="Fuel used m_fuel">
       <Real unit="g"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="fuel_rate" valueReference="46" causality="output" variability="continuous"
+    <!-- 54 --><ScalarVariable name="fuel_rate" valueReference="46" causality="output" variability="continuous"
       description="Fuel rate over the last step">
       <Real unit="g/s"/>
     </ScalarVariable>
-    <!-- 54 --><ScalarVariable name="engine_running" valueReference="2" causality="output" variability="discrete"
+    <!-- 55 --><ScalarVariable name="engine_running" valueReference="3" causality="output" variability="discrete"
       description="Whether the engine ran in the last step">
       <Boolean />
     </ScalarVariable>
-    <!-- 55 --><ScalarVariable name="P_m" valueReference="47" causality="output" variability="continuous"
+    <!-- 56 --><ScalarVariable name="P_m" valueReference="47" causality="output" variability="continuous"
       description="Engine power P_m over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="tau_m" valueReference="48" causality="output" variability="continuous"
+    <!-- 57 --><ScalarVariable name="tau_m" valueReference="48" causality="output" variability="continuous"
       description="Engine torque tau_m over the last step">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- 57 --><ScalarVariable name="w_m" valueReference="49" causality="output" variability="continuous"
+    <!-- 58 --><ScalarVariable name="w_m" valueReference="49" causality="output" variability="continuous"
       description="Engine speed over the last step">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- 58 --><ScalarVariable name="P_em1_act" valueReference="50" causality="output" variability="continuous"
+    <!-- 59 --><ScalarVariable name="P_em1_act" valueReference="50" causality="output" variability="continuous"
       description="Machine 1 mechanical power applied over the last step (after clamping)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 59 --><ScalarVariable name="P_em2_act" valueReference="51" causality="output" variability="continuous"
+    <!-- 60 --><ScalarVariable name="P_em2_act" valueReference="51" causality="output" variability="continuous"
       description="Machine 2 mechanical power applied over the last step (after clamping)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 60 --><ScalarVariable name="P_e1" valueReference="52" causality="output" variability="continuous"
+    <!-- 61 --><ScalarVariable name="P_e1" valueReference="52" causality="output" variability="continuous"
       description="Machine 1 electric power over the last step (2.9)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 61 --><ScalarVariable name="P_e2" valueReference="53" causality="output" variability="continuous"
+    <!-- 62 --><ScalarVariable name="P_e2" valueReference="53" causality="output" variability="continuous"
       description="Machine 2 electric power over the last step (2.9)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 62 --><ScalarVariable name="P_b" valueReference="54" causality="output" variability="continuous"
+    <!-- 63 --><ScalarVariable name="P_b" valueReference="54" causality="output" variability="continuous"
       description="Battery terminal power P_b over the last step (charging positive)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 63 --><ScalarVariable name="P_s" valueReference="55" causality="output" variability="continuous"
+    <!-- 64 --><ScalarVariable name="P_s" valueReference="55" causality="output" variability="continuous"
       description="Net internal battery power P_s over the last step (2.11)">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 64 --><ScalarVariable name="E_s" valueReference="56" causality="output" variability="continuous"
+    <!-- 65 --><ScalarVariable name="E_s" valueReference="56" causality="output" variability="continuous"
       description="Stored battery energy E_s (2.11)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="P_brake" valueReference="57" causality="output" variability="continuous"
+    <!-- 66 --><ScalarVariable name="P_brake" valueReference="57" causality="output" variability="continuous"
       description="Friction-brake power over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="P_unmet" valueReference="58" causality="output" variability="continuous"
+    <!-- 67 --><ScalarVariable name="P_unmet" valueReference="58" causality="output" variability="continuous"
       description="Traction power not delivered over the last step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="clamp_count" valueReference="3" causality="output" variability="discrete"
+    <!-- 68 --><ScalarVariable name="clamp_count" valueReference="3" causality="output" variability="discrete"
       description="Number of setpoints and limits clamped so far">
       <Integer />
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="ledger.E_fuel" valueReference="59" causality="output" variability="continuous"
+    <!-- 69 --><ScalarVariable name="ledger.E_fuel" valueReference="59" causality="output" variability="continuous"
       description="Fuel chemical energy h_f m_fuel (h_f = 44.5 kJ/g)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="ledger.W_m" valueReference="60" causality="output" variability="continuous"
+    <!-- 70 --><ScalarVariable name="ledger.W_m" valueReference="60" causality="output" variability="continuous"
       description="Engine shaft work">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 70 --><ScalarVariable name="ledger.E_engine_loss" valueReference="61" causality="output" variability="continuous"
+    <!-- 71 --><ScalarVariable name="ledger.E_engine_loss" valueReference="61" causality="output" variability="continuous"
       description="Engine losses E_fuel - W_m">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 71 --><ScalarVariable name="ledger.E_clutch_loss" valueReference="62" causality="output" variability="continuous"
+    <!-- 72 --><ScalarVariable name="ledger.E_clutch_loss" valueReference="62" causality="output" variability="continuous"
       description="Clutch slip losses">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 72 --><ScalarVariable name="ledger.E_machine_loss" valueReference="63" causality="output" variability="continuous"
+    <!-- 73 --><ScalarVariable name="ledger.E_machine_loss" valueReference="63" causality="output" variability="continuous"
       description="Losses of machines, generator and alternator">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 73 --><ScalarVariable name="ledger.E_battery_loss" valueReference="64" causality="output" variability="continuous"
+    <!-- 74 --><ScalarVariable name="ledger.E_battery_loss" valueReference="64" causality="output" variability="continuous"
       description="Battery losses">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 74 --><ScalarVariable name="ledger.dE_s" valueReference="65" causality="output" variability="continuous"
+    <!-- 75 --><ScalarVariable name="ledger.dE_s" valueReference="65" causality="output" variability="continuous"
       description="Change of stored battery energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 75 --><ScalarVariable name="ledger.E_loads" valueReference="66" causality="output" variability="continuous"
+    <!-- 76 --><ScalarVariable name="ledger.E_loads" valueReference="66" causality="output" variability="continuous"
       description="Electric load energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 76 --><ScalarVariable name="ledger.E_inertia" valueReference="67" causality="output" variability="continuous"
+    <!-- 77 --><ScalarVariable name="ledger.E_inertia" valueReference="67" causality="output" variability="continuous"
       description="Wheel work for inertia">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 77 --><ScalarVariable name="ledger.E_aero" valueReference="68" causality="output" variability="continuous"
+    <!-- 78 --><ScalarVariable name="ledger.E_aero" valueReference="68" causality="output" variability="continuous"
       description="Wheel work against air drag">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 78 --><ScalarVariable name="ledger.E_roll" valueReference="69" causality="output" variability="continuous"
+    <!-- 79 --><ScalarVariable name="ledger.E_roll" valueReference="69" causality="output" variability="continuous"
       description="Wheel work against rolling resistance">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 79 --><ScalarVariable name="ledger.E_slope" valueReference="70" causality="output" variability="continuous"
+    <!-- 80 --><ScalarVariable name="ledger.E_slope" valueReference="70" causality="output" variability="continuous"
       description="Wheel work against the slope">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 80 --><ScalarVariable name="ledger.E_brake" valueReference="71" causality="output" variability="continuous"
+    <!-- 81 --><ScalarVariable name="ledger.E_brake" valueReference="71" causality="output" variability="continuous"
       description="Friction-brake energy">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 81 --><ScalarVariable name="ledger.E_unmet" valueReference="72" causality="output" variability="continuous"
+    <!-- 82 --><ScalarVariable name="ledger.E_unmet" valueReference="72" causality="output" variability="continuous"
       description="Traction energy demanded but not delivered">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 82 --><ScalarVariable name="ledger.E_unmet_load" valueReference="73" causality="output" variability="continuous"
+    <!-- 83 --><ScalarVariable name="ledger.E_unmet_load" valueReference="73" causality="output" variability="continuous"
       description="Load energy demanded but not supplied">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 83 --><ScalarVariable name="ledger.residual" valueReference="74" causality="output" variability="continuous"
+    <!-- 84 --><ScalarVariable name="ledger.residual" valueReference="74" causality="output" variability="continuous"
       description="Energy balance residual relative to the largest flow (closes to about 1e-15)">
       <Real unit="1"/>
     </ScalarVariable>
@@ -401,13 +405,12 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="43" dependencies="39 40 41 42"/>
-      <Unknown index="44" dependencies="39 40 41 42"/>
-      <Unknown index="45" dependencies="39 40 41 42"/>
-      <Unknown index="46" dependencies="39 40 41 42"/>
-      <Unknown index="47" dependencies="39 40 41 42"/>
-      <Unknown index="48" dependencies="39 40 41 42"/>
-      <Unknown index="49" dependencies=""/>
+      <Unknown index="44" dependencies="40 41 42 43"/>
+      <Unknown index="45" dependencies="40 41 42 43"/>
+      <Unknown index="46" dependencies="40 41 42 43"/>
+      <Unknown index="47" dependencies="40 41 42 43"/>
+      <Unknown index="48" dependencies="40 41 42 43"/>
+      <Unknown index="49" dependencies="40 41 42 43"/>
       <Unknown index="50" dependencies=""/>
       <Unknown index="51" dependencies=""/>
       <Unknown index="52" dependencies=""/>
@@ -442,9 +445,9 @@
       <Unknown index="81" dependencies=""/>
       <Unknown index="82" dependencies=""/>
       <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
       <Unknown index="46"/>
@@ -485,6 +488,7 @@
       <Unknown index="81"/>
       <Unknown index="82"/>
       <Unknown index="83"/>
+      <Unknown index="84"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -59,6 +59,7 @@ pub struct PlantCore {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Inputs {
     pub cycle: i32,
+    pub external_gear: bool,
     pub flexible_loads: bool,
     pub setpoints: Setpoints,
     pub v_ext: f64,
@@ -107,12 +108,24 @@ impl PlantCore {
         plant.flexible_loads = inputs.flexible_loads;
         self.plant = Some(plant);
         self.load_cycle(inputs.cycle, cycle_file, ctx)?;
+        self.set_gear_choice(inputs);
         self.h_next = h_default;
         self.clamp_events = 0;
         self.unmet_events = 0;
         self.warned_end = false;
         self.distance = 0.0;
         Ok(())
+    }
+
+    /// The plant picks gears where the cycle prescribes none.
+    fn set_gear_choice(&mut self, inputs: &Inputs) {
+        let auto = match &self.cycle {
+            Some((c, _, _)) => !c.has_gear_schedule(),
+            None => !inputs.external_gear,
+        };
+        if let Some(p) = self.plant.as_mut() {
+            p.auto_gear = auto;
+        }
     }
 
     fn load_cycle(&mut self, kind: i32, cycle_file: &str, ctx: &Context) -> Result<(), ModelError> {
@@ -375,6 +388,7 @@ macro_rules! plant_fmu {
             fn inputs(v: &$vars) -> $crate::plant::Inputs {
                 $crate::plant::Inputs {
                     cycle: v.cycle,
+                    external_gear: v.external_gear,
                     flexible_loads: v.flexible_loads,
                     setpoints: ::powernet::plant::Setpoints {
                         engine_on: v.engine_on,

@@ -37,6 +37,15 @@
 //! the clutch is open: the engine idles, carrying only its accessories
 //! (alternator, ISG). A braking demand beyond the engine's drag torque
 //! (fuel cut-off) goes to the friction brakes.
+//!
+//! Where the cycle prescribes no gears ([`Plant::auto_gear`]), the plant
+//! shifts by a simple economy rule: the highest gear that keeps the engine at
+//! or above 1200 rpm with the step's torque within 90 % of the maximum
+//! torque, else first gear (the thesis drives the NEDC's regulation schedule
+//! only; the rule is ours).
+
+/// Lowest engine speed the automatic gear choice shifts up to [rad/s] (1200 rpm).
+pub const OMEGA_SHIFT: f64 = 1200.0 * std::f64::consts::PI / 30.0;
 
 use crate::drivetrain::{Segment, StepDemand};
 use crate::engine::{ELine, EngineMap, H_F};
@@ -125,6 +134,9 @@ pub struct Plant {
     eline: Option<Arc<ELine>>,
     /// Whether `Setpoints::p_l` is used (PDM) or the base load applies.
     pub flexible_loads: bool,
+    /// Whether the plant chooses the gear of a manual gearbox itself (the
+    /// cycle has no gear schedule) instead of taking the segments' gears.
+    pub auto_gear: bool,
     /// Stored battery energy `E_s` [J] (2.11).
     pub e_s: f64,
     pub ledger: Ledger,
@@ -246,6 +258,7 @@ impl Plant {
             engine,
             eline,
             flexible_loads: false,
+            auto_gear: false,
             e_s,
             ledger: Ledger::default(),
             clamp_count: 0,
@@ -288,7 +301,7 @@ impl Plant {
             p_d: d.p_d,
             v_mean: d.v_mean,
             omega_d: self.gear_speed(&d).unwrap_or(0.0),
-            gear: d.gear,
+            gear: self.gear_of(&d),
         }
     }
 
@@ -377,9 +390,30 @@ impl Plant {
         let ratio = if dt.g_r.len() == 1 {
             Some(dt.g_r[0])
         } else {
-            dt.gear_ratio(d.gear)
+            dt.gear_ratio(self.gear_of(d))
         };
         ratio.map(|r| dt.omega(d.v_mean, r))
+    }
+
+    /// The gear engaged in a step: the cycle's, or with [`Plant::auto_gear`]
+    /// the highest gear that keeps the engine at or above [`OMEGA_SHIFT`]
+    /// (and below its top speed) with the torque within 90 % of its maximum.
+    pub fn gear_of(&self, d: &StepDemand) -> i32 {
+        let dt = &self.vehicle.drivetrain;
+        if !self.auto_gear || dt.g_r.len() <= 1 || d.v_mean <= 0.0 {
+            return d.gear;
+        }
+        let map = &self.engine;
+        for (k, r) in dt.g_r.iter().enumerate().rev() {
+            let w = dt.omega(d.v_mean, *r);
+            if w < OMEGA_SHIFT || w > map.omega_max() {
+                continue;
+            }
+            if d.p_d.max(0.0) / w <= 0.9 * map.tau_max(w) {
+                return k as i32 + 1;
+            }
+        }
+        1
     }
 
     /// The engine on the crank of a manual gearbox with a clutch, driving

@@ -46,6 +46,7 @@ fn baseline(p: &Plant, m: &Preview) -> Setpoints {
 
 /// Runs `c` at step `h` with setpoints from `policy`; returns the plant.
 fn run(mut p: Plant, c: &Cycle, h: f64, policy: impl Fn(&Plant, &Preview) -> Setpoints) -> Plant {
+    p.auto_gear = !c.has_gear_schedule();
     let mut segs = Vec::new();
     let n = (c.t_end() / h).round() as usize;
     for k in 0..n {

@@ -300,6 +300,12 @@ impl Cycle {
     }
 
     /// Name of the cycle (built-in name, or file stem of a CSV file).
+    /// Whether the cycle prescribes gears (any gear above 0): the NEDC, or
+    /// a CSV with a gear column.
+    pub fn has_gear_schedule(&self) -> bool {
+        self.gear.iter().any(|&g| g > 0)
+    }
+
     pub fn name(&self) -> &str {
         &self.name
     }
