@@ -7,3 +7,5 @@ cd "$(dirname "$0")/.."
 bash tests/setup.sh
 cargo fmu
 .venv/bin/python examples/drive_cycles.py "$@"
+echo
+.venv/bin/python examples/plant_baselines.py

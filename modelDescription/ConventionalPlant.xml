@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="ConventionalPlant"
   guid="@GUID@"
-  description="Quasi-static plant of a conventional vehicle (thesis ch. 6, a Ford Mondeo-like car): 100 kW engine, clutch and 5-speed manual gearbox with the cycle gear schedule, belt-driven alternator, 12 V VRLA battery, base and flexible loads. Setpoints P_em1 (alternator mechanical power, PSM) and P_L_set (flexible loads, PDM); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger."
+  description="Quasi-static plant of a conventional vehicle (thesis ch. 6, a Ford Mondeo-like car): 100 kW engine, clutch and 5-speed manual gearbox with the cycle gear schedule, belt-driven alternator, 12 V VRLA battery, base and flexible loads. Setpoints P_em1 (alternator mechanical power, PSM) and P_L_set (flexible loads, PDM); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger. With baseline setpoints (the alternator supplies the loads; examples/plant_baselines.py) it uses 625.2 g of fuel on the NEDC at a 1 s step."
   version="0.1.0"
   generationTool="powernet-fmus"
   generationDateAndTime="@GENERATION_DATE_AND_TIME@"
@@ -249,7 +249,7 @@
     </ScalarVariable>
     <!-- 45 --><ScalarVariable name="P_L_max" valueReference="40" causality="parameter" variability="fixed"
       description="Most power of a flexible load P_L,max (6.13)">
-      <Real unit="W" min="0" start="220.0"/>
+      <Real unit="W" min="0" start="720.0"/>
     </ScalarVariable>
     <!-- 46 --><ScalarVariable name="regen_fraction" valueReference="41" causality="parameter" variability="fixed"
       description="Share of a braking demand the powertrain may take; the rest goes to the friction brakes (3.49), (3.72)">

@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="ParallelHevPlant"
   guid="@GUID@"
-  description="Quasi-static plant of a parallel (mild) HEV (thesis 3.2.1, Table 4.1): 100 kW engine with an ISG on the crankshaft, clutch and 5-speed manual gearbox, battery and loads. Setpoints engine_on and P_em1 (ISG power); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger."
+  description="Quasi-static plant of a parallel (mild) HEV (thesis 3.2.1, Table 4.1): 100 kW engine with an ISG on the crankshaft, clutch and 5-speed manual gearbox, battery and loads. Setpoints engine_on and P_em1 (ISG power); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger. With baseline setpoints (engine on, no battery power; examples/plant_baselines.py) it uses 656.5 g of fuel on the NEDC at a 1 s step (thesis Table 4.3: 577 g; see docs/plant.md)."
   version="0.1.0"
   generationTool="powernet-fmus"
   generationDateAndTime="@GENERATION_DATE_AND_TIME@"

@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="SeriesHevPlant"
   guid="@GUID@"
-  description="Quasi-static plant of a series HEV (thesis 3.1.1, Table 4.1): 50 kW engine on its e-line driving a generator, MG2 on the drive train, battery and loads; backward-facing drive train (2.3)-(2.6). Setpoints engine_on, P_em1 (generator power) and P_em2 (MG2 regeneration); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger."
+  description="Quasi-static plant of a series HEV (thesis 3.1.1, Table 4.1): 50 kW engine on its e-line driving a generator, MG2 on the drive train, battery and loads; backward-facing drive train (2.3)-(2.6). Setpoints engine_on, P_em1 (generator power) and P_em2 (MG2 regeneration); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger. With baseline setpoints (engine on, no battery power; examples/plant_baselines.py) it uses 582.1 g of fuel on the NEDC at a 1 s step (thesis Table 4.2: 582 g)."
   version="0.1.0"
   generationTool="powernet-fmus"
   generationDateAndTime="@GENERATION_DATE_AND_TIME@"

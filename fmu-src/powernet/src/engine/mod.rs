@@ -69,8 +69,8 @@
 //!    P_target / P_max; speeds and the BSFC map are kept (a bigger engine of
 //!    the same efficiency). The raw P_max is 95.08 kW (151.32 N·m at
 //!    6000 rpm; ADVISOR: 95 kW). The thesis' 100 kW engine is this map ×
-//!    1.05178 (573..604 g on the NEDC for the conventional vehicle, see
-//!    `PROVENANCE.md`); the S-HEV uses 50 kW (× 0.52589).
+//!    1.05178; the S-HEV uses 50 kW (× 0.52589). The NEDC fuel the plants
+//!    get with it is in `docs/plant.md`.
 //!
 //! The peak efficiency (2.2) of the map is 33.0 % (at 109 N·m, 2000 rpm); the
 //! thesis' 2.0 L engine peaks at about 34 %.
