@@ -56,8 +56,10 @@ fn fmu_defaults_are_the_vehicle_definitions() {
 
 #[test]
 fn a_changed_parameter_changes_the_vehicle() {
-    let mut vars = md::series_hev_plant::Vars::default();
-    vars.m = 1500.0;
+    let vars = md::series_hev_plant::Vars {
+        m: 1500.0,
+        ..Default::default()
+    };
     let v = series_hev_plant::SeriesHevPlant::vehicle(&vars).unwrap();
     assert_eq!(v.drivetrain.m, 1500.0);
     assert_ne!(v, builtin(VehicleClass::SeriesHev));
