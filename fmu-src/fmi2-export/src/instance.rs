@@ -315,6 +315,9 @@ impl Instance {
         let mut ctx = Context::new(self.args.resources.as_deref(), self.time, &self.logger);
         let result = f(self.model.as_mut(), &mut ctx);
         let warned = ctx.warned;
+        if ctx.deferred {
+            self.inputs_dirty = true;
+        }
         match result {
             Ok(()) if warned => Status::Warning,
             Ok(()) => Status::Ok,

@@ -137,6 +137,7 @@ pub struct Context<'a> {
     pub time: f64,
     logger: &'a Logger,
     warned: bool,
+    deferred: bool,
 }
 
 impl<'a> Context<'a> {
@@ -150,6 +151,7 @@ impl<'a> Context<'a> {
             time,
             logger,
             warned: false,
+            deferred: false,
         }
     }
 
@@ -158,6 +160,14 @@ impl<'a> Context<'a> {
         self.warned = true;
         self.logger
             .log(ffi::Status::Warning, "logStatusWarning", message);
+    }
+
+    /// Marks the outputs as out of date: the layer calls
+    /// [`Model::update_outputs`] before the host next reads a value, instead
+    /// of the model computing them now (for outputs that depend on inputs
+    /// the host is about to set).
+    pub fn defer_outputs(&mut self) {
+        self.deferred = true;
     }
 
     /// Logs a debug message under `category` (shown only when enabled).

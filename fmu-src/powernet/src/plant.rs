@@ -223,6 +223,19 @@ fn limit(
     y
 }
 
+/// Loads when the electric `supply` [W] and the battery's least power
+/// `p_b_lo` cannot carry `p_l`: returns (load delivered, battery power,
+/// load short). The battery is then exactly at its bound, so an empty
+/// battery is never drawn below empty by rounding.
+fn shed_load(supply: f64, p_l: f64, p_b_lo: f64) -> (f64, f64, f64) {
+    if supply - p_l >= p_b_lo - SMALL {
+        return (p_l, supply - p_l, 0.0);
+    }
+    let delivered = (supply - p_b_lo).clamp(0.0, p_l);
+    let p_b = if delivered > 0.0 { p_b_lo } else { supply };
+    (delivered, p_b, p_l - delivered)
+}
+
 /// The largest `x` in `[lo, hi]` with `g(x) ≤ 0` for increasing `g`
 /// (`lo` when none), by bisection.
 fn largest_feasible(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
@@ -310,11 +323,25 @@ impl Plant {
     /// external speed and acceleration inputs).
     pub fn step(&mut self, segments: &[Segment], sp: &Setpoints) -> StepReport {
         let d = self.vehicle.drivetrain.step(segments);
+        let report = self.evaluate(&d, sp);
+        if report.demand.h > 0.0 {
+            self.ledger.add(d.h, H_F, &report.flows, &d);
+            self.e_s += report.flows.p_s * d.h;
+            self.clamp_count += u64::from(report.clamped.count_ones());
+        }
+        report
+    }
+
+    /// The step over demand `d` with setpoints `sp`, without taking it: what
+    /// a controller's control model asks of the vehicle. [`Plant::step`] is
+    /// this plus the battery's integrator (2.11) and the ledger.
+    pub fn evaluate(&self, d: &StepDemand, sp: &Setpoints) -> StepReport {
         let mut report = StepReport {
-            demand: d,
+            demand: *d,
             ..StepReport::default()
         };
         if d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite() {
+            report.demand.h = 0.0;
             return report;
         }
         let h = d.h;
@@ -327,11 +354,7 @@ impl Plant {
             loads.p_l
         };
         let p_d = d.p_d;
-        let p_pt = if p_d < 0.0 {
-            self.vehicle.regen_fraction * p_d
-        } else {
-            p_d
-        };
+        let p_pt = self.powertrain_share(p_d);
         let (p_b_lo, p_b_hi) = self.p_b_bounds(h);
         let ctx = Ctx {
             p_pt,
@@ -346,17 +369,16 @@ impl Plant {
             p_l,
         };
         let mut o = match self.vehicle.class {
-            VehicleClass::Conventional => self.conventional(&d, &ctx, &sp),
-            VehicleClass::SeriesHev => self.series(&d, &ctx, &sp),
-            VehicleClass::ParallelHev => self.parallel(&d, &ctx, &sp),
-            VehicleClass::PowerSplitHev => self.power_split(&d, &ctx, &sp),
+            VehicleClass::Conventional => self.conventional(d, &ctx, &sp),
+            VehicleClass::SeriesHev => self.series(d, &ctx, &sp),
+            VehicleClass::ParallelHev => self.parallel(d, &ctx, &sp),
+            VehicleClass::PowerSplitHev => self.power_split(d, &ctx, &sp),
         };
         o.clamped |= clamped;
 
-        let battery = &self.vehicle.battery;
-        let p_s = battery.p_s_of_p_b(o.p_b);
+        let p_s = self.vehicle.battery.p_s_of_p_b(o.p_b);
         let diff = o.p_wheels - p_d;
-        let flows = StepFlows {
+        report.flows = StepFlows {
             fuel_rate: o.fuel_rate,
             p_m: o.p_m,
             p_clutch_loss: o.p_clutch_loss,
@@ -368,10 +390,6 @@ impl Plant {
             p_unmet: (-diff).max(0.0),
             p_unmet_load: o.p_unmet_load,
         };
-        self.ledger.add(h, H_F, &flows, &d);
-        self.e_s += p_s * h;
-        self.clamp_count += u64::from(o.clamped.count_ones());
-        report.flows = flows;
         report.engine_on = o.on;
         report.tau_m = o.tau_m;
         report.omega_m = o.omega_m;
@@ -384,6 +402,22 @@ impl Plant {
         report
     }
 
+    /// The share of a demand the powertrain handles [W]: all of a traction
+    /// demand, `regen_fraction` of a braking one (3.49), (3.72), (3.105).
+    pub fn powertrain_share(&self, p_d: f64) -> f64 {
+        if p_d < 0.0 {
+            self.vehicle.regen_fraction * p_d
+        } else {
+            p_d
+        }
+    }
+
+    /// Battery terminal power bounds for a step of `h` [s] from the current
+    /// state of energy (public for control models).
+    pub fn battery_bounds(&self, h: f64) -> (f64, f64) {
+        self.p_b_bounds(h)
+    }
+
     /// Drive-train side speed for the step's gear [rad/s] (`None` in neutral).
     fn gear_speed(&self, d: &StepDemand) -> Option<f64> {
         let dt = &self.vehicle.drivetrain;
@@ -393,6 +427,12 @@ impl Plant {
             dt.gear_ratio(self.gear_of(d))
         };
         ratio.map(|r| dt.omega(d.v_mean, r))
+    }
+
+    /// Drive-train side speed of the machines in a step [rad/s] (`None` in
+    /// neutral): (2.3) at the step's mean speed in its gear.
+    pub fn gear_speed_of(&self, d: &StepDemand) -> Option<f64> {
+        self.gear_speed(d)
     }
 
     /// The gear engaged in a step: the cycle's, or with [`Plant::auto_gear`]
@@ -497,16 +537,13 @@ impl Plant {
         if p_g < p_g_want - SMALL {
             p_e = largest_feasible(0.0, p_e, |x| alt.p_g(x, omega) - p_g);
         }
-        let mut p_l = c.p_l;
-        if p_e - p_l < c.p_b_lo - SMALL {
-            // Alternator at its limit and the battery empty: loads go short.
-            o.p_unmet_load = (c.p_b_lo - (p_e - p_l)).min(p_l);
-            p_l -= o.p_unmet_load;
-        }
+        // Alternator at its limit and the battery empty: loads go short.
+        let (p_l, p_b, short) = shed_load(p_e, c.p_l, c.p_b_lo);
+        o.p_unmet_load = short;
         o.p_em1 = p_g;
         o.p_e1 = p_e;
         o.p_machine_loss = p_g - p_e;
-        o.p_b = p_e - p_l;
+        o.p_b = p_b;
         o.p_l = p_l;
         o
     }
@@ -558,13 +595,10 @@ impl Plant {
                 let need_e2 = c.p_b_lo + p_l - gen.p_g(p_m);
                 p_em2 = mg2.p_em_of_p_e(need_e2.min(0.0)).max(p_em2);
             }
-            p_b = balance(p_m, p_em2, p_l);
-            if p_b < c.p_b_lo {
-                let short = (c.p_b_lo - p_b).min(p_l);
-                p_l -= short;
-                o.p_unmet_load = short;
-                p_b = balance(p_m, p_em2, p_l);
-            }
+            let (delivered, b, short) = shed_load(balance(p_m, p_em2, 0.0), p_l, c.p_b_lo);
+            p_l = delivered;
+            p_b = b;
+            o.p_unmet_load = short;
         } else if p_b > c.p_b_hi + SMALL {
             o.clamped |= clamp::BATTERY;
             // Less regeneration (more friction braking), then less generation.
@@ -604,7 +638,7 @@ impl Plant {
         if sp.p_em2.abs() > 1.0 {
             o.clamped |= clamp::P_EM2; // a P-HEV has no second machine
         }
-        let mut p_l = c.p_l;
+        let p_l = c.p_l;
         // ISG power that keeps the battery within its bounds: P_e = P_L + P_b.
         let p_em_lo = isg.p_em_of_p_e(p_l + c.p_b_lo).max(isg.p_em_min);
         let p_em_hi = isg.p_em_of_p_e(p_l + c.p_b_hi).min(isg.p_em_max);
@@ -643,13 +677,8 @@ impl Plant {
             o.p_wheels = if gear.is_some() { -p_em } else { 0.0 };
         }
         let p_e = isg.p_e_of_p_em(p_em);
-        let mut p_b = p_e - p_l;
-        if p_b < c.p_b_lo - SMALL {
-            let short = (c.p_b_lo - p_b).min(p_l);
-            p_l -= short;
-            o.p_unmet_load = short;
-            p_b = p_e - p_l;
-        }
+        let (p_l, p_b, short) = shed_load(p_e, p_l, c.p_b_lo);
+        o.p_unmet_load = short;
         o.p_em1 = p_em;
         o.p_e1 = p_e;
         o.p_machine_loss = isg.loss(p_em);
@@ -749,13 +778,9 @@ impl Plant {
                 q = point(x, &mut f2);
                 flags |= f2;
             }
-            let mut p_b = p_b_of(&q, p_l);
-            if p_b < c.p_b_lo - SMALL {
-                let short = (c.p_b_lo - p_b).min(p_l);
-                p_l -= short;
-                o.p_unmet_load = short;
-                p_b = p_b_of(&q, p_l);
-            }
+            let (delivered, p_b, short) = shed_load(p_b_of(&q, 0.0), p_l, c.p_b_lo);
+            p_l = delivered;
+            o.p_unmet_load = short;
             q.clamped = o.clamped | flags;
             q.p_unmet_load = o.p_unmet_load;
             q.p_machine_loss = mg1.loss(q.p_em1) + mg2.loss(q.p_em2);
@@ -781,13 +806,8 @@ impl Plant {
         let p_em2_hi = mg2.p_em_of_p_e(p_l + c.p_b_hi);
         let p_em2 = limit(target, phys_lo, phys_hi, p_em2_lo, p_em2_hi, &mut o.clamped);
         let p_e2 = mg2.p_e_of_p_em(p_em2);
-        let mut p_b = p_e2 - p_l;
-        if p_b < c.p_b_lo - SMALL {
-            let short = (c.p_b_lo - p_b).min(p_l);
-            p_l -= short;
-            o.p_unmet_load = short;
-            p_b = p_e2 - p_l;
-        }
+        let (p_l, p_b, short) = shed_load(p_e2, p_l, c.p_b_lo);
+        o.p_unmet_load = short;
         if sp.engine_on {
             // Standing still with the engine on: it idles, the sun turns freely.
             o.on = true;
