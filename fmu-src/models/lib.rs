@@ -4,13 +4,18 @@
 //! model; `fmi2Instantiate` picks the model by GUID, and the packager ships
 //! the binary in each FMU under the FMU's model identifier.
 
+pub mod controller;
+pub mod conventional_em;
 pub mod conventional_plant;
 pub mod cycle_source;
 pub mod drive_cycle;
+pub mod parallel_hev_em;
 pub mod parallel_hev_plant;
 pub mod plant;
 mod plant_params;
+pub mod power_split_hev_em;
 pub mod power_split_hev_plant;
+pub mod series_hev_em;
 pub mod series_hev_plant;
 
 include!(concat!(env!("OUT_DIR"), "/fmus.rs"));

@@ -1,13 +1,14 @@
-//! Parameters shared by every plant FMU, from its generated `Vars` to a
-//! [`powernet::vehicle::Vehicle`]: the same field names in every plant's
-//! model description.
+//! Parameters shared by every plant and controller FMU, from its generated
+//! `Vars` to a [`powernet::vehicle::Vehicle`]: the same field names in every
+//! model description (a controller's control model has the plant's
+//! parameters and defaults).
 
 /// Builds a `Vehicle` of `$class` from the shared parameters of `$v` and
 /// the class's components.
 macro_rules! vehicle_from_vars {
     ($v:expr, $class:expr, name: $name:expr, g_r: $g_r:expr,
      machine1: $m1:expr, machine2: $m2:expr, generator: $gen:expr,
-     alternator: $alt:expr, planetary: $pg:expr) => {{
+     alternator: $alt:expr, planetary: $pg:expr, soe_0: $soe_0:expr) => {{
         let v = $v;
         ::powernet::vehicle::Vehicle {
             name: $name.into(),
@@ -48,7 +49,7 @@ macro_rules! vehicle_from_vars {
                 p_l_max: v.P_L_max,
             },
             regen_fraction: v.regen_fraction,
-            soe_0: v.SOE_0,
+            soe_0: $soe_0,
         }
     }};
 }
@@ -66,3 +67,28 @@ macro_rules! machine_from_vars {
     };
 }
 pub(crate) use machine_from_vars;
+
+/// The alternator the `alt_*` parameters describe.
+macro_rules! alternator_from_vars {
+    ($v:expr) => {{
+        let v = $v;
+        ::powernet::machine::Alternator::new(::powernet::machine::AlternatorParams {
+            voltage: v.alt_voltage,
+            pulley_ratio: v.alt_pulley_ratio,
+            i_rated: v.alt_i_rated,
+            omega_rated: v.alt_omega_rated,
+            omega_cut_in: v.alt_omega_cut_in,
+            omega_knee: v.alt_omega_knee,
+            omega_max: v.alt_omega_max,
+            t_friction: v.alt_t_friction,
+            k_windage: v.alt_k_windage,
+            k_hysteresis: v.alt_k_hysteresis,
+            k_eddy: v.alt_k_eddy,
+            r_stator: v.alt_r_stator,
+            v_rectifier: v.alt_v_rectifier,
+            i_field_min: v.alt_i_field_min,
+            i_field_max: v.alt_i_field_max,
+        })
+    }};
+}
+pub(crate) use alternator_from_vars;

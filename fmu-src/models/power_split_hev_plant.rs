@@ -11,5 +11,5 @@ plant_fmu!(PowerSplitHevPlant, Vars, |v: &Vars| Ok(
     machine1: machine_from_vars!(v, eta_mm1, eta_gm1, P_em1_min, P_em1_max),
     machine2: machine_from_vars!(v, eta_mm2, eta_gm2, P_em2_min, P_em2_max),
     generator: None, alternator: None,
-    planetary: Some(powernet::planetary::Planetary { z: v.Z }))
+    planetary: Some(powernet::planetary::Planetary { z: v.Z }), soe_0: v.SOE_0)
 ));

@@ -11,5 +11,5 @@ plant_fmu!(SeriesHevPlant, Vars, |v: &Vars| Ok(
     machine1: None,
     machine2: machine_from_vars!(v, eta_mm2, eta_gm2, P_em2_min, P_em2_max),
     generator: Some(powernet::machine::Generator { eta_g: v.eta_g, p_max: v.P_g_max }),
-    alternator: None, planetary: None)
+    alternator: None, planetary: None, soe_0: v.SOE_0)
 ));

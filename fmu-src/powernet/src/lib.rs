@@ -15,4 +15,6 @@ pub mod ledger;
 pub mod machine;
 pub mod planetary;
 pub mod plant;
+pub mod sim;
+pub mod strategy;
 pub mod vehicle;

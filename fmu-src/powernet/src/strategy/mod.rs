@@ -1,1 +1,488 @@
+//! Causal energy-management strategies (thesis ch. 3 and 6) on a control
+//! model of the vehicle.
+//!
+//! A [`Controller`] holds its own [`Plant`] as control model (thesis
+//! Fig. 2.1): the same components and parameters as a plant, but it sees
+//! only the measurements a controller gets (`P_d`, `w_d`, `gear`, `P_L`,
+//! `SOE`) and never the plant's internals. Each decision evaluates candidate
+//! setpoints on the control model's operating point of the coming step and
+//! takes the one of least equivalent fuel
+//!
+//! ```text
+//! J = F(P_s, S | P_d, P_L, ω) − λ·P_s + ½·μ·|P_s|        (3.43), (3.69), (3.102), (3.117)
+//! ```
+//!
+//! with the engine on (S = 1: modes BL, MA, C, PSM) against the engine-off
+//! modes (S = 0: MO, R) (3.53), (3.78), (3.113). The candidates of each class
+//! are the breakpoints of `J`, which is piecewise linear in the setpoint at a
+//! given operating point (bilinear maps, piecewise-linear machine and
+//! battery losses), so the minimum over them is exact:
+//!
+//! * series HEV: every power of the tabulated e-line (the engine runs on it)
+//!   and the power of zero battery power (3.43)–(3.54);
+//! * parallel HEV: the ISG powers that put the engine torque on a torque
+//!   line of the map, zero ISG power, zero battery power and the limits
+//!   (3.69)–(3.79);
+//! * series/parallel HEV: the minimisation (3.102)–(3.103) of
+//!   [`power_split`];
+//! * conventional (PSM): the alternator outputs of its table, zero battery
+//!   power and the limits (6.36)–(6.42).
+//!
+//! Ties go to the lowest battery activity. λ is given (ECMS) or estimated by
+//! a PI controller on the state of energy (3.55), [`PiTuning`].
+
 pub mod power_split;
+
+use crate::drivetrain::StepDemand;
+use crate::plant::{Plant, Setpoints, StepReport};
+use crate::vehicle::{Vehicle, VehicleClass};
+use std::path::Path;
+
+/// Operating mode of a step (thesis 3.1.2, 3.2.2, ch. 6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(i32)]
+pub enum Mode {
+    /// Baseline: engine on, no battery power.
+    BL = 1,
+    /// Motor only: engine off, the battery drives.
+    MO = 2,
+    /// Motor assist: engine on, a machine adds traction from the battery.
+    MA = 3,
+    /// Charging: engine on, the battery takes power.
+    C = 4,
+    /// Power supply management: engine on, the battery supplies loads or
+    /// generation is reduced.
+    PSM = 5,
+    /// Regenerative braking: engine off, braking recovered.
+    R = 6,
+}
+
+/// Which strategy a controller runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StrategyKind {
+    /// Engine always on, no battery power (S-HEV: engine on the e-line).
+    Baseline,
+    /// ECMS with a fixed incremental fuel cost λ.
+    Ecms,
+    /// ECMS with λ estimated by the PI controller (3.55).
+    EcmsPi,
+}
+
+/// What a controller measures at a communication point (its inputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    /// Demand of the coming step `P_d` [W] (2.6).
+    pub p_d: f64,
+    /// Drive-train side speed of the machines `ω_d` [rad/s] (2.3).
+    pub w_d: f64,
+    /// Engaged gear (0 neutral).
+    pub gear: i32,
+    /// Electric load power `P_L` [W].
+    pub p_l: f64,
+    /// State of energy as a fraction (2.12).
+    pub soe: f64,
+}
+
+/// One decision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Decision {
+    pub setpoints: Setpoints,
+    pub mode: Mode,
+    /// Expected net battery power `P_s` [W] and fuel rate [g/s].
+    pub p_s: f64,
+    pub fuel_rate: f64,
+    /// The λ used [g/J].
+    pub lambda: f64,
+    /// Its equivalent fuel cost `J` [g/s].
+    pub cost: f64,
+}
+
+/// PI estimate of λ (3.55): `λ̂ = λ₀ + K_P·e + K_I·∫e dt`, `e = SOE_ref − SOE`
+/// (SOE as a fraction), clamped to `[lambda_min, lambda_max]` with
+/// conditional integration (the integral stops while λ̂ is saturated in the
+/// direction the error pushes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PiTuning {
+    /// Initial guess `λ₀` [g/J].
+    pub lambda_0: f64,
+    /// Gain `k` = `K_P` [g/J] (A.6).
+    pub k: f64,
+    /// Time constant `τ` [s]; `K_I = k/τ` (A.6).
+    pub tau: f64,
+    pub lambda_min: f64,
+    pub lambda_max: f64,
+}
+
+impl PiTuning {
+    /// The thesis' S-HEV tuning (k = 2.4e-5 g/J, τ = 85 s, A.2) carried to a
+    /// battery of `e_cap` [J] by the critical-damping rule (A.10),
+    /// `k = 8·c·E_cap/τ`: the same `c` and `τ`, so `k` scales with `E_cap`.
+    pub fn thesis(e_cap: f64) -> PiTuning {
+        PiTuning {
+            lambda_0: 7.0e-5,
+            k: 2.4e-5 * e_cap / 4.0e6,
+            tau: 85.0,
+            lambda_min: 0.0,
+            lambda_max: 1.0e-3,
+        }
+    }
+}
+
+/// An energy-management controller with its control model.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    model: Plant,
+    pub kind: StrategyKind,
+    /// Fixed incremental fuel cost of [`StrategyKind::Ecms`] `λ` [g/J].
+    pub lambda: f64,
+    pub pi: PiTuning,
+    /// Battery-wear weight `μ` [g/J] of `½·μ·|P_s|` (3.117)–(3.118); 0: off.
+    pub mu: f64,
+    /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
+    /// variant, Table 4.3).
+    pub bl_r_mo_only: bool,
+    /// Integral of the SOE error `∫e dt` [s].
+    integral: f64,
+}
+
+/// Equivalent fuel rate charged per watt of unmet demand [g/J]: far above
+/// any λ, so a candidate that leaves demand unmet never wins.
+const UNMET_COST: f64 = 1.0e-2;
+
+impl Controller {
+    /// A controller whose control model is `vehicle`, with the engine map
+    /// from `<data_dir>/engine/`.
+    pub fn new(
+        vehicle: Vehicle,
+        data_dir: &Path,
+        kind: StrategyKind,
+    ) -> Result<Controller, String> {
+        let e_cap = vehicle.battery.e_cap;
+        let model = Plant::new(vehicle, data_dir)?;
+        Ok(Controller {
+            model,
+            kind,
+            lambda: 7.0e-5,
+            pi: PiTuning::thesis(e_cap),
+            mu: 0.0,
+            bl_r_mo_only: false,
+            integral: 0.0,
+        })
+    }
+
+    pub fn vehicle(&self) -> &Vehicle {
+        self.model.vehicle()
+    }
+
+    /// The λ the next decision uses [g/J].
+    pub fn lambda_hat(&self, soe: f64, soe_ref: f64) -> f64 {
+        match self.kind {
+            StrategyKind::Baseline => 0.0,
+            StrategyKind::Ecms => self.lambda,
+            StrategyKind::EcmsPi => {
+                let e = soe_ref - soe;
+                let p = &self.pi;
+                (p.lambda_0 + p.k * e + p.k / p.tau * self.integral)
+                    .clamp(p.lambda_min, p.lambda_max)
+            }
+        }
+    }
+
+    /// Advances the PI integrator over a step of `h` [s] (after the step was
+    /// taken with the decision made at `soe`).
+    pub fn advance(&mut self, soe: f64, soe_ref: f64, h: f64) {
+        if self.kind != StrategyKind::EcmsPi || h.is_nan() || h <= 0.0 || !soe.is_finite() {
+            return;
+        }
+        let e = soe_ref - soe;
+        let p = self.pi;
+        let raw = p.lambda_0 + p.k * e + p.k / p.tau * self.integral;
+        let saturated = (raw >= p.lambda_max && e > 0.0) || (raw <= p.lambda_min && e < 0.0);
+        if !saturated {
+            self.integral += e * h;
+        }
+    }
+
+    /// The integral state (for FMU state saving).
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    pub fn set_integral(&mut self, x: f64) {
+        self.integral = x;
+    }
+
+    /// The control model's operating point of the coming step of length
+    /// `h`, rebuilt from the measurements.
+    fn demand(&self, m: &Measurement, h: f64) -> StepDemand {
+        let dt = &self.model.vehicle().drivetrain;
+        let ratio = if dt.g_r.len() == 1 {
+            Some(dt.g_r[0])
+        } else {
+            dt.gear_ratio(m.gear)
+        };
+        let v_mean = match ratio {
+            Some(r) if m.w_d > 0.0 => m.w_d / dt.omega(1.0, r),
+            _ => 0.0,
+        };
+        StepDemand {
+            h,
+            distance: v_mean * h,
+            v_mean,
+            v_end: v_mean,
+            e_d: m.p_d * h,
+            p_d: m.p_d,
+            gear: m.gear,
+            ..StepDemand::default()
+        }
+    }
+
+    fn cost(&self, r: &StepReport, lambda: f64) -> f64 {
+        let f = &r.flows;
+        f.fuel_rate - lambda * f.p_s
+            + 0.5 * self.mu * f.p_s.abs()
+            + UNMET_COST * (f.p_unmet + f.p_unmet_load)
+    }
+
+    /// Decides the setpoints of the coming step of length `h` [s].
+    pub fn decide(&mut self, m: &Measurement, soe_ref: f64, h: f64) -> Decision {
+        let lambda = self.lambda_hat(m.soe, soe_ref);
+        self.decide_with(m, h, lambda, self.kind == StrategyKind::Baseline)
+    }
+
+    /// The baseline decision (engine on, no battery power), whatever the
+    /// strategy: the safe setpoints for unusable inputs.
+    pub fn decide_baseline(&mut self, m: &Measurement, h: f64) -> Decision {
+        self.decide_with(m, h, 0.0, true)
+    }
+
+    fn decide_with(&mut self, m: &Measurement, h: f64, lambda: f64, baseline: bool) -> Decision {
+        self.model.e_s = m.soe * self.model.vehicle().battery.e_cap;
+        let d = self.demand(m, h);
+        let p_l = m.p_l;
+        let mut best: Option<(Setpoints, StepReport, f64)> = None;
+        let mut consider = |sp: Setpoints, model: &Plant, this: &Self| {
+            let r = model.evaluate(&d, &sp);
+            let c = this.cost(&r, lambda);
+            let better = match &best {
+                None => true,
+                Some((_, br, bc)) => {
+                    c < bc - 1e-12 * bc.abs().max(1e-9)
+                        || ((c - bc).abs() <= 1e-12 * bc.abs().max(1e-9)
+                            && r.flows.p_b.abs() < br.flows.p_b.abs())
+                }
+            };
+            if better {
+                best = Some((sp, r, c));
+            }
+        };
+        for sp in self.candidates(m, &d, lambda, baseline) {
+            consider(sp, &self.model, self);
+        }
+        let (sp, r, c) = best.unwrap_or((
+            Setpoints {
+                engine_on: true,
+                p_l,
+                ..Setpoints::default()
+            },
+            StepReport::default(),
+            0.0,
+        ));
+        Decision {
+            setpoints: sp,
+            mode: mode_of(self.model.vehicle().class, &r, m.p_d),
+            p_s: r.flows.p_s,
+            fuel_rate: r.flows.fuel_rate,
+            lambda,
+            cost: c,
+        }
+    }
+
+    /// The candidate setpoints of a step (see the module doc).
+    fn candidates(
+        &self,
+        m: &Measurement,
+        d: &StepDemand,
+        lambda: f64,
+        baseline: bool,
+    ) -> Vec<Setpoints> {
+        let v = self.model.vehicle();
+        let p_l = m.p_l;
+        let p_pt = self.model.powertrain_share(m.p_d);
+        let on = |p_em1: f64, p_em2: f64| Setpoints {
+            engine_on: true,
+            p_em1,
+            p_em2,
+            p_l,
+        };
+        let off = |p_em1: f64, p_em2: f64| Setpoints {
+            engine_on: false,
+            p_em1,
+            p_em2,
+            p_l,
+        };
+        let mut out = Vec::with_capacity(64);
+        let engine_off_allowed = !baseline && v.class != VehicleClass::Conventional;
+        let restricted = baseline || self.bl_r_mo_only;
+        match v.class {
+            VehicleClass::Conventional => {
+                let alt = v.alternator.as_ref().expect("validated");
+                let w = self.crank_speed(d);
+                let p_e_max = alt.p_e_max(w);
+                out.push(on(alt.p_g(p_l.min(p_e_max), w), 0.0));
+                if !restricted {
+                    let n = 48;
+                    for k in 0..=n {
+                        out.push(on(alt.p_g(p_e_max * k as f64 / n as f64, w), 0.0));
+                    }
+                }
+            }
+            VehicleClass::SeriesHev => {
+                let gen = v.generator.as_ref().expect("validated");
+                let mg2 = v.machine2.as_ref().expect("validated");
+                let eline = self.model.eline().expect("series HEV");
+                let regen = if p_pt < 0.0 {
+                    (-p_pt).min(mg2.p_em_max)
+                } else {
+                    0.0
+                };
+                // Zero battery power: P_g = P_L − P_e2, regeneration at most
+                // what the loads take.
+                let regen_bl = 0.0;
+                let p_e2 = mg2.p_e_of_p_em(if p_pt >= 0.0 { -p_pt } else { regen_bl });
+                let p_bl = ((p_l - p_e2) / gen.eta_g).clamp(0.0, gen.p_max.min(eline.p_max()));
+                out.push(on(p_bl, regen_bl));
+                if !restricted {
+                    let p_max = gen.p_max.min(eline.p_max());
+                    let n = (p_max / eline.dp()).floor() as usize;
+                    for k in 0..=n {
+                        out.push(on(k as f64 * eline.dp(), regen));
+                    }
+                    out.push(on(p_max, regen));
+                }
+                if engine_off_allowed {
+                    out.push(off(0.0, regen));
+                }
+            }
+            VehicleClass::ParallelHev => {
+                let isg = v.machine1.as_ref().expect("validated");
+                let p_bl = isg.p_em_of_p_e(p_l).clamp(isg.p_em_min, isg.p_em_max);
+                out.push(on(p_bl, 0.0));
+                if !restricted {
+                    let w = self.crank_speed(d);
+                    out.push(on(0.0, 0.0));
+                    out.push(on(isg.p_em_min, 0.0));
+                    out.push(on(isg.p_em_max, 0.0));
+                    let map = self.model.engine();
+                    let gear_side = self.model.gear_speed_of(d);
+                    let p_crank = match gear_side {
+                        Some(wg) if wg >= map.omega_idle() => p_pt,
+                        Some(wg) if p_pt > 0.0 && wg > 0.0 => p_pt / wg * w,
+                        _ => 0.0,
+                    };
+                    for &tau in map.torques() {
+                        let p_em = tau * w - p_crank;
+                        if p_em > isg.p_em_min && p_em < isg.p_em_max {
+                            out.push(on(p_em, 0.0));
+                        }
+                    }
+                    let n = 40;
+                    for k in 0..=n {
+                        out.push(on(
+                            isg.p_em_min + (isg.p_em_max - isg.p_em_min) * k as f64 / n as f64,
+                            0.0,
+                        ));
+                    }
+                }
+                if engine_off_allowed {
+                    let regen = if p_pt < 0.0 {
+                        (-p_pt).min(isg.p_em_max)
+                    } else {
+                        0.0
+                    };
+                    out.push(off(regen, 0.0));
+                }
+            }
+            VehicleClass::PowerSplitHev => {
+                let mg1 = v.machine1.as_ref().expect("validated");
+                let mg2 = v.machine2.as_ref().expect("validated");
+                let model = power_split::PowerSplitModel {
+                    map: self.model.engine(),
+                    mg1,
+                    mg2,
+                    battery: &v.battery,
+                    z: v.planetary.as_ref().expect("validated").z,
+                };
+                let (lo, hi) = self.model.battery_bounds(d.h);
+                let w_r = m.w_d;
+                if w_r > 0.0 {
+                    // Zero battery power where feasible, else the least battery use.
+                    let bl = model
+                        .minimize(
+                            p_pt,
+                            w_r,
+                            p_l,
+                            0.0_f64.clamp(lo, hi),
+                            0.0_f64.clamp(lo, hi),
+                            0.0,
+                        )
+                        .or_else(|| model.minimize(p_pt, w_r, p_l, lo, hi, 0.0));
+                    if let Some(c) = bl {
+                        out.push(on(c.p_em1, c.p_em2));
+                    }
+                    if !restricted {
+                        if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
+                            out.push(on(c.p_em1, c.p_em2));
+                        }
+                    }
+                }
+                if out.is_empty() {
+                    out.push(on(0.0, 0.0));
+                }
+                if engine_off_allowed {
+                    let regen = if p_pt < 0.0 {
+                        (-p_pt).min(mg2.p_em_max)
+                    } else {
+                        0.0
+                    };
+                    out.push(off(0.0, regen));
+                }
+            }
+        }
+        out
+    }
+
+    /// Engine speed of a coupled engine in the step (idle below idle speed).
+    fn crank_speed(&self, d: &StepDemand) -> f64 {
+        let idle = self.model.engine().omega_idle();
+        match self.model.gear_speed_of(d) {
+            Some(w) if w >= idle => w.min(self.model.engine().omega_max()),
+            _ => idle,
+        }
+    }
+}
+
+/// The mode a decision puts the vehicle in.
+fn mode_of(class: VehicleClass, r: &StepReport, p_d: f64) -> Mode {
+    let p_b = r.flows.p_b;
+    if !r.engine_on {
+        return if p_d < 0.0 { Mode::R } else { Mode::MO };
+    }
+    let tol = 1.0;
+    let assisting = match class {
+        VehicleClass::ParallelHev => r.p_em1 < -tol,
+        VehicleClass::PowerSplitHev => r.p_em2 < -tol,
+        _ => false,
+    };
+    if p_b > tol {
+        Mode::C
+    } else if p_b < -tol {
+        if assisting && p_d > 0.0 {
+            Mode::MA
+        } else {
+            Mode::PSM
+        }
+    } else {
+        Mode::BL
+    }
+}

@@ -1,0 +1,320 @@
+//! The controller FMUs `ConventionalEm`, `SeriesHevEm`, `ParallelHevEm` and
+//! `PowerSplitHevEm`: [`powernet::strategy::Controller`] behind the signals
+//! of the controller–plant contract.
+//!
+//! * Inputs are the plant's measurements (`v`, `a`, `P_d`, `w_d`, `gear`,
+//!   `P_L`, `SOE`) and `SOE_ref`; the setpoints (`engine_on`, `P_em1`,
+//!   `P_em2`, `P_L_set`) and diagnostics (`lambda_used`, `mode`, `P_s_exp`,
+//!   `fuel_rate_exp`, `cost`) depend directly on them: they are computed when
+//!   the host reads an output after setting inputs, so a master that reads
+//!   the plant at `t`, sets the controller's inputs, reads its setpoints and
+//!   sets them on the plant has no one-step delay.
+//! * `fmi2DoStep(t, h)` advances the PI estimate of λ over the step (with the
+//!   SOE measured at `t`) and remembers `h` as the length of the coming step
+//!   (the control model's SOE limits within the step); the setpoints are then
+//!   recomputed when next read.
+//! * Unusable inputs (NaN or infinite, negative speed, SOE outside 0..1) get
+//!   the baseline setpoints for sanitised inputs, a warning (the first five,
+//!   then at powers of two) and a count in `bad_input_count`.
+
+use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
+use powernet::strategy::{Controller, Decision, Measurement, PiTuning, StrategyKind};
+use powernet::vehicle::Vehicle;
+
+const LOGGED_EVENTS: u32 = 5;
+
+/// The strategy parameters every controller FMU shares.
+#[derive(Clone, Copy, Debug)]
+pub struct StrategyParams {
+    pub strategy: i32,
+    pub lambda: f64,
+    pub pi: PiTuning,
+    pub mu: f64,
+    pub bl_r_mo_only: bool,
+}
+
+/// The inputs every controller FMU shares.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CtlInputs {
+    pub v: f64,
+    pub a: f64,
+    pub m: Measurement,
+    pub soe_ref: f64,
+}
+
+/// What every controller FMU keeps besides its variables.
+#[derive(Clone, Default)]
+pub struct ControllerCore {
+    pub ctl: Option<Controller>,
+    /// Length of the coming step [s].
+    h_next: f64,
+    bad_inputs: u32,
+}
+
+fn kind_of(strategy: i32) -> Result<StrategyKind, ModelError> {
+    match strategy {
+        1 => Ok(StrategyKind::Baseline),
+        2 => Ok(StrategyKind::Ecms),
+        3 => Ok(StrategyKind::EcmsPi),
+        k => Err(ModelError::error(format!(
+            "strategy = {k} is not a StrategyKind"
+        ))),
+    }
+}
+
+impl ControllerCore {
+    pub fn initialize(
+        &mut self,
+        vehicle: Result<Vehicle, String>,
+        p: &StrategyParams,
+        h_default: f64,
+        ctx: &Context,
+    ) -> Result<(), ModelError> {
+        let vehicle = vehicle
+            .map_err(|e| ModelError::error(format!("parameters make no physical sense: {e}")))?;
+        vehicle
+            .validate()
+            .map_err(|e| ModelError::error(format!("parameters make no physical sense: {e}")))?;
+        if p.pi.lambda_min > p.pi.lambda_max {
+            return Err(ModelError::error("lambda_min is above lambda_max"));
+        }
+        let data = ctx.resources.ok_or_else(|| {
+            ModelError::error("the engine map is read from the FMU's resources folder, but the host gave no fmuResourceLocation")
+        })?;
+        let mut c =
+            Controller::new(vehicle, data, kind_of(p.strategy)?).map_err(ModelError::error)?;
+        c.pi = p.pi;
+        c.bl_r_mo_only = p.bl_r_mo_only;
+        self.ctl = Some(c);
+        self.h_next = h_default;
+        self.bad_inputs = 0;
+        self.apply_tunables(p);
+        Ok(())
+    }
+
+    /// λ and μ are tunable: they apply from the next decision on.
+    pub fn apply_tunables(&mut self, p: &StrategyParams) {
+        if let Some(c) = self.ctl.as_mut() {
+            c.lambda = p.lambda;
+            c.mu = p.mu;
+        }
+    }
+
+    /// Decides the setpoints for the inputs.
+    pub fn decide(&mut self, i: &CtlInputs, ctx: &mut Context) -> Option<Decision> {
+        let h = self.h_next;
+        let c = self.ctl.as_mut()?;
+        let m = i.m;
+        let finite = [i.v, i.a, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref]
+            .iter()
+            .all(|x| x.is_finite());
+        let usable = finite
+            && i.v >= 0.0
+            && m.w_d >= 0.0
+            && (0.0..=1.0).contains(&m.soe)
+            && (0.0..=1.0).contains(&i.soe_ref);
+        if usable {
+            return Some(c.decide(&m, i.soe_ref, h));
+        }
+        self.bad_inputs += 1;
+        if self.bad_inputs <= LOGGED_EVENTS || self.bad_inputs.is_power_of_two() {
+            ctx.warn(&format!(
+                "t = {} s: unusable inputs (v = {}, P_d = {}, w_d = {}, P_L = {}, SOE = {}, SOE_ref = {}): baseline setpoints; {} decision(s) with unusable inputs so far",
+                ctx.time, i.v, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref, self.bad_inputs
+            ));
+        }
+        let fix = |x: f64, d: f64| if x.is_finite() { x } else { d };
+        let safe = Measurement {
+            p_d: fix(m.p_d, 0.0),
+            w_d: fix(m.w_d, 0.0).max(0.0),
+            gear: m.gear.max(0),
+            p_l: fix(m.p_l, c.vehicle().loads.p_l),
+            soe: fix(m.soe, 0.5).clamp(0.0, 1.0),
+        };
+        Some(c.decide_baseline(&safe, h))
+    }
+
+    /// Advances over a step of `h` [s] taken with the inputs `i`.
+    pub fn advance(&mut self, i: &CtlInputs, h: f64) {
+        self.h_next = h;
+        if let Some(c) = self.ctl.as_mut() {
+            if i.m.soe.is_finite() && i.soe_ref.is_finite() {
+                c.advance(i.m.soe, i.soe_ref, h);
+            }
+        }
+    }
+
+    pub fn bad_inputs(&self) -> u32 {
+        self.bad_inputs
+    }
+
+    pub fn write_state(&self, w: &mut StateWriter) {
+        w.bool(self.ctl.is_some());
+        w.f64(self.ctl.as_ref().map_or(0.0, Controller::integral));
+        w.f64(self.h_next);
+        w.u32(self.bad_inputs);
+    }
+
+    /// Restores the state; the controller is rebuilt from the restored parameters.
+    pub fn read_state(
+        &mut self,
+        r: &mut StateReader,
+        vehicle: Result<Vehicle, String>,
+        p: &StrategyParams,
+        ctx: &Context,
+    ) -> Result<(), StateError> {
+        let initialized = r.bool()?;
+        let integral = r.f64()?;
+        let h = r.f64()?;
+        let bad = r.u32()?;
+        if initialized {
+            let same = match (&self.ctl, &vehicle) {
+                (Some(c), Ok(v)) => {
+                    c.vehicle() == v && kind_of(p.strategy).is_ok_and(|k| k == c.kind)
+                }
+                _ => false,
+            };
+            if !same {
+                self.initialize(vehicle, p, h, ctx).map_err(|e| match e {
+                    ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
+                })?;
+            }
+            if let Some(c) = self.ctl.as_mut() {
+                c.pi = p.pi;
+                c.set_integral(integral);
+            }
+            self.apply_tunables(p);
+        } else {
+            self.ctl = None;
+        }
+        self.h_next = h;
+        self.bad_inputs = bad;
+        Ok(())
+    }
+}
+
+/// Defines a controller FMU type over its generated `Vars`.
+macro_rules! controller_fmu {
+    ($name:ident, $vars:ty, $vehicle:expr) => {
+        #[derive(Clone, Default)]
+        pub struct $name {
+            core: $crate::controller::ControllerCore,
+        }
+
+        impl $name {
+            fn params(v: &$vars) -> $crate::controller::StrategyParams {
+                $crate::controller::StrategyParams {
+                    strategy: v.strategy,
+                    lambda: v.lambda,
+                    pi: ::powernet::strategy::PiTuning {
+                        lambda_0: v.lambda_0,
+                        k: v.k_pi,
+                        tau: v.tau_pi,
+                        lambda_min: v.lambda_min,
+                        lambda_max: v.lambda_max,
+                    },
+                    mu: v.mu_wear,
+                    bl_r_mo_only: v.bl_r_mo_only,
+                }
+            }
+
+            fn inputs(v: &$vars) -> $crate::controller::CtlInputs {
+                $crate::controller::CtlInputs {
+                    v: v.v,
+                    a: v.a,
+                    m: ::powernet::strategy::Measurement {
+                        p_d: v.P_d,
+                        w_d: v.w_d,
+                        gear: v.gear,
+                        p_l: v.P_L,
+                        soe: v.SOE,
+                    },
+                    soe_ref: v.SOE_ref,
+                }
+            }
+
+            /// The control model the parameters describe.
+            pub fn vehicle(v: &$vars) -> Result<::powernet::vehicle::Vehicle, String> {
+                let f: fn(&$vars) -> Result<::powernet::vehicle::Vehicle, String> = $vehicle;
+                f(v)
+            }
+
+            fn write_outputs(&mut self, v: &mut $vars, ctx: &mut ::fmi2_export::Context) {
+                self.core.apply_tunables(&Self::params(v));
+                let inputs = Self::inputs(v);
+                if let Some(d) = self.core.decide(&inputs, ctx) {
+                    v.engine_on = d.setpoints.engine_on;
+                    v.P_em1 = d.setpoints.p_em1;
+                    v.P_em2 = d.setpoints.p_em2;
+                    v.P_L_set = d.setpoints.p_l;
+                    v.lambda_used = d.lambda;
+                    v.mode = d.mode as i32;
+                    v.P_s_exp = d.p_s;
+                    v.fuel_rate_exp = d.fuel_rate;
+                    v.cost = d.cost;
+                }
+                v.bad_input_count = i32::try_from(self.core.bad_inputs()).unwrap_or(i32::MAX);
+            }
+        }
+
+        impl ::fmi2_export::Model for $name {
+            type Vars = $vars;
+
+            fn instantiate(
+                _: &::fmi2_export::InstantiateArgs,
+                _: &mut $vars,
+            ) -> Result<Self, String> {
+                Ok(Self::default())
+            }
+
+            fn exit_initialization(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                let h = <$vars as ::fmi2_export::Variables>::model_info()
+                    .default_step_size
+                    .unwrap_or(1.0);
+                self.core
+                    .initialize(Self::vehicle(v), &Self::params(v), h, ctx)?;
+                self.write_outputs(v, ctx);
+                Ok(())
+            }
+
+            fn update_outputs(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                self.write_outputs(v, ctx);
+                Ok(())
+            }
+
+            fn do_step(
+                &mut self,
+                v: &mut $vars,
+                ctx: &mut ::fmi2_export::Context,
+                h: f64,
+            ) -> Result<(), ::fmi2_export::ModelError> {
+                self.core.advance(&Self::inputs(v), h);
+                ctx.defer_outputs();
+                Ok(())
+            }
+
+            fn write_state(&self, w: &mut ::fmi2_export::StateWriter) {
+                self.core.write_state(w);
+            }
+
+            fn read_state(
+                &mut self,
+                r: &mut ::fmi2_export::StateReader,
+                v: &$vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) -> Result<(), ::fmi2_export::StateError> {
+                self.core
+                    .read_state(r, Self::vehicle(v), &Self::params(v), ctx)
+            }
+        }
+    };
+}
+pub(crate) use controller_fmu;

@@ -1,0 +1,125 @@
+//! Time per call of the S/P-HEV minimiser (3.102) against the 10 W grid:
+//! `cargo bench -p powernet --bench power_split_min`.
+//!
+//! ~100 random operating points (traction and braking, 5..50 m/s,
+//! λ ∈ [2·10⁻⁵, 2·10⁻⁴] g/J, loose and tight battery bounds) of the thesis'
+//! S/P-HEV; plain `std::time::Instant`.
+
+use powernet::engine::EngineMap;
+use powernet::strategy::power_split::{PowerSplitModel, PsCandidate};
+use powernet::vehicle::{Vehicle, VehicleClass};
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// xorshift64*: reproducible numbers in [0, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// (p_pt, ω_r, P_L, p_b_lo, p_b_hi, λ)
+type Case = (f64, f64, f64, f64, f64, f64);
+
+fn random_case(rng: &mut Rng) -> Case {
+    let omega_r = 4.0 / 0.3 * rng.range(5.0, 50.0);
+    let r = rng.next();
+    let p_d = if r < 0.5 {
+        rng.range(0.0, 50e3)
+    } else if r < 0.65 {
+        rng.range(40e3, 90e3)
+    } else if r < 0.75 {
+        rng.range(-500.0, 500.0)
+    } else {
+        rng.range(-40e3, 0.0)
+    };
+    let p_pt = if p_d < 0.0 { 0.6 * p_d } else { p_d };
+    let lambda = rng.range(2e-5, 2e-4);
+    let r = rng.next();
+    let (lo, hi) = if r < 0.4 {
+        (-25e3, 25e3)
+    } else if r < 0.55 {
+        (-25e3, 0.0)
+    } else if r < 0.7 {
+        (0.0, 25e3)
+    } else if r < 0.85 {
+        let x = rng.range(-2000.0, 2000.0);
+        (x, x)
+    } else {
+        let x = rng.range(-5000.0, 5000.0);
+        (x, x + rng.range(0.0, 1000.0))
+    };
+    (p_pt, omega_r, 645.0, lo, hi, lambda)
+}
+
+fn main() {
+    let data = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
+    let v = Vehicle::builtin(VehicleClass::PowerSplitHev, &data).expect("vehicle");
+    let map = EngineMap::saturn_1_9(&data)
+        .expect("engine map")
+        .scaled_to_power(v.engine.p_max);
+    let m = PowerSplitModel {
+        map: &map,
+        mg1: v.machine1.as_ref().expect("MG1"),
+        mg2: v.machine2.as_ref().expect("MG2"),
+        battery: &v.battery,
+        z: v.planetary.as_ref().expect("planetary").z,
+    };
+    let mut rng = Rng(0xBE7C_0001);
+    let cases: Vec<Case> = (0..100).map(|_| random_case(&mut rng)).collect();
+
+    // minimize: repeated for a stable time.
+    let reps = 50;
+    let mut fast: Vec<Option<PsCandidate>> = Vec::with_capacity(cases.len());
+    let t0 = Instant::now();
+    for r in 0..reps {
+        for &(p_pt, w, p_l, lo, hi, lam) in &cases {
+            let c = m.minimize(black_box(p_pt), black_box(w), p_l, lo, hi, black_box(lam));
+            if r == 0 {
+                fast.push(c);
+            }
+            black_box(c);
+        }
+    }
+    let t_min = t0.elapsed().as_secs_f64() / (reps * cases.len()) as f64;
+
+    let t0 = Instant::now();
+    let slow: Vec<Option<PsCandidate>> = cases
+        .iter()
+        .map(|&(p_pt, w, p_l, lo, hi, lam)| {
+            black_box(m.minimize_grid(black_box(p_pt), w, p_l, lo, hi, lam, 10.0))
+        })
+        .collect();
+    let t_grid = t0.elapsed().as_secs_f64() / cases.len() as f64;
+
+    let (mut worst, mut feasible, mut disagree) = (f64::NEG_INFINITY, 0, 0);
+    for (a, g) in fast.iter().zip(&slow) {
+        match (a, g) {
+            (Some(a), Some(g)) => {
+                feasible += 1;
+                let d = (a.cost - g.cost) / g.cost.abs().max(g.fuel_rate).max(1e-9);
+                worst = worst.max(d);
+            }
+            (None, None) => {}
+            _ => disagree += 1,
+        }
+    }
+    println!(
+        "power_split_min: {} points ({feasible} feasible, {disagree} feasibility disagreements)",
+        cases.len()
+    );
+    println!("  minimize            {:10.2} µs/call", t_min * 1e6);
+    println!("  minimize_grid(10 W) {:10.2} µs/call", t_grid * 1e6);
+    println!("  ratio grid/minimize {:10.0}", t_grid / t_min);
+    println!("  worst gap minimize vs grid (relative, > 0: minimize worse) {worst:.3e}");
+}

@@ -1,0 +1,71 @@
+//! Baseline, ECMS with λ* and ECMS with the PI estimate of λ for every
+//! vehicle class on the NEDC, in process (controller and plant of `powernet`
+//! in the FMUs' co-simulation order, h = 1 s):
+//!
+//! ```text
+//! cargo run --release -p powernet --example nedc_strategies
+//! ```
+
+use powernet::cycle::{BuiltinCycle, Cycle};
+use powernet::plant::Plant;
+use powernet::sim;
+use powernet::strategy::{Controller, StrategyKind};
+use powernet::vehicle::{Vehicle, VehicleClass};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() {
+    let data = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
+    let c = Cycle::builtin(BuiltinCycle::Nedc, &data.join("cycles")).unwrap();
+    println!(
+        "{:<14} {:>9} {:>11} {:>10} {:>12} {:>9} {:>8} {:>10} {:>9}",
+        "class",
+        "BL [g]",
+        "λ* [g/J]",
+        "λ* [g]",
+        "λ* / BL",
+        "PI [g]",
+        "PI SOE",
+        "PI corr",
+        "time [s]"
+    );
+    for class in VehicleClass::ALL {
+        let v = Vehicle::builtin(class, &data).unwrap();
+        let plant = || Plant::new(v.clone(), &data).unwrap();
+        let controller = |kind, lambda: f64| {
+            let mut k = Controller::new(v.clone(), &data, kind).unwrap();
+            k.lambda = lambda;
+            k
+        };
+        let t0 = Instant::now();
+        let bl = sim::run(
+            plant(),
+            controller(StrategyKind::Baseline, 0.0),
+            &c,
+            1.0,
+            0.75,
+        );
+        let star = sim::lambda_star(plant, |l| controller(StrategyKind::Ecms, l), &c, 1.0, 0.001);
+        // Where SOE(T) jumps with λ, the fuel interpolated to ΔE_s = 0.
+        let fuel_star = star.bracket.as_ref().map_or(star.run.m_fuel, |b| b.4);
+        let pi = sim::run(
+            plant(),
+            controller(StrategyKind::EcmsPi, 0.0),
+            &c,
+            1.0,
+            0.75,
+        );
+        println!(
+            "{:<14} {:>9.1} {:>11.4e} {:>10.1} {:>11.1}% {:>9.1} {:>7.2}% {:>10.1} {:>9.2}",
+            format!("{class:?}"),
+            bl.m_fuel,
+            star.lambda,
+            fuel_star,
+            fuel_star / bl.m_fuel * 100.0,
+            pi.m_fuel,
+            pi.soe_end * 100.0,
+            pi.m_fuel_corrected,
+            t0.elapsed().as_secs_f64()
+        );
+    }
+}

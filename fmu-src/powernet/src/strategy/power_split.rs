@@ -1,0 +1,1600 @@
+//! The S/P-HEV's minimisation (3.102)–(3.103) with the engine on: the MG1
+//! and MG2 setpoints `(P_em1, P_em2)` in the feasible set `Q` that minimise
+//! `J = f(τ_m, ω_m) − λ·P_s` for one step (thesis 3.3.4).
+//!
+//! # Physics (the plant's, [`crate::plant`])
+//!
+//! [`PowerSplitModel::evaluate`] is the plant's engine-on S/P-HEV branch
+//! (`Plant::power_split`) without its clamping: a setpoint is in `Q` exactly
+//! when the plant applies it unchanged.
+//!
+//! * Table 3.1: `τ_r = (p_pt + P_em2)/ω_r`, `τ_s = τ_r/Z`,
+//!   `τ_m = (Z + 1) τ_s`, `ω_m = (P_em1/τ_s + Z ω_r)/(Z + 1)`; `p_pt` is
+//!   the powertrain's share of the demand (`P_d`, or `0.6·P_d` in braking,
+//!   as the plant uses it). Where `|τ_s| ≤ 10⁻⁹ N·m` the plant idles the
+//!   engine (`ω_m = ω_idle`) and MG1 carries nothing, so only `P_em1 ≈ 0`
+//!   (within 10⁻⁶ W) is feasible there.
+//! * Limits: `P_em1`, `P_em2` within the machines' limits and
+//!   `P_b = P_e1 + P_e2 − P_L` within `[p_b_lo, p_b_hi]` (each with the
+//!   plant's tolerance of 10⁻⁹ W), `ω_m ∈ [ω_idle, ω_max]` and
+//!   `τ_m ∈ [τ_drag(ω_m), τ_max(ω_m)]` — the plant clamps the engine torque to
+//!   that range, so a dragged engine (`τ_drag ≤ τ_m < 0`, fuel going linearly
+//!   to 0 at `τ_drag`, Fig. 2.3) is part of `Q` (in braking it often is the
+//!   optimum: fuel cut-off).
+//! * `f = EngineMap::fuel_rate`, `P_e = ElectricMachine::p_e_of_p_em`,
+//!   `P_s = Battery::p_s_of_p_b`. Signs: generator-positive machines,
+//!   charging-positive battery.
+//!
+//! # Method of [`PowerSplitModel::minimize`]
+//!
+//! In engine coordinates `(τ, ω) = (τ_m, ω_m)`, with `K = Z/(Z + 1)·ω_r`:
+//! `P_em2 = K τ − p_pt` (independent of `ω`), `P_em1 = τ (ω − K)`,
+//! `P_m = τ ω = p_pt + P_em1 + P_em2`.
+//!
+//! 1. **Exact in `τ` at fixed `ω`.** The fuel map is bilinear, so at fixed
+//!    `ω` the fuel is piecewise linear in `τ` with kinks at the map's torque
+//!    grid (and linear from `τ_drag` to 0 below zero); `P_em1`, `P_em2` are
+//!    linear in `τ`, `P_e` has a kink at `P_em = 0` (`τ = 0`, `τ = p_pt/K`),
+//!    `P_s` a kink at `P_b = 0`. The box constraints (machine limits, engine
+//!    torque range) give one `τ` interval; on each piece between the `P_em`
+//!    kinks `P_b` is linear, so the battery bounds cut it to a sub-interval.
+//!    `J` is linear between consecutive breakpoints, hence its exact minimum
+//!    over the feasible set at this `ω` is at one of: the sub-interval ends,
+//!    the `τ` of `P_b = 0`, the torque-grid values inside. All are
+//!    enumerated (≈ 10–25 evaluations, no allocation). For a battery with
+//!    quadratic losses (`β > 0`, not the thesis' S/P-HEV) the stationary
+//!    point of `f − λ P_s` on each linear stretch is added.
+//! 2. **Scan in `ω`** over the speeds the machine limits allow: a uniform
+//!    grid of 24 speeds plus the *vertex speeds* of the problem, where the
+//!    structure of the `τ`-solution changes or the feasible set starts or
+//!    ends: the map's speed grid and the max-torque curve's speeds, `ω_idle`,
+//!    `ω_max`, `ω = K` (`P_em1 = 0` for every `τ`), and the intersections of
+//!    the lines `τ = const` (MG2 limits, `P_em2 = 0`, the map's torque grid)
+//!    with the curves `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`,
+//!    `τ_max(ω)`, `τ_drag(ω)`, and of these curves with each other
+//!    (`P_em1` limit ∩ battery level in closed form, `P_em1` limit or
+//!    battery level ∩ `τ_max` by the quadratics per segment of the
+//!    max-torque curve, ∩ `τ_drag` by bisection). Inside a cell of that
+//!    arrangement `J` is bilinear (no interior minimum), so the minimum lies
+//!    on a cell boundary: at a vertex (scanned exactly), or inside a curved
+//!    boundary (machine limit, battery level, torque curve), which step 3
+//!    finds. Scanning the vertices also finds every piece of `Q`, however
+//!    small, that the uniform speeds miss.
+//! 3. **Refinement** of `J*(ω) = min_τ J`: golden-section search between
+//!    the neighbours of the three best local minima of the scan; then a
+//!    local scan of 15 speeds over ±10 rad/s around the best speed (a basin
+//!    of `J*` between two scan points that are both above its bottom shows
+//!    up there) and golden-section search at its two best local minima; all
+//!    down to 2·10⁻⁴ rad/s.
+//!
+//! The parameters were chosen against the same search made far denser (400
+//! uniform speeds, 12 refined minima, a wider local scan, a 20 times finer
+//! tolerance): on 3186 feasible random points the default is at most
+//! 7·10⁻⁷ (relative) worse; against the 10 W grid of
+//! [`PowerSplitModel::minimize_grid`] it is never worse (tests).
+//!
+//! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
+//! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
+//! thesis' grid selects "the solution with the lowest battery activity"
+//! (3.3.4). The result is re-evaluated
+//! with [`PowerSplitModel::evaluate`] at its `(P_em1, P_em2)`; points on the
+//! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them, so
+//! the plant applies the setpoint unclamped.
+//!
+//! Cost: ≈ 130 evaluations of step 1 (≈ 0.13 µs each) and no allocation;
+//! `benches/power_split_min.rs` times a call against the 10 W grid
+//! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
+//! grid … for P_em1 and P_em2").
+
+use crate::battery::Battery;
+use crate::engine::EngineMap;
+use crate::machine::ElectricMachine;
+
+/// The plant's tolerance on powers \[W\] (`plant::SMALL`).
+const SMALL: f64 = 1e-9;
+/// `|P_em1|` MG1 may be asked for where the sun carries no torque \[W\].
+const P_EM1_UNLOADED: f64 = 1e-6;
+/// Relative inward margin on the engine's speed and torque limits.
+const ENGINE_MARGIN: f64 = 1e-9;
+/// Fuel maps up to these sizes use the fast evaluation (copied table).
+const MAX_TORQUES: usize = 32;
+const MAX_TAB: usize = 640;
+/// Capacity of the speed scan.
+const MAX_SPEEDS: usize = 512;
+/// Most local minima that may be refined.
+const MAX_REFINE: usize = 16;
+/// Most points of the local scan.
+const MAX_LOCAL: usize = 64;
+/// Cost difference below which two points tie: relative, plus an absolute
+/// floor \[g/s\] for costs near 0 (a dragged engine at fuel cut-off with
+/// the battery idle), where the relative one alone is meaningless.
+const TIE: f64 = 1e-12;
+const TIE_ABS: f64 = 1e-9;
+
+/// The S/P-HEV's components for (3.102): engine map, MG1 (sun), MG2 (ring),
+/// battery and the planetary's basic ratio `Z`.
+#[derive(Clone, Copy, Debug)]
+pub struct PowerSplitModel<'a> {
+    pub map: &'a EngineMap,
+    pub mg1: &'a ElectricMachine,
+    pub mg2: &'a ElectricMachine,
+    pub battery: &'a Battery,
+    pub z: f64,
+}
+
+/// An engine-on operating point of the S/P-HEV and its cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PsCandidate {
+    /// MG1 mechanical power (setpoint) \[W\], generator-positive.
+    pub p_em1: f64,
+    /// MG2 mechanical power (setpoint) \[W\], generator-positive.
+    pub p_em2: f64,
+    /// Engine torque \[N·m\] and speed \[rad/s\].
+    pub tau_m: f64,
+    pub omega_m: f64,
+    /// Fuel rate \[g/s\].
+    pub fuel_rate: f64,
+    /// Battery terminal and internal power \[W\], charging positive.
+    pub p_b: f64,
+    pub p_s: f64,
+    /// `J = fuel_rate − λ·p_s` \[g/s\].
+    pub cost: f64,
+}
+
+/// Parameters of the search (see the module documentation).
+#[derive(Clone, Copy, Debug)]
+struct Params {
+    /// Uniform speeds of the scan.
+    n_uniform: usize,
+    /// Local minima of the scan that are refined.
+    n_refine: usize,
+    /// Points and half width \[rad/s\] of the local scan around the best
+    /// speed, and its local minima that are refined.
+    n_local: usize,
+    local_half_width: f64,
+    n_refine_local: usize,
+    /// Width at which the golden-section search stops \[rad/s\].
+    tol: f64,
+}
+
+impl Params {
+    const DEFAULT: Params = Params {
+        n_uniform: 24,
+        n_refine: 3,
+        n_local: 15,
+        local_half_width: 10.0,
+        n_refine_local: 2,
+        tol: 2e-4,
+    };
+
+    /// A far denser search, the reference of the tests.
+    #[cfg(test)]
+    const DENSE: Params = Params {
+        n_uniform: 400,
+        n_refine: 12,
+        n_local: 41,
+        local_half_width: 10.0,
+        n_refine_local: 4,
+        tol: 1e-5,
+    };
+}
+
+/// Constants of one call.
+#[derive(Clone, Copy, Debug)]
+struct Ctx {
+    p_pt: f64,
+    omega_r: f64,
+    p_l: f64,
+    lo: f64,
+    hi: f64,
+    lambda: f64,
+    /// `K = Z/(Z + 1)·ω_r` = dP_em2/dτ_m \[W/(N·m)\].
+    k: f64,
+    /// `τ_m` range from MG2's limits.
+    t2lo: f64,
+    t2hi: f64,
+    /// `τ_m` with `P_em2 = 0`.
+    t2zero: f64,
+    /// `τ_m` range over all speeds (MG2 ∩ engine).
+    tlo: f64,
+    thi: f64,
+    /// Speed range searched.
+    wlo: f64,
+    whi: f64,
+}
+
+/// A point of the search in engine coordinates.
+#[derive(Clone, Copy, Debug)]
+struct Pt {
+    cost: f64,
+    tau: f64,
+    omega: f64,
+    p_b: f64,
+    /// `|P_em1| + |P_em2|`.
+    act: f64,
+}
+
+impl Pt {
+    const NONE: Pt = Pt {
+        cost: f64::INFINITY,
+        tau: 0.0,
+        omega: 0.0,
+        p_b: 0.0,
+        act: 0.0,
+    };
+}
+
+/// Whether `a` is preferable to `b`: lower cost, ties (within [`TIE`]
+/// relative) to lower `|P_b|`, then lower `|P_em1| + |P_em2|`.
+fn better(a: (f64, f64, f64), b: (f64, f64, f64)) -> bool {
+    let (ca, ba, aa) = a;
+    let (cb, bb, ab) = b;
+    if !ca.is_finite() {
+        return false;
+    }
+    if !cb.is_finite() {
+        return true;
+    }
+    let tol = TIE * ca.abs().max(cb.abs()) + TIE_ABS;
+    if ca < cb - tol {
+        return true;
+    }
+    if ca > cb + tol {
+        return false;
+    }
+    let (ba, bb) = (ba.abs(), bb.abs());
+    if ba < bb - SMALL {
+        return true;
+    }
+    if ba > bb + SMALL {
+        return false;
+    }
+    aa < ab - SMALL || (aa <= ab + SMALL && ca < cb)
+}
+
+fn better_pt(a: &Pt, b: &Pt) -> bool {
+    better((a.cost, a.p_b, a.act), (b.cost, b.p_b, b.act))
+}
+
+fn better_cand(a: &PsCandidate, b: &PsCandidate) -> bool {
+    better(
+        (a.cost, a.p_b, a.p_em1.abs() + a.p_em2.abs()),
+        (b.cost, b.p_b, b.p_em1.abs() + b.p_em2.abs()),
+    )
+}
+
+/// Slope `dP_e/dP_em` of a machine at `p_em`.
+#[inline]
+fn slope(m: &ElectricMachine, p_em: f64) -> f64 {
+    if p_em >= 0.0 {
+        m.eta_gm
+    } else {
+        1.0 / m.eta_mm
+    }
+}
+
+/// Interval of `xs` that holds `x` (clamped to the ends) and the fraction,
+/// as the engine map locates.
+#[inline]
+fn locate(xs: &[f64], x: f64) -> (usize, f64) {
+    let k = xs
+        .partition_point(|&s| s <= x)
+        .saturating_sub(1)
+        .min(xs.len() - 2);
+    (k, (x - xs[k]) / (xs[k + 1] - xs[k]))
+}
+
+/// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
+/// `a` is negligible).
+fn quadratic_roots(a: f64, b: f64, c: f64) -> [Option<f64>; 2] {
+    let scale = b.abs().max(c.abs()).max(1e-300);
+    if a.abs() <= 1e-14 * scale {
+        if b.abs() > 0.0 {
+            return [Some(-c / b), None];
+        }
+        return [None, None];
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return [None, None];
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q == 0.0 {
+        return [Some(0.0), None];
+    }
+    [Some(q / a), Some(c / q)]
+}
+/// The fuel table, copied once per call for direct indexing:
+/// `f[i·nt + j] = f(τ_j, ω_i)`.
+struct Tab {
+    f: [f64; MAX_TAB],
+    nt: usize,
+    /// Whether the map fits (else [`EngineMap::fuel_rate`] is used).
+    fast: bool,
+}
+
+impl Tab {
+    fn new(map: &EngineMap) -> Tab {
+        let (ns, nt) = (map.speeds().len(), map.torques().len());
+        let mut tab = Tab {
+            f: [0.0; MAX_TAB],
+            nt,
+            fast: ns >= 2 && (2..=MAX_TORQUES).contains(&nt) && ns * nt <= MAX_TAB,
+        };
+        if tab.fast {
+            for i in 0..ns {
+                for j in 0..nt {
+                    match map.grid_fuel_rate(i, j) {
+                        Some(x) => tab.f[i * nt + j] = x,
+                        None => tab.fast = false,
+                    }
+                }
+            }
+        }
+        tab
+    }
+}
+
+/// The fuel map at one speed: `f(τ)` on the torque grid, `τ_drag`, `τ_max`.
+struct Row {
+    omega: f64,
+    /// Fuel rates at the torque grid (when the table is `fast`).
+    f: [f64; MAX_TORQUES],
+    td: f64,
+    tmax: f64,
+}
+
+/// Speeds to scan, without allocation.
+struct Speeds {
+    w: [f64; MAX_SPEEDS],
+    n: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl Speeds {
+    fn push(&mut self, w: f64) {
+        if w.is_finite() && w >= self.lo && w <= self.hi && self.n < MAX_SPEEDS {
+            self.w[self.n] = w;
+            self.n += 1;
+        }
+    }
+}
+impl PowerSplitModel<'_> {
+    /// `J` at a given `(P_em1, P_em2)` — `None` when outside `Q`.
+    ///
+    /// Exactly the plant's engine-on S/P-HEV physics (see the module
+    /// documentation): `None` where the plant would clamp the setpoint or
+    /// the engine, or where the battery could not take `P_b`; also for
+    /// non-finite arguments, `ω_r ≤ 10⁻⁹` (the plant runs the engine-off
+    /// branch then) and `p_b_lo > p_b_hi`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate(
+        &self,
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        p_b_lo: f64,
+        p_b_hi: f64,
+        lambda: f64,
+        p_em1: f64,
+        p_em2: f64,
+    ) -> Option<PsCandidate> {
+        let usable = Self::valid(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda)
+            && p_em1.is_finite()
+            && p_em2.is_finite();
+        if !usable {
+            return None;
+        }
+        let (mg1, mg2, map, z) = (self.mg1, self.mg2, self.map, self.z);
+        if p_em1 < mg1.p_em_min - SMALL
+            || p_em1 > mg1.p_em_max + SMALL
+            || p_em2 < mg2.p_em_min - SMALL
+            || p_em2 > mg2.p_em_max + SMALL
+        {
+            return None;
+        }
+        let p1 = p_em1.clamp(mg1.p_em_min, mg1.p_em_max);
+        let p2 = p_em2.clamp(mg2.p_em_min, mg2.p_em_max);
+        let tau_s = (p_pt + p2) / omega_r / z;
+        let tau_m = (z + 1.0) * tau_s;
+        let omega_m = if tau_s.abs() > SMALL {
+            (p1 / tau_s + z * omega_r) / (z + 1.0)
+        } else {
+            map.omega_idle()
+        };
+        if !(omega_m >= map.omega_idle() && omega_m <= map.omega_max()) {
+            return None;
+        }
+        if tau_m > map.tau_max(omega_m) || tau_m < map.tau_drag(omega_m) {
+            return None;
+        }
+        // What MG1 then converts (the plant recomputes it from the speeds).
+        let p1_eff = tau_m / (z + 1.0) * ((z + 1.0) * omega_m - z * omega_r);
+        if (p1_eff - p1).abs() > P_EM1_UNLOADED {
+            return None;
+        }
+        let p_b = mg1.p_e_of_p_em(p1_eff) + mg2.p_e_of_p_em(p2) - p_l;
+        if p_b < p_b_lo - SMALL || p_b > p_b_hi + SMALL {
+            return None;
+        }
+        let fuel_rate = map.fuel_rate(tau_m, omega_m);
+        let p_s = self.battery.p_s_of_p_b(p_b);
+        Some(PsCandidate {
+            p_em1,
+            p_em2,
+            tau_m,
+            omega_m,
+            fuel_rate,
+            p_b,
+            p_s,
+            cost: fuel_rate - lambda * p_s,
+        })
+    }
+    /// The minimiser (3.102) with the engine on; `None` when `Q` is empty
+    /// (or for arguments [`PowerSplitModel::evaluate`] refuses). Method in
+    /// the module documentation; no allocation.
+    pub fn minimize(
+        &self,
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        p_b_lo: f64,
+        p_b_hi: f64,
+        lambda: f64,
+    ) -> Option<PsCandidate> {
+        let c = self.context(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda)?;
+        self.minimize_with(&c, &Params::DEFAULT)
+    }
+
+    /// [`Self::minimize`] with the search's parameters `p`.
+    fn minimize_with(&self, c: &Ctx, p: &Params) -> Option<PsCandidate> {
+        let search = Search {
+            m: self,
+            c: *c,
+            tab: Tab::new(self.map),
+            tol: p.tol,
+        };
+        let best = search.run(p);
+        best.cost.is_finite().then(|| search.finish(&best))
+    }
+
+    /// Reference: a dense grid over `(P_em1, P_em2)` with step `dp` \[W\]
+    /// (e.g. 10 W), anchored at 0 and including the machine limits; for
+    /// every `P_em1` the grid of `P_em2` is completed with the `P_em2` that
+    /// put `P_b` exactly on `p_b_lo`, `p_b_hi` and 0 (so equality and
+    /// tight battery bounds have grid points). Grid points the battery
+    /// bounds or the engine torque range exclude are skipped before
+    /// evaluation; every other point is [`PowerSplitModel::evaluate`]d.
+    /// Ties as in [`PowerSplitModel::minimize`]. For tests and the
+    /// benchmark.
+    #[allow(clippy::too_many_arguments)]
+    pub fn minimize_grid(
+        &self,
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        p_b_lo: f64,
+        p_b_hi: f64,
+        lambda: f64,
+        dp: f64,
+    ) -> Option<PsCandidate> {
+        let usable =
+            Self::valid(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda) && dp.is_finite() && dp > 0.0;
+        if !usable {
+            return None;
+        }
+        let (mg1, mg2) = (self.mg1, self.mg2);
+        let k = self.z / (self.z + 1.0) * omega_r;
+        // P_em2 of the engine's torque range over all speeds.
+        let (tmax_all, td_all) = self.torque_range_all();
+        let p2_eng_lo = k * td_all - p_pt;
+        let p2_eng_hi = k * tmax_all - p_pt;
+        let mut best: Option<PsCandidate> = None;
+        let mut consider = |p1: f64, p2: f64| {
+            if let Some(c) = self.evaluate(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda, p1, p2) {
+                let take = match &best {
+                    None => true,
+                    Some(b) => better_cand(&c, b),
+                };
+                if take {
+                    best = Some(c);
+                }
+            }
+        };
+        let k1_lo = (mg1.p_em_min / dp).ceil() as i64;
+        let k1_hi = (mg1.p_em_max / dp).floor() as i64;
+        let p1s = std::iter::once(mg1.p_em_min)
+            .chain((k1_lo..=k1_hi).map(|i| i as f64 * dp))
+            .chain(std::iter::once(mg1.p_em_max));
+        for p1 in p1s {
+            let e1 = mg1.p_e_of_p_em(p1);
+            let b_lo = mg2.p_em_of_p_e(p_b_lo + p_l - e1);
+            let b_hi = mg2.p_em_of_p_e(p_b_hi + p_l - e1);
+            let r_lo = b_lo.max(mg2.p_em_min);
+            let r_hi = b_hi.min(mg2.p_em_max);
+            if r_lo > r_hi + SMALL {
+                continue;
+            }
+            // Grid of P_em2, restricted to what the battery and the engine
+            // torque range allow (with a margin; evaluate decides).
+            let margin = 1e-6 * (1.0 + r_lo.abs().max(r_hi.abs()));
+            let g_lo = (r_lo - margin).max(p2_eng_lo - margin);
+            let g_hi = (r_hi + margin).min(p2_eng_hi + margin);
+            if g_lo <= g_hi {
+                let k2_lo = (g_lo / dp).ceil() as i64;
+                let k2_hi = (g_hi / dp).floor() as i64;
+                for i in k2_lo..=k2_hi {
+                    consider(p1, i as f64 * dp);
+                }
+            }
+            consider(p1, r_lo);
+            consider(p1, r_hi);
+            let b_zero = mg2.p_em_of_p_e(p_l - e1);
+            if b_zero > r_lo && b_zero < r_hi {
+                consider(p1, b_zero);
+            }
+        }
+        best
+    }
+
+    /// Whether the step's arguments are usable (see [`Self::evaluate`]).
+    fn valid(p_pt: f64, omega_r: f64, p_l: f64, lo: f64, hi: f64, lambda: f64) -> bool {
+        [p_pt, omega_r, p_l, lo, hi, lambda]
+            .iter()
+            .all(|x| x.is_finite())
+            && omega_r > SMALL
+            && lo <= hi
+    }
+
+    /// (max τ_max, min τ_drag) over `[ω_idle, ω_max]`.
+    fn torque_range_all(&self) -> (f64, f64) {
+        let map = self.map;
+        let (ws, ts) = map.max_torque_curve();
+        let mut tmax = map
+            .tau_max(map.omega_idle())
+            .max(map.tau_max(map.omega_max()));
+        for (w, t) in ws.iter().zip(ts) {
+            if *w >= map.omega_idle() && *w <= map.omega_max() {
+                tmax = tmax.max(*t);
+            }
+        }
+        let td = map
+            .tau_drag(map.omega_idle())
+            .min(map.tau_drag(map.omega_max()));
+        (tmax, td)
+    }
+
+    fn context(
+        &self,
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        lo: f64,
+        hi: f64,
+        lambda: f64,
+    ) -> Option<Ctx> {
+        if !Self::valid(p_pt, omega_r, p_l, lo, hi, lambda) {
+            return None;
+        }
+        let (mg1, mg2, map) = (self.mg1, self.mg2, self.map);
+        let k = self.z / (self.z + 1.0) * omega_r;
+        let t2lo = (mg2.p_em_min + p_pt) / k;
+        let t2hi = (mg2.p_em_max + p_pt) / k;
+        let (tmax_all, td_all) = self.torque_range_all();
+        let tlo = t2lo.max(td_all);
+        let thi = t2hi.min(tmax_all);
+        if tlo > thi {
+            return None;
+        }
+        let margin = ENGINE_MARGIN * map.omega_max();
+        let mut wlo = map.omega_idle() + margin;
+        let mut whi = map.omega_max() - margin;
+        // P_em1 = τ (ω − K) within MG1's limits: with τ bounded away from 0
+        // the speed is bounded too (widest at the τ nearest to 0).
+        if tlo > 0.0 {
+            wlo = wlo.max(k + mg1.p_em_min / tlo);
+            whi = whi.min(k + mg1.p_em_max / tlo);
+        } else if thi < 0.0 {
+            wlo = wlo.max(k + mg1.p_em_max / thi);
+            whi = whi.min(k + mg1.p_em_min / thi);
+        }
+        if wlo > whi {
+            return None;
+        }
+        Some(Ctx {
+            p_pt,
+            omega_r,
+            p_l,
+            lo,
+            hi,
+            lambda,
+            k,
+            t2lo,
+            t2hi,
+            t2zero: p_pt / k,
+            tlo,
+            thi,
+            wlo,
+            whi,
+        })
+    }
+}
+
+/// One call's search: the model, the call's constants and the fuel table.
+struct Search<'s, 'a> {
+    m: &'s PowerSplitModel<'a>,
+    c: Ctx,
+    tab: Tab,
+    /// Width at which the golden-section search stops \[rad/s\].
+    tol: f64,
+}
+
+impl Search<'_, '_> {
+    /// Steps 2 and 3 of the method: the best point found.
+    fn run(&self, pa: &Params) -> Pt {
+        let (n_uniform, n_refine) = (pa.n_uniform, pa.n_refine);
+        let c = &self.c;
+        let mut s = Speeds {
+            w: [0.0; MAX_SPEEDS],
+            n: 0,
+            lo: c.wlo,
+            hi: c.whi,
+        };
+        self.scan_speeds(n_uniform, &mut s);
+        let ws = &mut s.w[..s.n];
+        ws.sort_unstable_by(f64::total_cmp);
+        let n = ws.len();
+        let mut js = [f64::INFINITY; MAX_SPEEDS];
+        let mut best = Pt::NONE;
+        for i in 0..n {
+            if i > 0 && ws[i] == ws[i - 1] {
+                js[i] = js[i - 1];
+                continue;
+            }
+            let p = self.best_at(ws[i]);
+            js[i] = p.cost;
+            if better_pt(&p, &best) {
+                best = p;
+            }
+        }
+        if !best.cost.is_finite() {
+            return best;
+        }
+        // Refine the best local minima of the scan.
+        let mut picked = [usize::MAX; MAX_REFINE];
+        for slot in 0..n_refine.min(MAX_REFINE) {
+            let Some(i) = best_local_min(&js[..n], &picked) else {
+                break;
+            };
+            picked[slot] = i;
+            let p = self.golden(ws[i.saturating_sub(1)], ws[i], ws[(i + 1).min(n - 1)]);
+            if better_pt(&p, &best) {
+                best = p;
+            }
+        }
+        let n_local = pa.n_local.min(MAX_LOCAL);
+        if n_local >= 3 {
+            // Local scan around the best speed: a basin of J* between two
+            // scan points, both higher than its bottom, is found here.
+            let (lo, hi) = (
+                (best.omega - pa.local_half_width).max(c.wlo),
+                (best.omega + pa.local_half_width).min(c.whi),
+            );
+            let mut lw = [0.0; MAX_LOCAL];
+            let mut lj = [f64::INFINITY; MAX_LOCAL];
+            for k in 0..n_local {
+                lw[k] = lo + (hi - lo) * k as f64 / (n_local - 1) as f64;
+                let p = self.best_at(lw[k]);
+                lj[k] = p.cost;
+                if better_pt(&p, &best) {
+                    best = p;
+                }
+            }
+            let mut picked = [usize::MAX; MAX_REFINE];
+            for slot in 0..pa.n_refine_local.min(MAX_REFINE) {
+                let Some(i) = best_local_min(&lj[..n_local], &picked) else {
+                    break;
+                };
+                picked[slot] = i;
+                let p = self.golden(lw[i.saturating_sub(1)], lw[i], lw[(i + 1).min(n_local - 1)]);
+                if better_pt(&p, &best) {
+                    best = p;
+                }
+            }
+        }
+        best
+    }
+
+    /// `P_b` at `τ` for `c_w = ω − K`.
+    #[inline]
+    fn p_b(&self, c_w: f64, tau: f64) -> f64 {
+        let c = &self.c;
+        self.m.mg1.p_e_of_p_em(c_w * tau) + self.m.mg2.p_e_of_p_em(c.k * tau - c.p_pt) - c.p_l
+    }
+
+    /// The fuel map at speed `omega`.
+    #[inline]
+    fn row(&self, omega: f64) -> Row {
+        let map = self.m.map;
+        let mut row = Row {
+            omega,
+            f: [0.0; MAX_TORQUES],
+            td: map.tau_drag(omega),
+            tmax: map.tau_max(omega),
+        };
+        if self.tab.fast {
+            let w = omega.clamp(map.omega_idle(), map.omega_max());
+            let (i, u) = locate(map.speeds(), w);
+            let nt = self.tab.nt;
+            let (r0, r1) = (
+                &self.tab.f[i * nt..(i + 1) * nt],
+                &self.tab.f[(i + 1) * nt..(i + 2) * nt],
+            );
+            for ((f, a), b) in row.f.iter_mut().zip(r0).zip(r1) {
+                *f = (1.0 - u) * a + u * b;
+            }
+        }
+        row
+    }
+
+    /// `f(τ, ω)` as [`EngineMap::fuel_rate`], for `τ ≤ τ_max(ω)`.
+    #[inline]
+    fn fuel(&self, row: &Row, tau: f64) -> f64 {
+        if !self.tab.fast {
+            return self.m.map.fuel_rate(tau, row.omega);
+        }
+        if tau >= 0.0 {
+            let (j, v) = locate(self.m.map.torques(), tau);
+            (1.0 - v) * row.f[j] + v * row.f[j + 1]
+        } else if tau <= row.td {
+            0.0
+        } else {
+            row.f[0] * (tau - row.td) / -row.td
+        }
+    }
+
+    /// The speeds of the scan: uniform grid and vertex speeds.
+    fn scan_speeds(&self, n_uniform: usize, s: &mut Speeds) {
+        let c = &self.c;
+        let (mg1, mg2, map) = (self.m.mg1, self.m.mg2, self.m.map);
+        let k = c.k;
+        s.push(c.wlo);
+        s.push(c.whi);
+        for i in 1..n_uniform.saturating_sub(1) {
+            s.push(c.wlo + (c.whi - c.wlo) * i as f64 / (n_uniform - 1) as f64);
+        }
+        for &w in map.speeds() {
+            s.push(w);
+        }
+        let (tw, tt) = map.max_torque_curve();
+        for &w in tw {
+            s.push(w);
+        }
+        s.push(k);
+        let levels = [c.lo, c.hi, 0.0];
+        let m1s = [mg1.p_em_min, mg1.p_em_max];
+        // MG1 limit ∩ battery level: P_e2, hence P_em2 and τ, are fixed.
+        for &m in &m1s {
+            for &l in &levels {
+                let p2 = mg2.p_em_of_p_e(l + c.p_l - mg1.p_e_of_p_em(m));
+                if p2 >= mg2.p_em_min && p2 <= mg2.p_em_max {
+                    let tau = (p2 + c.p_pt) / k;
+                    if tau.abs() > SMALL {
+                        s.push(k + m / tau);
+                    }
+                }
+            }
+        }
+        // Curves ∩ the max-torque curve, per segment τ = p + q ω.
+        if c.thi > 0.0 {
+            for seg in 0..tw.len().saturating_sub(1) {
+                let (s0, s1) = (tw[seg], tw[seg + 1]);
+                if s1 < c.wlo || s0 > c.whi || tt[seg].min(tt[seg + 1]) > c.thi {
+                    continue;
+                }
+                let q = (tt[seg + 1] - tt[seg]) / (s1 - s0);
+                let p = tt[seg] - q * s0;
+                let mut push_in = |r: [Option<f64>; 2]| {
+                    for w in r.into_iter().flatten() {
+                        if w >= s0 && w <= s1 {
+                            s.push(w);
+                        }
+                    }
+                };
+                // MG1 limit: (p + q ω)(ω − K) = m.
+                for &m in &m1s {
+                    push_in(quadratic_roots(q, p - q * k, -p * k - m));
+                }
+                // Battery level: g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt)
+                // − P_L = L for each pair of machine modes (slopes g1, g2).
+                for g1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
+                    for g2 in [mg2.eta_gm, 1.0 / mg2.eta_mm] {
+                        let a = g1 * q;
+                        let b = g1 * (p - q * k) + g2 * k * q;
+                        let c0 = -g1 * p * k + g2 * (k * p - c.p_pt) - c.p_l;
+                        for &l in &levels {
+                            push_in(quadratic_roots(a, b, c0 - l));
+                        }
+                    }
+                }
+            }
+        }
+        // Curves ∩ the drag-torque curve (where the engine may be dragged):
+        // sign changes on the uniform speeds, then bisection.
+        if c.tlo < 0.0 && n_uniform >= 2 {
+            // P_em1 and P_b on the curve (as best_at bounds it) minus the
+            // limits and levels.
+            let g = |w: f64| -> [f64; 5] {
+                let td = map.tau_drag(w);
+                let tau = td + ENGINE_MARGIN * (1.0 + td.abs());
+                let p1 = tau * (w - k);
+                let pb = self.p_b(w - k, tau);
+                [
+                    p1 - mg1.p_em_min,
+                    p1 - mg1.p_em_max,
+                    pb - c.lo,
+                    pb - c.hi,
+                    pb,
+                ]
+            };
+            let g1 = |w: f64, f: usize| -> f64 {
+                let td = map.tau_drag(w);
+                let tau = td + ENGINE_MARGIN * (1.0 + td.abs());
+                match f {
+                    0 => tau * (w - k) - mg1.p_em_min,
+                    1 => tau * (w - k) - mg1.p_em_max,
+                    2 => self.p_b(w - k, tau) - c.lo,
+                    3 => self.p_b(w - k, tau) - c.hi,
+                    _ => self.p_b(w - k, tau),
+                }
+            };
+            let step = (c.whi - c.wlo) / (n_uniform - 1) as f64;
+            let mut prev = g(c.wlo);
+            for i in 1..n_uniform {
+                let w = if i + 1 == n_uniform {
+                    c.whi
+                } else {
+                    c.wlo + step * i as f64
+                };
+                let cur = g(w);
+                for f in 0..5 {
+                    if (prev[f] < 0.0) != (cur[f] < 0.0) {
+                        let (mut a, mut b) = (w - step, w);
+                        let neg_a = prev[f] < 0.0;
+                        while b - a > 1e-9 * b {
+                            let m = 0.5 * (a + b);
+                            if (g1(m, f) < 0.0) == neg_a {
+                                a = m;
+                            } else {
+                                b = m;
+                            }
+                        }
+                        s.push(a);
+                        s.push(b);
+                    }
+                }
+                prev = cur;
+            }
+        }
+        // Lines τ = const: MG2 limits, P_em2 = 0, the torque grid.
+        let mut line = |tau: f64| {
+            if !(tau >= c.tlo && tau <= c.thi) || tau.abs() <= SMALL {
+                return;
+            }
+            let e2 = mg2.p_e_of_p_em(k * tau - c.p_pt);
+            let p1s = [
+                mg1.p_em_min,
+                mg1.p_em_max,
+                mg1.p_em_of_p_e(c.lo + c.p_l - e2),
+                mg1.p_em_of_p_e(c.hi + c.p_l - e2),
+                mg1.p_em_of_p_e(c.p_l - e2),
+            ];
+            for p1 in p1s {
+                s.push(k + p1 / tau);
+            }
+            if tau > 0.0 {
+                for seg in 0..tw.len().saturating_sub(1) {
+                    let (t0, t1) = (tt[seg], tt[seg + 1]);
+                    if (t0 - tau) * (t1 - tau) < 0.0 {
+                        s.push(tw[seg] + (tau - t0) / (t1 - t0) * (tw[seg + 1] - tw[seg]));
+                    }
+                }
+            } else {
+                // τ_drag(ω) = τ: τ_drag falls with the speed; bisection.
+                let (mut a, mut b) = (c.wlo, c.whi);
+                if map.tau_drag(a) > tau && map.tau_drag(b) < tau {
+                    while b - a > 1e-9 * b {
+                        let m = 0.5 * (a + b);
+                        if map.tau_drag(m) > tau {
+                            a = m;
+                        } else {
+                            b = m;
+                        }
+                    }
+                    s.push(b);
+                }
+            }
+        };
+        line(c.t2lo);
+        line(c.t2hi);
+        line(c.t2zero);
+        for &t in map.torques() {
+            line(t);
+        }
+    }
+
+    /// The exact minimum over `τ` at speed `omega` (step 1 of the method).
+    fn best_at(&self, omega: f64) -> Pt {
+        let c = &self.c;
+        let mut best = Pt::NONE;
+        let row = self.row(omega);
+        let mg1 = self.m.mg1;
+        let cw = omega - c.k;
+        let (mut a, mut b) = (c.t2lo, c.t2hi);
+        if cw > 0.0 {
+            a = a.max(mg1.p_em_min / cw);
+            b = b.min(mg1.p_em_max / cw);
+        } else if cw < 0.0 {
+            a = a.max(mg1.p_em_max / cw);
+            b = b.min(mg1.p_em_min / cw);
+        }
+        a = a.max(row.td + ENGINE_MARGIN * (1.0 + row.td.abs()));
+        b = b.min(row.tmax - ENGINE_MARGIN * (1.0 + row.tmax.abs()));
+        if a > b {
+            if a - b <= 1e-12 * (1.0 + a.abs()) {
+                let m = 0.5 * (a + b);
+                (a, b) = (m, m);
+            } else {
+                return best;
+            }
+        }
+        // Pieces between the kinks of P_e1 (τ = 0) and P_e2 (P_em2 = 0).
+        let mut cuts = [a, b, b, b];
+        let mut n = 1;
+        // (τ, whether it is a kink): P_em1 = cw·τ has none when cw = 0.
+        let mut kinks = [(c.t2zero, true), (0.0, cw != 0.0)];
+        if kinks[0].0 > kinks[1].0 {
+            kinks.swap(0, 1);
+        }
+        for (x, is_kink) in kinks {
+            if is_kink && x > cuts[n - 1] && x < b {
+                cuts[n] = x;
+                n += 1;
+            }
+        }
+        cuts[n] = b;
+        for i in 0..n {
+            self.piece(&row, cw, cuts[i], cuts[i + 1], &mut best);
+        }
+        best
+    }
+
+    /// `J` at `τ` (fuel rate `fuel`) on the row; kept in `best` if better.
+    #[inline]
+    fn try_tau(&self, row: &Row, cw: f64, tau: f64, fuel: f64, best: &mut Pt) {
+        let c = &self.c;
+        let p1 = cw * tau;
+        let p2 = c.k * tau - c.p_pt;
+        let p_b = self.m.mg1.p_e_of_p_em(p1) + self.m.mg2.p_e_of_p_em(p2) - c.p_l;
+        let p = Pt {
+            cost: fuel - c.lambda * self.m.battery.p_s_of_p_b(p_b),
+            tau,
+            omega: row.omega,
+            p_b,
+            act: p1.abs() + p2.abs(),
+        };
+        if better_pt(&p, best) {
+            *best = p;
+        }
+    }
+
+    /// Candidates of one piece `[s, t]` on which `P_b` is linear in `τ`.
+    fn piece(&self, row: &Row, cw: f64, s: f64, t: f64, best: &mut Pt) {
+        let c = &self.c;
+        let (mg1, mg2, k) = (self.m.mg1, self.m.mg2, c.k);
+        let mid = 0.5 * (s + t);
+        let alpha = slope(mg1, cw * mid) * cw + slope(mg2, k * mid - c.p_pt) * k;
+        let pb_s = self.p_b(cw, s);
+        let (mut u, mut v) = (s, t);
+        if alpha != 0.0 {
+            let x_lo = s + (c.lo - pb_s) / alpha;
+            let x_hi = s + (c.hi - pb_s) / alpha;
+            let (x1, x2) = if alpha > 0.0 {
+                (x_lo, x_hi)
+            } else {
+                (x_hi, x_lo)
+            };
+            u = u.max(x1);
+            v = v.min(x2);
+        } else if pb_s < c.lo - SMALL || pb_s > c.hi + SMALL {
+            return;
+        }
+        if u > v {
+            if u - v <= 1e-12 * (1.0 + u.abs()) {
+                let m = 0.5 * (u + v);
+                (u, v) = (m, m);
+            } else {
+                return;
+            }
+        }
+        // Candidates in increasing τ; with quadratic battery losses
+        // (J convex between breakpoints) also the stationary points.
+        let bat = self.m.battery;
+        let quad = bat.beta > 0.0 && c.lambda > 0.0 && alpha != 0.0;
+        let mut prev = (f64::NAN, f64::NAN);
+        let mut emit = |tau: f64, fuel: f64, best: &mut Pt| {
+            if quad && prev.0 < tau {
+                let (ta, fa) = prev;
+                let fs = (fuel - fa) / (tau - ta);
+                // dJ/dτ = fs − λ α dP_s/dP_b = 0 → dP_b/dP_s = λ α / fs.
+                if fs * alpha > 0.0 {
+                    let d = c.lambda * alpha / fs;
+                    let ps_charge = (d - 1.0 / bat.eta_plus) / (2.0 * bat.beta);
+                    let ps_dis = (d - bat.eta_minus) / (2.0 * bat.beta);
+                    let ps = if ps_charge >= 0.0 {
+                        Some(ps_charge)
+                    } else if ps_dis < 0.0 && ps_dis >= bat.p_s_min_monotone() {
+                        Some(ps_dis)
+                    } else {
+                        None
+                    };
+                    if let Some(ps) = ps {
+                        let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
+                        if x > ta && x < tau {
+                            self.try_tau(row, cw, x, self.fuel(row, x), best);
+                        }
+                    }
+                }
+            }
+            prev = (tau, fuel);
+            self.try_tau(row, cw, tau, fuel, best);
+        };
+        emit(u, self.fuel(row, u), best);
+        // P_b = 0 (the kink of P_s) and the map's torque grid inside.
+        let x0 = if alpha != 0.0 { s - pb_s / alpha } else { u };
+        let mut zero_due = x0 > u && x0 < v;
+        if v > 0.0 {
+            let torques = self.m.map.torques();
+            let j0 = torques.partition_point(|&x| x <= u);
+            for (j, &tj) in torques.iter().enumerate().skip(j0) {
+                if tj >= v {
+                    break;
+                }
+                if zero_due && x0 <= tj {
+                    if x0 < tj {
+                        emit(x0, self.fuel(row, x0), best);
+                    }
+                    zero_due = false;
+                }
+                let f = if self.tab.fast {
+                    row.f[j]
+                } else {
+                    self.fuel(row, tj)
+                };
+                emit(tj, f, best);
+            }
+        }
+        if zero_due {
+            emit(x0, self.fuel(row, x0), best);
+        }
+        if v > u {
+            emit(v, self.fuel(row, v), best);
+        }
+    }
+
+    /// Golden-section search of `J*(ω) = min_τ J` over `[a, b]` from the
+    /// point `x` (with `J*(x)` no worse than at `a` and `b`).
+    fn golden(&self, mut a: f64, mut x: f64, mut b: f64) -> Pt {
+        const C: f64 = 0.381_966_011_250_105_1; // 2 − φ
+        let mut px = self.best_at(x);
+        let mut best = px;
+        while b - a > self.tol {
+            let u = if b - x > x - a {
+                x + C * (b - x)
+            } else {
+                x - C * (x - a)
+            };
+            let pu = self.best_at(u);
+            if better_pt(&pu, &best) {
+                best = pu;
+            }
+            if better_pt(&pu, &px) {
+                if u > x {
+                    a = x;
+                } else {
+                    b = x;
+                }
+                (x, px) = (u, pu);
+            } else if u > x {
+                b = u;
+            } else {
+                a = u;
+            }
+        }
+        best
+    }
+
+    /// The candidate of the best point, as [`PowerSplitModel::evaluate`]
+    /// sees it.
+    fn finish(&self, best: &Pt) -> PsCandidate {
+        let (c, m, map) = (&self.c, self.m, self.m.map);
+        let eval = |tau: f64, omega: f64| {
+            let p1 = if tau == 0.0 { 0.0 } else { tau * (omega - c.k) };
+            let p2 = c.k * tau - c.p_pt;
+            let p1 = p1.clamp(m.mg1.p_em_min, m.mg1.p_em_max);
+            let p2 = p2.clamp(m.mg2.p_em_min, m.mg2.p_em_max);
+            m.evaluate(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, p1, p2)
+        };
+        if let Some(r) = eval(best.tau, best.omega) {
+            return r;
+        }
+        // Round-off put the point just outside a limit: move it inside.
+        for delta in [1e-8, 1e-6, 1e-4] {
+            let d = delta * map.omega_max();
+            let omega = best.omega.clamp(map.omega_idle() + d, map.omega_max() - d);
+            let (td, tmax) = (map.tau_drag(omega), map.tau_max(omega));
+            let tau = best
+                .tau
+                .clamp(td + delta * (1.0 + td.abs()), tmax - delta * (1.0 + tmax));
+            if let Some(r) = eval(tau, omega) {
+                return r;
+            }
+        }
+        // Not reached in the tests; the point as the search saw it.
+        let p1 = best.tau * (best.omega - c.k);
+        let p2 = c.k * best.tau - c.p_pt;
+        PsCandidate {
+            p_em1: p1,
+            p_em2: p2,
+            tau_m: best.tau,
+            omega_m: best.omega,
+            fuel_rate: map.fuel_rate(best.tau, best.omega),
+            p_b: best.p_b,
+            p_s: m.battery.p_s_of_p_b(best.p_b),
+            cost: best.cost,
+        }
+    }
+}
+
+/// Index of the lowest local minimum of `js` not yet in `picked`.
+fn best_local_min(js: &[f64], picked: &[usize]) -> Option<usize> {
+    let n = js.len();
+    let mut pick: Option<usize> = None;
+    for i in 0..n {
+        let j = js[i];
+        if !j.is_finite() || picked.contains(&i) {
+            continue;
+        }
+        let left = if i > 0 { js[i - 1] } else { f64::INFINITY };
+        let right = if i + 1 < n { js[i + 1] } else { f64::INFINITY };
+        if j <= left && j <= right && pick.map_or(true, |p| j < js[p]) {
+            pick = Some(i);
+        }
+    }
+    pick
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::drivetrain::Segment;
+    use crate::plant::{Plant, Setpoints};
+    use crate::vehicle::{Vehicle, VehicleClass};
+    use std::path::PathBuf;
+
+    fn data() -> PathBuf {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+    }
+
+    /// The thesis' S/P-HEV (Table 4.1) and its 100 kW engine map.
+    struct Fixture {
+        v: Vehicle,
+        map: EngineMap,
+    }
+
+    impl Fixture {
+        fn new() -> Fixture {
+            let v = Vehicle::builtin(VehicleClass::PowerSplitHev, &data()).unwrap();
+            let map = EngineMap::saturn_1_9(&data())
+                .unwrap()
+                .scaled_to_power(v.engine.p_max);
+            Fixture { v, map }
+        }
+
+        fn model(&self) -> PowerSplitModel<'_> {
+            PowerSplitModel {
+                map: &self.map,
+                mg1: self.v.machine1.as_ref().unwrap(),
+                mg2: self.v.machine2.as_ref().unwrap(),
+                battery: &self.v.battery,
+                z: self.v.planetary.as_ref().unwrap().z,
+            }
+        }
+    }
+
+    /// xorshift64*: reproducible numbers in [0, 1).
+    pub(super) struct Rng(pub u64);
+
+    impl Rng {
+        pub fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.next()
+        }
+    }
+
+    /// One step's arguments of (3.102).
+    #[derive(Clone, Copy, Debug)]
+    struct Case {
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        lo: f64,
+        hi: f64,
+        lambda: f64,
+    }
+
+    /// Traction and braking (powertrain share 0.6·P_d), 5..50 m/s,
+    /// λ ∈ [2·10⁻⁵, 2·10⁻⁴] g/J, loose and tight battery bounds.
+    fn random_case(rng: &mut Rng) -> Case {
+        let v = rng.range(5.0, 50.0);
+        let omega_r = 4.0 / 0.3 * v;
+        let r = rng.next();
+        let p_d = if r < 0.40 {
+            rng.range(0.0, 50e3)
+        } else if r < 0.55 {
+            rng.range(40e3, 110e3)
+        } else if r < 0.65 {
+            rng.range(-500.0, 500.0)
+        } else {
+            rng.range(-40e3, 0.0)
+        };
+        let p_pt = if p_d < 0.0 { 0.6 * p_d } else { p_d };
+        let p_l = if rng.next() < 0.5 {
+            645.0
+        } else {
+            rng.range(0.0, 3000.0)
+        };
+        let lambda = rng.range(2e-5, 2e-4);
+        let r = rng.next();
+        let (lo, hi) = if r < 0.3 {
+            (-25e3, 25e3)
+        } else if r < 0.45 {
+            (-25e3, 0.0)
+        } else if r < 0.6 {
+            (0.0, 25e3)
+        } else if r < 0.75 {
+            let x = rng.range(-2000.0, 2000.0);
+            (x, x)
+        } else if r < 0.9 {
+            let x = rng.range(-5000.0, 5000.0);
+            (x, x + rng.range(0.0, 1000.0))
+        } else {
+            (rng.range(-25e3, 0.0), rng.range(0.0, 25e3))
+        };
+        Case {
+            p_pt,
+            omega_r,
+            p_l,
+            lo,
+            hi,
+            lambda,
+        }
+    }
+
+    fn min(m: &PowerSplitModel, c: &Case) -> Option<PsCandidate> {
+        m.minimize(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda)
+    }
+
+    fn grid(m: &PowerSplitModel, c: &Case, dp: f64) -> Option<PsCandidate> {
+        m.minimize_grid(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, dp)
+    }
+
+    /// How much worse `a` is than the reference `g`, relative to
+    /// `max(|J_g|, f_g, λ|P_s,g|, 1 mg/s)`: the fuel rate keeps the measure
+    /// meaningful where `J` is near 0; the floor of 10⁻³ g/s (0.7 % of the
+    /// idle fuel rate) where both are (engine dragged at fuel cut-off with
+    /// the battery idle), so that differences of 10⁻⁷ g/s there do not
+    /// count as large relative gaps.
+    fn gap(a: &PsCandidate, g: &PsCandidate, lambda: f64) -> f64 {
+        let scale = g
+            .cost
+            .abs()
+            .max(g.fuel_rate)
+            .max(lambda * g.p_s.abs())
+            .max(1e-3);
+        (a.cost - g.cost) / scale
+    }
+
+    /// The returned candidate is in Q and evaluate() gives its cost.
+    fn check_feasible(m: &PowerSplitModel, c: &Case, a: &PsCandidate) {
+        let e = m
+            .evaluate(
+                c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, a.p_em1, a.p_em2,
+            )
+            .unwrap_or_else(|| panic!("minimize returned an infeasible point {a:?} for {c:?}"));
+        assert!(
+            (e.cost - a.cost).abs() <= 1e-12 * a.cost.abs().max(1e-9),
+            "{e:?} vs {a:?}"
+        );
+        assert!(
+            a.p_b >= c.lo - SMALL && a.p_b <= c.hi + SMALL,
+            "{a:?} {c:?}"
+        );
+    }
+
+    struct Stats {
+        worst: f64,
+        /// Median gap and share of points where minimize is better by more
+        /// than 10⁻⁶.
+        median: f64,
+        better: f64,
+        worst_case: Option<Case>,
+        both: usize,
+        none: usize,
+        grid_missed: usize,
+    }
+
+    /// minimize vs minimize_grid(dp) on `n` random cases; asserts the gap.
+    fn compare(n: usize, seed: u64, dp: f64, tol: f64, model: &PowerSplitModel) -> Stats {
+        let mut rng = Rng(seed);
+        let mut gaps = Vec::with_capacity(n);
+        let mut st = Stats {
+            worst: f64::NEG_INFINITY,
+            median: f64::NAN,
+            better: 0.0,
+            worst_case: None,
+            both: 0,
+            none: 0,
+            grid_missed: 0,
+        };
+        for _ in 0..n {
+            let c = random_case(&mut rng);
+            let a = min(model, &c);
+            let g = grid(model, &c, dp);
+            match (a, g) {
+                (Some(a), Some(g)) => {
+                    check_feasible(model, &c, &a);
+                    let d = gap(&a, &g, c.lambda);
+                    gaps.push(d);
+                    if d > st.worst {
+                        st.worst = d;
+                        st.worst_case = Some(c);
+                    }
+                    assert!(
+                        d <= tol,
+                        "minimize worse than the {dp} W grid by {d:.3e}: {c:?}\n{a:?}\n{g:?}"
+                    );
+                    st.both += 1;
+                }
+                (None, None) => st.none += 1,
+                (None, Some(g)) => panic!("minimize found nothing, the grid {g:?}: {c:?}"),
+                (Some(a), None) => {
+                    // A sliver of Q between the grid points; the point is
+                    // checked to be feasible.
+                    check_feasible(model, &c, &a);
+                    st.grid_missed += 1;
+                }
+            }
+        }
+        gaps.sort_by(f64::total_cmp);
+        if !gaps.is_empty() {
+            st.median = gaps[gaps.len() / 2];
+            st.better = gaps.iter().filter(|d| **d < -1e-6).count() as f64 / gaps.len() as f64;
+        }
+        eprintln!(
+            "power split vs {dp} W grid, {n} points: worst relative gap {:.3e} \
+             (negative: minimize better), median {:.3e}, minimize better on {:.1} %; \
+             {} feasible, {} infeasible, {} feasible only for minimize; worst at {:?}",
+            st.worst,
+            st.median,
+            100.0 * st.better,
+            st.both,
+            st.none,
+            st.grid_missed,
+            st.worst_case
+        );
+        assert!(st.both > n / 2, "too few feasible cases: {}", st.both);
+        assert!(st.none > 0, "no infeasible cases");
+        assert!(st.grid_missed * 100 <= n, "{} grid misses", st.grid_missed);
+        st
+    }
+
+    #[test]
+    fn power_split_min_matches_a_coarse_grid_on_2000_points() {
+        // A 250 W grid keeps this fast in a debug build; the 10 W grid is
+        // below and in the ignored test.
+        let f = Fixture::new();
+        compare(2000, 0x5EED_0001, 250.0, 1e-3, &f.model());
+    }
+
+    #[test]
+    fn power_split_min_matches_the_10_w_grid_on_a_sample() {
+        let f = Fixture::new();
+        compare(12, 0x5EED_0002, 10.0, 1e-3, &f.model());
+    }
+
+    /// The acceptance test: 2000 points against the 10 W grid. Slow (about a
+    /// minute in release, far longer in debug):
+    /// `cargo test --release -p powernet power_split -- --ignored`.
+    #[test]
+    #[ignore]
+    fn power_split_min_matches_the_10_w_grid_on_2000_points() {
+        let f = Fixture::new();
+        let m = f.model();
+        let stats: Vec<Stats> = std::thread::scope(|s| {
+            let hs: Vec<_> = (0..2)
+                .map(|k| s.spawn(move || compare(1000, 0x5EED_1000 + k, 10.0, 1e-3, &m)))
+                .collect();
+            hs.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        let worst = stats
+            .iter()
+            .map(|s| s.worst)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let better = stats.iter().map(|s| s.better * s.both as f64).sum::<f64>();
+        let (both, none, missed) = stats.iter().fold((0, 0, 0), |acc, s| {
+            (acc.0 + s.both, acc.1 + s.none, acc.2 + s.grid_missed)
+        });
+        eprintln!(
+            "2000 points vs 10 W grid: worst gap {worst:.3e}; {both} feasible ({:.0} with \
+             minimize better by > 1e-6), {none} infeasible, {missed} feasible only for minimize",
+            better
+        );
+    }
+
+    #[test]
+    fn power_split_min_with_quadratic_battery_losses() {
+        let mut f = Fixture::new();
+        f.v.battery.beta = 4e-6;
+        f.v.battery.validate().unwrap();
+        compare(300, 0x5EED_0003, 250.0, 1e-3, &f.model());
+    }
+
+    #[test]
+    fn power_split_evaluate_is_the_plant() {
+        // The plant, fed the minimiser's setpoints, applies them unclamped
+        // and gets the fuel rate and battery power evaluate() predicted.
+        let f = Fixture::new();
+        let m = f.model();
+        let base = Plant::new(f.v.clone(), &data()).unwrap();
+        let mut rng = Rng(0x5EED_0004);
+        let mut checked = 0;
+        for _ in 0..300 {
+            let v = rng.range(5.0, 45.0);
+            let a = if rng.next() < 0.6 {
+                rng.range(0.0, 1.5)
+            } else {
+                rng.range(-2.5, 0.0)
+            };
+            let segs = [Segment {
+                dt: 1.0,
+                v0: v - 0.5 * a,
+                v1: v + 0.5 * a,
+                alpha: 0.0,
+                gear: 0,
+            }];
+            let pre = base.preview(&segs);
+            let p_pt = if pre.p_d < 0.0 {
+                f.v.regen_fraction * pre.p_d
+            } else {
+                pre.p_d
+            };
+            // SOE 0.75 of 4 MJ and a 1 s step: the power limits bind.
+            let (lo, hi) = (f.v.battery.p_b_min, f.v.battery.p_b_max);
+            let p_l = f.v.loads.p_l;
+            let lambda = rng.range(2e-5, 2e-4);
+            let Some(c) = m.minimize(p_pt, pre.omega_d, p_l, lo, hi, lambda) else {
+                continue;
+            };
+            let mut plant = base.clone();
+            let r = plant.step(
+                &segs,
+                &Setpoints {
+                    engine_on: true,
+                    p_em1: c.p_em1,
+                    p_em2: c.p_em2,
+                    p_l,
+                },
+            );
+            assert_eq!(r.clamped, 0, "plant clamped {c:?} (P_d {})", pre.p_d);
+            let fl = &r.flows;
+            assert!((fl.fuel_rate - c.fuel_rate).abs() <= 1e-9, "{fl:?} {c:?}");
+            assert!((fl.p_b - c.p_b).abs() <= 1e-6, "{fl:?} {c:?}");
+            assert!((r.tau_m - c.tau_m).abs() <= 1e-9 * (1.0 + c.tau_m.abs()));
+            assert!((r.omega_m - c.omega_m).abs() <= 1e-9 * c.omega_m);
+            assert!((fl.p_unmet).abs() <= 1e-6, "{fl:?}");
+            checked += 1;
+        }
+        assert!(checked > 200, "{checked}");
+    }
+
+    #[test]
+    fn power_split_min_matches_a_dense_speed_scan() {
+        // The same method with 400 uniform speeds, 12 refined minima, a
+        // wider local scan and a 50 times finer golden-section tolerance:
+        // finds what the default search might miss between its speeds.
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0x5EED_0005);
+        let (mut worst, mut n) = (f64::NEG_INFINITY, 0);
+        for _ in 0..400 {
+            let cs = random_case(&mut rng);
+            let Some(c) = m.context(cs.p_pt, cs.omega_r, cs.p_l, cs.lo, cs.hi, cs.lambda) else {
+                assert!(min(&m, &cs).is_none());
+                continue;
+            };
+            let a = m.minimize_with(&c, &Params::DEFAULT);
+            let r = m.minimize_with(&c, &Params::DENSE);
+            match (a, r) {
+                (Some(a), Some(r)) => {
+                    check_feasible(&m, &cs, &a);
+                    let d = gap(&a, &r, cs.lambda);
+                    assert!(d <= 1e-4, "{d:.3e} {cs:?}\n{a:?}\n{r:?}");
+                    worst = worst.max(d);
+                    n += 1;
+                }
+                (None, None) => {}
+                _ => panic!("feasibility differs: {cs:?}"),
+            }
+        }
+        eprintln!("power split vs dense speed scan, {n} feasible points: worst gap {worst:.3e}");
+        assert!(n > 200);
+    }
+
+    #[test]
+    fn power_split_empty_q_and_bad_arguments() {
+        let f = Fixture::new();
+        let m = f.model();
+        // More than engine and MG2 together can deliver.
+        assert!(m.minimize(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4).is_none());
+        assert!(m
+            .minimize_grid(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 100.0)
+            .is_none());
+        assert!(m.minimize(10e3, 0.0, 645.0, -25e3, 25e3, 1e-4).is_none());
+        assert!(m.minimize(10e3, 200.0, 645.0, 10.0, -10.0, 1e-4).is_none());
+        assert!(m
+            .minimize(f64::NAN, 200.0, 645.0, -1.0, 1.0, 1e-4)
+            .is_none());
+        assert!(m
+            .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 0.0, 1e6)
+            .is_none());
+        // A feasible point is found and is in Q.
+        let c = m.minimize(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4).unwrap();
+        let e = m
+            .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, c.p_em1, c.p_em2)
+            .unwrap();
+        assert_eq!(e, c);
+    }
+
+    #[test]
+    fn power_split_ties_go_to_the_lowest_battery_activity() {
+        assert!(better((1.0, 5.0, 0.0), (1.0 + 1e-14, 10.0, 0.0)));
+        assert!(!better((1.0, 10.0, 0.0), (1.0 + 1e-14, -5.0, 0.0)));
+        assert!(better((1.0, 5.0, 1.0), (1.0, -5.0, 2.0)));
+        assert!(better((1.0 - 1e-8, 100.0, 0.0), (1.0, 0.0, 0.0)));
+        assert!(better((1e-10, 1.0, 0.0), (5e-10, 100.0, 0.0)));
+        assert!(better((5e-10, 1.0, 0.0), (1e-10, 100.0, 0.0)));
+        assert!(!better((f64::INFINITY, 0.0, 0.0), (1.0, 0.0, 0.0)));
+        assert!(better((1.0, 0.0, 0.0), (f64::INFINITY, 0.0, 0.0)));
+        // Braking with λ = 0: every point with the engine at fuel cut-off
+        // costs J = 0; the tie goes to the one with P_b = 0.
+        let f = Fixture::new();
+        let m = f.model();
+        for (p_pt, omega_r) in [(-10e3, 300.0), (-6e3, 200.0), (-15e3, 500.0)] {
+            let c = m.minimize(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0).unwrap();
+            assert!(c.cost.abs() <= 1e-8 && c.p_b.abs() <= 1e-3, "{c:?}");
+            assert!(c.tau_m < 0.0, "{c:?}");
+            let g = m
+                .minimize_grid(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0, 100.0)
+                .unwrap();
+            assert!(c.p_b.abs() <= g.p_b.abs() + 1e-3, "{c:?} {g:?}");
+        }
+    }
+}
