@@ -36,7 +36,6 @@ pub struct StrategyParams {
 /// The inputs every controller FMU shares.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CtlInputs {
-    pub v: f64,
     pub a: f64,
     pub m: Measurement,
     pub soe_ref: f64,
@@ -105,11 +104,11 @@ impl ControllerCore {
         let h = self.h_next;
         let c = self.ctl.as_mut()?;
         let m = i.m;
-        let finite = [i.v, i.a, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref]
+        let finite = [m.v, i.a, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref]
             .iter()
             .all(|x| x.is_finite());
         let usable = finite
-            && i.v >= 0.0
+            && m.v >= 0.0
             && m.w_d >= 0.0
             && (0.0..=1.0).contains(&m.soe)
             && (0.0..=1.0).contains(&i.soe_ref);
@@ -120,11 +119,12 @@ impl ControllerCore {
         if self.bad_inputs <= LOGGED_EVENTS || self.bad_inputs.is_power_of_two() {
             ctx.warn(&format!(
                 "t = {} s: unusable inputs (v = {}, P_d = {}, w_d = {}, P_L = {}, SOE = {}, SOE_ref = {}): baseline setpoints; {} decision(s) with unusable inputs so far",
-                ctx.time, i.v, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref, self.bad_inputs
+                ctx.time, m.v, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref, self.bad_inputs
             ));
         }
         let fix = |x: f64, d: f64| if x.is_finite() { x } else { d };
         let safe = Measurement {
+            v: fix(m.v, 0.0).max(0.0),
             p_d: fix(m.p_d, 0.0),
             w_d: fix(m.w_d, 0.0).max(0.0),
             gear: m.gear.max(0),
@@ -139,7 +139,7 @@ impl ControllerCore {
         self.h_next = h;
         if let Some(c) = self.ctl.as_mut() {
             if i.m.soe.is_finite() && i.soe_ref.is_finite() {
-                c.advance(i.m.soe, i.soe_ref, h);
+                c.advance(&i.m, i.soe_ref, h);
             }
         }
     }
@@ -220,9 +220,9 @@ macro_rules! controller_fmu {
 
             fn inputs(v: &$vars) -> $crate::controller::CtlInputs {
                 $crate::controller::CtlInputs {
-                    v: v.v,
                     a: v.a,
                     m: ::powernet::strategy::Measurement {
+                        v: v.v,
                         p_d: v.P_d,
                         w_d: v.w_d,
                         gear: v.gear,

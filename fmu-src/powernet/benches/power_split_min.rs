@@ -103,11 +103,19 @@ fn main() {
     let t_grid = t0.elapsed().as_secs_f64() / cases.len() as f64;
 
     let (mut worst, mut feasible, mut disagree) = (f64::NEG_INFINITY, 0, 0);
-    for (a, g) in fast.iter().zip(&slow) {
+    for ((a, g), case) in fast.iter().zip(&slow).zip(&cases) {
         match (a, g) {
             (Some(a), Some(g)) => {
                 feasible += 1;
-                let d = (a.cost - g.cost) / g.cost.abs().max(g.fuel_rate).max(1e-9);
+                // As the tests: relative to max(|J|, fuel rate, λ|P_s|, 1 mg/s).
+                let lam = case.5;
+                let scale = g
+                    .cost
+                    .abs()
+                    .max(g.fuel_rate)
+                    .max(lam * g.p_s.abs())
+                    .max(1e-3);
+                let d = (a.cost - g.cost) / scale;
                 worst = worst.max(d);
             }
             (None, None) => {}

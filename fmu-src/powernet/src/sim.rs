@@ -58,6 +58,7 @@ pub fn run(
         cycle.segments_into(t0, t1, &mut segments);
         let preview = plant.preview(&segments);
         let m = Measurement {
+            v: cycle.sample(t0).v,
             p_d: preview.p_d,
             w_d: preview.omega_d,
             gear: preview.gear,
@@ -66,7 +67,7 @@ pub fn run(
         };
         let d = controller.decide(&m, soe_ref, t1 - t0);
         plant.step(&segments, &d.setpoints);
-        controller.advance(m.soe, soe_ref, t1 - t0);
+        controller.advance(&m, soe_ref, t1 - t0);
         let dt = t1 - t0;
         lambda_sum += d.lambda * dt;
         t_sum += dt;

@@ -71,6 +71,8 @@ pub enum StrategyKind {
 /// What a controller measures at a communication point (its inputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurement {
+    /// Vehicle speed `v` [m/s].
+    pub v: f64,
     /// Demand of the coming step `P_d` [W] (2.6).
     pub p_d: f64,
     /// Drive-train side speed of the machines `ω_d` [rad/s] (2.3).
@@ -138,6 +140,11 @@ pub struct Controller {
     pub pi: PiTuning,
     /// Battery-wear weight `μ` [g/J] of `½·μ·|P_s|` (3.117)–(3.118); 0: off.
     pub mu: f64,
+    /// Weight of the kinetic-energy correction of the SOE reference: the
+    /// PI controller aims at `SOE_ref − c·ΔSOE_kin(v)`, where `ΔSOE_kin` is
+    /// the share of the vehicle's kinetic energy regenerative braking would
+    /// store (`regen_fraction·η_gm·η⁺·½mv²/E_cap`); 0 is the thesis' PI.
+    pub kinetic_soe: f64,
     /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
     /// variant, Table 4.3).
     pub bl_r_mo_only: bool,
@@ -165,6 +172,7 @@ impl Controller {
             lambda: 7.0e-5,
             pi: PiTuning::thesis(e_cap),
             mu: 0.0,
+            kinetic_soe: 0.0,
             bl_r_mo_only: false,
             integral: 0.0,
         })
@@ -174,13 +182,31 @@ impl Controller {
         self.model.vehicle()
     }
 
-    /// The λ the next decision uses [g/J].
-    pub fn lambda_hat(&self, soe: f64, soe_ref: f64) -> f64 {
+    /// The SOE the PI controller aims at for speed `v` [m/s]: `SOE_ref`
+    /// less the kinetic-energy correction ([`Controller::kinetic_soe`]).
+    pub fn soe_target(&self, soe_ref: f64, v: f64) -> f64 {
+        if self.kinetic_soe == 0.0 || !v.is_finite() {
+            return soe_ref;
+        }
+        let veh = self.model.vehicle();
+        let eta_gm = veh
+            .machine2
+            .as_ref()
+            .or(veh.machine1.as_ref())
+            .map_or(0.0, |m| m.eta_gm);
+        let e_kin = 0.5 * veh.drivetrain.m * v * v;
+        soe_ref
+            - self.kinetic_soe * veh.regen_fraction * eta_gm * veh.battery.eta_plus * e_kin
+                / veh.battery.e_cap
+    }
+
+    /// The λ the next decision uses [g/J] at measurement `m`.
+    pub fn lambda_hat(&self, m: &Measurement, soe_ref: f64) -> f64 {
         match self.kind {
             StrategyKind::Baseline => 0.0,
             StrategyKind::Ecms => self.lambda,
             StrategyKind::EcmsPi => {
-                let e = soe_ref - soe;
+                let e = self.soe_target(soe_ref, m.v) - m.soe;
                 let p = &self.pi;
                 (p.lambda_0 + p.k * e + p.k / p.tau * self.integral)
                     .clamp(p.lambda_min, p.lambda_max)
@@ -189,12 +215,12 @@ impl Controller {
     }
 
     /// Advances the PI integrator over a step of `h` [s] (after the step was
-    /// taken with the decision made at `soe`).
-    pub fn advance(&mut self, soe: f64, soe_ref: f64, h: f64) {
-        if self.kind != StrategyKind::EcmsPi || h.is_nan() || h <= 0.0 || !soe.is_finite() {
+    /// taken with the decision made at measurement `m`).
+    pub fn advance(&mut self, m: &Measurement, soe_ref: f64, h: f64) {
+        if self.kind != StrategyKind::EcmsPi || h.is_nan() || h <= 0.0 || !m.soe.is_finite() {
             return;
         }
-        let e = soe_ref - soe;
+        let e = self.soe_target(soe_ref, m.v) - m.soe;
         let p = self.pi;
         let raw = p.lambda_0 + p.k * e + p.k / p.tau * self.integral;
         let saturated = (raw >= p.lambda_max && e > 0.0) || (raw <= p.lambda_min && e < 0.0);
@@ -246,7 +272,7 @@ impl Controller {
 
     /// Decides the setpoints of the coming step of length `h` [s].
     pub fn decide(&mut self, m: &Measurement, soe_ref: f64, h: f64) -> Decision {
-        let lambda = self.lambda_hat(m.soe, soe_ref);
+        let lambda = self.lambda_hat(m, soe_ref);
         self.decide_with(m, h, lambda, self.kind == StrategyKind::Baseline)
     }
 

@@ -1,0 +1,113 @@
+"""The controller FMUs (ConventionalEm, SeriesHevEm, ParallelHevEm,
+PowerSplitHevEm) driving the plant FMUs through a small fmpy master
+(examples/cosim.py), in the order with no one-step delay."""
+
+import math
+import pathlib
+import sys
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.validation import validate_fmu
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
+import cosim  # noqa: E402
+import plant_baselines  # noqa: E402
+from conftest import Instance  # noqa: E402
+
+VEHICLES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+
+
+def fmu(fmu_dir, name):
+    path = pathlib.Path(fmu_dir) / f"{name}.fmu"
+    assert path.is_file(), f"{path} does not exist: build the FMUs with `cargo fmu`"
+    return path
+
+
+def system(fmu_dir, vehicle, strategy, **kw):
+    fmu(fmu_dir, f"{vehicle}Em")
+    return cosim.run_system(vehicle, strategy, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(), **kw)
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_controller_fmus_validate(fmu_dir, vehicle):
+    assert validate_fmu(str(fmu(fmu_dir, f"{vehicle}Em"))) == []
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_setpoints_depend_directly_on_the_inputs(fmu_dir, vehicle):
+    """ModelStructure declares it, and a new input changes the setpoints
+    before any fmi2DoStep."""
+    path = fmu(fmu_dir, f"{vehicle}Em")
+    md = read_model_description(str(path))
+    index = {v.name: k + 1 for k, v in enumerate(md.modelVariables)}
+    deps = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.outputs}
+    assert {"P_d", "w_d", "SOE", "SOE_ref"} <= deps["P_em1"], deps["P_em1"]
+    assert index["P_d"] > 0
+    inst = Instance(extract(str(path)), md, "ctl").instantiate()
+    try:
+        inst.initialize({"strategy": 2})
+        inst.set("P_d", 10e3)
+        inst.set("w_d", 200.0)
+        inst.set("gear", 3)
+        first = inst.get_many(["P_em1", "P_em2", "P_s_exp", "fuel_rate_exp"])
+        inst.set("P_d", 30e3)
+        second = inst.get_many(["P_em1", "P_em2", "P_s_exp", "fuel_rate_exp"])
+        assert first != second
+        assert second[3] > first[3], "more demand, more fuel"
+    finally:
+        inst.free()
+
+
+@pytest.mark.parametrize("vehicle", ["Conventional", "SeriesHev", "ParallelHev"])
+def test_baseline_controller_reproduces_the_plant_baseline(fmu_dir, vehicle):
+    r, _ = system(fmu_dir, vehicle, "baseline")
+    plain = plant_baselines.run(fmu(fmu_dir, f"{vehicle}Plant"), "NEDC", 1.0, callbacks=plant_baselines.quiet_callbacks())
+    assert abs(r["SOE"] - 0.75) < 1e-6
+    assert abs(r["m_fuel"] - plain["m_fuel"]) < 0.05, (r["m_fuel"], plain["m_fuel"])
+    assert r["ledger.E_unmet"] < 1.0
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_the_controller_expects_what_the_plant_does(fmu_dir, vehicle):
+    r, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": 7.0e-5})
+    assert abs(r["m_fuel_expected"] - r["m_fuel"]) <= 0.01 * r["m_fuel"], r
+    assert abs(r["dE_s_expected"] - r["ledger.dE_s"]) <= 0.01 * r["E_cap"], r
+    assert r["ledger.residual"] < 1e-9
+    assert r["bad_input_count"] == 0
+
+
+@pytest.mark.parametrize("vehicle", ["SeriesHev", "ParallelHev", "PowerSplitHev"])
+def test_ecms_saves_fuel_and_lambda_steers_the_battery(fmu_dir, vehicle):
+    bl, _ = system(fmu_dir, vehicle, "baseline")
+    low, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": 5.0e-5})
+    high, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": 1.0e-4})
+    assert high["SOE"] > low["SOE"]
+    assert high["m_fuel_corrected"] < bl["m_fuel"]
+    pi, trace = system(fmu_dir, vehicle, "ecms_pi", record=["lambda_used", "mode"])
+    assert len(set(trace["lambda_used"])) > 100, "the PI estimate moves"
+    assert set(trace["mode"]) >= {2, 6}, "motor-only and regenerative braking happen"
+    assert pi["m_fuel_corrected"] < bl["m_fuel"]
+
+
+def test_unusable_inputs_get_baseline_setpoints_and_are_counted(fmu_dir):
+    path = fmu(fmu_dir, "SeriesHevEm")
+    md = read_model_description(str(path))
+    inst = Instance(extract(str(path)), md, "ctl").instantiate()
+    try:
+        inst.initialize({"strategy": 3})
+        for k, bad in enumerate([math.nan, -0.5, 1.5, math.inf]):
+            inst.set("SOE", bad)
+            sp = inst.get_many(["P_em1", "P_em2", "P_s_exp", "lambda_used"])
+            assert all(math.isfinite(x) for x in sp), sp
+            assert inst.get("bad_input_count") == k + 1
+            assert inst.get("mode") == 1, "baseline"
+            inst.do_step(float(k), 1.0)
+        inst.set("SOE", 0.7)
+        inst.set("v", -3.0)
+        inst.get("P_em1")
+        assert inst.get("bad_input_count") == 5
+        warnings = [m for m in inst.messages() if "unusable inputs" in m]
+        assert 1 <= len(warnings) <= 5
+    finally:
+        inst.free()
