@@ -9,3 +9,6 @@ cargo fmu
 .venv/bin/python examples/drive_cycles.py "$@"
 echo
 .venv/bin/python examples/plant_baselines.py
+echo
+echo "Strategies on the NEDC (baseline, ECMS with lambda*, ECMS with the PI estimate), h = 1 s:"
+cargo run --quiet --release -p powernet --example nedc_strategies
