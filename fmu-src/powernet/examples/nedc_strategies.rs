@@ -67,5 +67,23 @@ fn main() {
             pi.m_fuel_corrected,
             t0.elapsed().as_secs_f64()
         );
+        if class == VehicleClass::ParallelHev {
+            // The thesis' BL+R+MO variant (Table 4.3): engine-on modes restricted to baseline.
+            let restricted = |l: f64| {
+                let mut k = controller(StrategyKind::Ecms, l);
+                k.bl_r_mo_only = true;
+                k
+            };
+            let s = sim::lambda_star(plant, restricted, &c, 1.0, 0.001);
+            let fuel = s.bracket.as_ref().map_or(s.run.m_fuel, |b| b.4);
+            println!(
+                "{:<14} {:>9} {:>11.4e} {:>10.1} {:>11.1}%",
+                "  BL+R+MO",
+                "",
+                s.lambda,
+                fuel,
+                fuel / bl.m_fuel * 100.0
+            );
+        }
     }
 }
