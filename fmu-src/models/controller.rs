@@ -30,6 +30,7 @@ pub struct StrategyParams {
     pub lambda: f64,
     pub pi: PiTuning,
     pub mu: f64,
+    pub start_penalty: f64,
     pub bl_r_mo_only: bool,
 }
 
@@ -91,11 +92,13 @@ impl ControllerCore {
         Ok(())
     }
 
-    /// λ and μ are tunable: they apply from the next decision on.
+    /// λ, μ and the start penalty are tunable: they apply from the next
+    /// decision on.
     pub fn apply_tunables(&mut self, p: &StrategyParams) {
         if let Some(c) = self.ctl.as_mut() {
             c.lambda = p.lambda;
             c.mu = p.mu;
+            c.start_penalty = p.start_penalty;
         }
     }
 
@@ -151,6 +154,7 @@ impl ControllerCore {
     pub fn write_state(&self, w: &mut StateWriter) {
         w.bool(self.ctl.is_some());
         w.f64(self.ctl.as_ref().map_or(0.0, Controller::integral));
+        w.bool(self.ctl.as_ref().is_none_or(Controller::engine_was_on));
         w.f64(self.h_next);
         w.u32(self.bad_inputs);
     }
@@ -165,6 +169,7 @@ impl ControllerCore {
     ) -> Result<(), StateError> {
         let initialized = r.bool()?;
         let integral = r.f64()?;
+        let was_on = r.bool()?;
         let h = r.f64()?;
         let bad = r.u32()?;
         if initialized {
@@ -182,6 +187,7 @@ impl ControllerCore {
             if let Some(c) = self.ctl.as_mut() {
                 c.pi = p.pi;
                 c.set_integral(integral);
+                c.set_engine_was_on(was_on);
             }
             self.apply_tunables(p);
         } else {
@@ -214,6 +220,7 @@ macro_rules! controller_fmu {
                         lambda_max: v.lambda_max,
                     },
                     mu: v.mu_wear,
+                    start_penalty: v.start_penalty,
                     bl_r_mo_only: v.bl_r_mo_only,
                 }
             }

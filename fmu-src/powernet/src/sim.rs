@@ -31,6 +31,8 @@ pub struct RunResult {
     pub modes: [usize; 6],
     /// Relative closure of the plant's ledger.
     pub ledger_residual: f64,
+    /// Times the engine started.
+    pub engine_starts: usize,
 }
 
 /// Runs `controller` on `plant` over `cycle` with step `h` [s] and a fixed
@@ -52,6 +54,7 @@ pub fn run(
     };
     let mut lambda_sum = 0.0;
     let mut t_sum = 0.0;
+    let mut was_on = true;
     for k in 0..n {
         let t0 = cycle.t_start() + k as f64 * h;
         let t1 = if k + 1 == n { cycle.t_end() } else { t0 + h };
@@ -66,7 +69,11 @@ pub fn run(
             soe: plant.soe(),
         };
         let d = controller.decide(&m, soe_ref, t1 - t0);
-        plant.step(&segments, &d.setpoints);
+        let report = plant.step(&segments, &d.setpoints);
+        if report.engine_on && !was_on {
+            r.engine_starts += 1;
+        }
+        was_on = report.engine_on;
         controller.advance(&m, soe_ref, t1 - t0);
         let dt = t1 - t0;
         lambda_sum += d.lambda * dt;
@@ -247,6 +254,22 @@ mod tests {
             // Corrected to the initial SOE, ECMS beats the baseline.
             assert!(high.m_fuel_corrected < bl.m_fuel, "{class:?}");
         }
+    }
+
+    #[test]
+    fn a_start_penalty_means_fewer_engine_starts() {
+        let (p, c) = pair(VehicleClass::PowerSplitHev, StrategyKind::Ecms, 7.4e-5);
+        let free = run(p, c, &nedc(), 1.0, 0.75);
+        let (p, mut c) = pair(VehicleClass::PowerSplitHev, StrategyKind::Ecms, 7.4e-5);
+        c.start_penalty = 0.5;
+        let penalised = run(p, c, &nedc(), 1.0, 0.75);
+        assert!(
+            penalised.engine_starts < free.engine_starts,
+            "{} vs {}",
+            penalised.engine_starts,
+            free.engine_starts
+        );
+        assert!(free.engine_starts > 10);
     }
 
     #[test]

@@ -140,6 +140,14 @@ pub struct Controller {
     pub pi: PiTuning,
     /// Battery-wear weight `μ` [g/J] of `½·μ·|P_s|` (3.117)–(3.118); 0: off.
     pub mu: f64,
+    /// Fuel charged for starting the engine `m_start` [g], spread over the
+    /// step the start happens in (the thesis' recommendation in 4.3.2 against
+    /// frequent stop/start); 0 (off) reproduces the thesis' results.
+    pub start_penalty: f64,
+    /// Whether the engine ran in the last step taken.
+    engine_was_on: bool,
+    /// Whether the last decision started it (committed by [`Controller::advance`]).
+    decided_on: bool,
     /// Weight of the kinetic-energy correction of the SOE reference: the
     /// PI controller aims at `SOE_ref − c·ΔSOE_kin(v)`, where `ΔSOE_kin` is
     /// the share of the vehicle's kinetic energy regenerative braking would
@@ -172,6 +180,9 @@ impl Controller {
             lambda: 7.0e-5,
             pi: PiTuning::thesis(e_cap),
             mu: 0.0,
+            start_penalty: 0.0,
+            engine_was_on: true,
+            decided_on: true,
             kinetic_soe: 0.0,
             bl_r_mo_only: false,
             integral: 0.0,
@@ -217,6 +228,7 @@ impl Controller {
     /// Advances the PI integrator over a step of `h` [s] (after the step was
     /// taken with the decision made at measurement `m`).
     pub fn advance(&mut self, m: &Measurement, soe_ref: f64, h: f64) {
+        self.engine_was_on = self.decided_on;
         if self.kind != StrategyKind::EcmsPi || h.is_nan() || h <= 0.0 || !m.soe.is_finite() {
             return;
         }
@@ -265,9 +277,25 @@ impl Controller {
 
     fn cost(&self, r: &StepReport, lambda: f64) -> f64 {
         let f = &r.flows;
+        let start = if r.engine_on && !self.engine_was_on && r.demand.h > 0.0 {
+            self.start_penalty / r.demand.h
+        } else {
+            0.0
+        };
         f.fuel_rate - lambda * f.p_s
             + 0.5 * self.mu * f.p_s.abs()
             + UNMET_COST * (f.p_unmet + f.p_unmet_load)
+            + start
+    }
+
+    /// Whether the engine ran in the last step taken (for FMU state saving).
+    pub fn engine_was_on(&self) -> bool {
+        self.engine_was_on
+    }
+
+    pub fn set_engine_was_on(&mut self, on: bool) {
+        self.engine_was_on = on;
+        self.decided_on = on;
     }
 
     /// Decides the setpoints of the coming step of length `h` [s].
@@ -314,6 +342,7 @@ impl Controller {
             StepReport::default(),
             0.0,
         ));
+        self.decided_on = r.engine_on;
         Decision {
             setpoints: sp,
             mode: mode_of(self.model.vehicle().class, &r, m.p_d),
