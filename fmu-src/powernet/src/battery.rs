@@ -21,15 +21,7 @@
 //! `p_b_min ≥ −η⁻²/(4β)`, so the whole allowed terminal range lies on the
 //! monotone branch.
 
-/// Treats NaN as 0 (the module's rule for NaN arguments).
-#[inline]
-fn nan0(x: f64) -> f64 {
-    if x.is_nan() {
-        0.0
-    } else {
-        x
-    }
-}
+use crate::nan0;
 
 /// Battery parameters, (2.11)–(2.15), (6.18).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

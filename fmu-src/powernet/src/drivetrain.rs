@@ -18,15 +18,7 @@
 //! thesis, which assumes forward driving, `v ≥ 0` (cycles guarantee it).
 //! NaN arguments count as 0 everywhere in this module; no function panics.
 
-/// Treats NaN as 0 (the module's rule for NaN arguments).
-#[inline]
-fn nan0(x: f64) -> f64 {
-    if x.is_nan() {
-        0.0
-    } else {
-        x
-    }
-}
+use crate::nan0;
 
 /// Parameters of the backward vehicle model, Table 2.1.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

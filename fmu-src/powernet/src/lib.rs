@@ -18,3 +18,14 @@ pub mod plant;
 pub mod sim;
 pub mod strategy;
 pub mod vehicle;
+
+/// NaN counts as 0: the rule of the component modules for NaN arguments
+/// (a defined result instead of a panic or a NaN that spreads).
+#[inline]
+pub(crate) fn nan0(x: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x
+    }
+}

@@ -66,15 +66,7 @@
 
 use std::fmt;
 
-/// Treats NaN as 0 (the module's rule for NaN arguments).
-#[inline]
-fn nan0(x: f64) -> f64 {
-    if x.is_nan() {
-        0.0
-    } else {
-        x
-    }
-}
+use crate::nan0;
 
 /// `Err` naming `field` unless `x` is finite and in `(0, 1]`.
 fn check_efficiency(what: &str, field: &str, x: f64) -> Result<(), String> {

@@ -32,16 +32,7 @@
 
 use std::fmt;
 
-/// Treats NaN as 0 (the rule for NaN arguments of the non-`Result`
-/// functions of this module).
-#[inline]
-fn nan0(x: f64) -> f64 {
-    if x.is_nan() {
-        0.0
-    } else {
-        x
-    }
-}
+use crate::nan0;
 
 /// Basic gear ratio `Z = 78/30` \[-\] of the Toyota Prius (4.1.3).
 pub const Z_PRIUS: f64 = 78.0 / 30.0;
