@@ -111,3 +111,47 @@ def test_unusable_inputs_get_baseline_setpoints_and_are_counted(fmu_dir):
         assert 1 <= len(warnings) <= 5
     finally:
         inst.free()
+
+
+def test_fmu_state_of_the_system_round_trip(fmu_dir):
+    """Plant and controller (PI) saved at t = 600 s, serialized, restored into
+    new instances: the rest of the NEDC is identical."""
+    plant_path, ctl_path = fmu(fmu_dir, "SeriesHevPlant"), fmu(fmu_dir, "SeriesHevEm")
+    pmd, cmd = read_model_description(str(plant_path)), read_model_description(str(ctl_path))
+    pdir, cdir = extract(str(plant_path)), extract(str(ctl_path))
+
+    def pair(tag):
+        p = Instance(pdir, pmd, f"plant{tag}").instantiate()
+        c = Instance(cdir, cmd, f"ctl{tag}").instantiate()
+        p.initialize({"cycle": 1})
+        c.initialize({"strategy": 3})
+        return p, c
+
+    def step(p, c, t):
+        for name in cosim.MEASUREMENTS:
+            c.set(name, p.get(name))
+        for name in cosim.SETPOINTS:
+            p.set(name, c.get(name))
+        p.do_step(t, 1.0)
+        c.do_step(t, 1.0)
+        return p.get("m_fuel"), p.get("SOE"), c.get("lambda_used")
+
+    p, c = pair("a")
+    try:
+        for k in range(600):
+            step(p, c, float(k))
+        states = [x.fmu.serializeFMUstate(x.fmu.getFMUstate()) for x in (p, c)]
+        reference = [step(p, c, float(k)) for k in range(600, 1180)]
+        q, d = pair("b")
+        try:
+            for inst, data in zip((q, d), states):
+                inst.fmu.setFMUstate(inst.fmu.deSerializeFMUstate(data))
+            again = [step(q, d, float(k)) for k in range(600, 1180)]
+        finally:
+            q.free()
+            d.free()
+        assert again == reference
+        assert len(set(r[2] for r in reference)) > 10, "lambda moves after the restore point"
+    finally:
+        p.free()
+        c.free()
