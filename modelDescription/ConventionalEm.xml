@@ -114,243 +114,247 @@
       description="Fuel charged for each engine start in the decision (the thesis recommendation of 4.3.2 against frequent stop/start); 0 turns it off">
       <Real unit="g" min="0" start="0.0"/>
     </ScalarVariable>
-    <!-- 10 --><ScalarVariable name="bl_r_mo_only" valueReference="0" causality="parameter" variability="fixed"
+    <!-- 10 --><ScalarVariable name="pdm_extra_load" valueReference="8" causality="parameter" variability="fixed"
+      description="Power demand management (conventional vehicle, (6.43)-(6.47)): the average power a flexible load must take above P_L_min; the controller then sets P_L_set in [P_L_min(t), P_L_max] (the plant needs flexible_loads = true). 0: PSM only. Ignored by the HEVs">
+      <Real unit="W" min="0" start="0.0"/>
+    </ScalarVariable>
+    <!-- 11 --><ScalarVariable name="bl_r_mo_only" valueReference="0" causality="parameter" variability="fixed"
       description="Restrict the engine-on modes to baseline, keeping R and MO (the thesis variant of Table 4.3)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- 11 --><ScalarVariable name="m" valueReference="8" causality="parameter" variability="fixed"
+    <!-- 12 --><ScalarVariable name="m" valueReference="9" causality="parameter" variability="fixed"
       description="Vehicle mass m (Table 2.1)">
       <Real unit="kg" min="0.001" start="1400"/>
     </ScalarVariable>
-    <!-- 12 --><ScalarVariable name="A_d" valueReference="9" causality="parameter" variability="fixed"
+    <!-- 13 --><ScalarVariable name="A_d" valueReference="10" causality="parameter" variability="fixed"
       description="Frontal area A_d (Table 2.1)">
       <Real unit="m2" min="0" start="2.0"/>
     </ScalarVariable>
-    <!-- 13 --><ScalarVariable name="C_d" valueReference="10" causality="parameter" variability="fixed"
+    <!-- 14 --><ScalarVariable name="C_d" valueReference="11" causality="parameter" variability="fixed"
       description="Air drag coefficient C_d (Table 2.1)">
       <Real unit="1" min="0" start="0.3"/>
     </ScalarVariable>
-    <!-- 14 --><ScalarVariable name="C_r" valueReference="11" causality="parameter" variability="fixed"
+    <!-- 15 --><ScalarVariable name="C_r" valueReference="12" causality="parameter" variability="fixed"
       description="Rolling resistance coefficient C_r (Table 2.1)">
       <Real unit="1" min="0" start="0.015"/>
     </ScalarVariable>
-    <!-- 15 --><ScalarVariable name="rho" valueReference="12" causality="parameter" variability="fixed"
+    <!-- 16 --><ScalarVariable name="rho" valueReference="13" causality="parameter" variability="fixed"
       description="Air density rho (Table 2.1)">
       <Real unit="kg/m3" min="0" start="1.2"/>
     </ScalarVariable>
-    <!-- 16 --><ScalarVariable name="g" valueReference="13" causality="parameter" variability="fixed"
+    <!-- 17 --><ScalarVariable name="g" valueReference="14" causality="parameter" variability="fixed"
       description="Gravity g (Table 2.1)">
       <Real unit="m/s2" min="0" start="9.8"/>
     </ScalarVariable>
-    <!-- 17 --><ScalarVariable name="w_r" valueReference="14" causality="parameter" variability="fixed"
+    <!-- 18 --><ScalarVariable name="w_r" valueReference="15" causality="parameter" variability="fixed"
       description="Wheel radius w_r (Table 2.1)">
       <Real unit="m" min="0.001" start="0.3"/>
     </ScalarVariable>
-    <!-- 18 --><ScalarVariable name="f_r" valueReference="15" causality="parameter" variability="fixed"
+    <!-- 19 --><ScalarVariable name="f_r" valueReference="16" causality="parameter" variability="fixed"
       description="Final drive ratio f_r (Table 2.1)">
       <Real unit="1" min="0.001" start="4.0"/>
     </ScalarVariable>
-    <!-- 19 --><ScalarVariable name="g_r1" valueReference="16" causality="parameter" variability="fixed"
+    <!-- 20 --><ScalarVariable name="g_r1" valueReference="17" causality="parameter" variability="fixed"
       description="Gear ratio of gear 1 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="3.4"/>
     </ScalarVariable>
-    <!-- 20 --><ScalarVariable name="g_r2" valueReference="17" causality="parameter" variability="fixed"
+    <!-- 21 --><ScalarVariable name="g_r2" valueReference="18" causality="parameter" variability="fixed"
       description="Gear ratio of gear 2 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="2.1"/>
     </ScalarVariable>
-    <!-- 21 --><ScalarVariable name="g_r3" valueReference="18" causality="parameter" variability="fixed"
+    <!-- 22 --><ScalarVariable name="g_r3" valueReference="19" causality="parameter" variability="fixed"
       description="Gear ratio of gear 3 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="1.4"/>
     </ScalarVariable>
-    <!-- 22 --><ScalarVariable name="g_r4" valueReference="19" causality="parameter" variability="fixed"
+    <!-- 23 --><ScalarVariable name="g_r4" valueReference="20" causality="parameter" variability="fixed"
       description="Gear ratio of gear 4 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="1.0"/>
     </ScalarVariable>
-    <!-- 23 --><ScalarVariable name="g_r5" valueReference="20" causality="parameter" variability="fixed"
+    <!-- 24 --><ScalarVariable name="g_r5" valueReference="21" causality="parameter" variability="fixed"
       description="Gear ratio of gear 5 g_r (Table 2.1)">
       <Real unit="1" min="0.001" start="0.77"/>
     </ScalarVariable>
-    <!-- 24 --><ScalarVariable name="P_m_max" valueReference="21" causality="parameter" variability="fixed"
+    <!-- 25 --><ScalarVariable name="P_m_max" valueReference="22" causality="parameter" variability="fixed"
       description="Maximum engine power: the ADVISOR Saturn 1.9 L map scaled in torque to it (Table 4.1)">
       <Real unit="W" min="1000.0" max="1000000.0" start="100000.0"/>
     </ScalarVariable>
-    <!-- 25 --><ScalarVariable name="alt_voltage" valueReference="22" causality="parameter" variability="fixed"
+    <!-- 26 --><ScalarVariable name="alt_voltage" valueReference="23" causality="parameter" variability="fixed"
       description="Alternator regulated output voltage (6.6.2: 13.7 V)">
       <Real unit="V" min="0.001" start="13.7"/>
     </ScalarVariable>
-    <!-- 26 --><ScalarVariable name="alt_pulley_ratio" valueReference="23" causality="parameter" variability="fixed"
+    <!-- 27 --><ScalarVariable name="alt_pulley_ratio" valueReference="24" causality="parameter" variability="fixed"
       description="Alternator pulley ratio (alternator over engine speed)">
       <Real unit="1" min="0.001" start="2.7"/>
     </ScalarVariable>
-    <!-- 27 --><ScalarVariable name="alt_i_rated" valueReference="24" causality="parameter" variability="fixed"
+    <!-- 28 --><ScalarVariable name="alt_i_rated" valueReference="25" causality="parameter" variability="fixed"
       description="Alternator rated output current at alt_omega_rated">
       <Real unit="A" min="0.001" start="120.0"/>
     </ScalarVariable>
-    <!-- 28 --><ScalarVariable name="alt_omega_rated" valueReference="25" causality="parameter" variability="fixed"
+    <!-- 29 --><ScalarVariable name="alt_omega_rated" valueReference="26" causality="parameter" variability="fixed"
       description="Alternator shaft speed of the rated current">
       <Real unit="rad/s" min="0" start="628.3185307179587"/>
     </ScalarVariable>
-    <!-- 29 --><ScalarVariable name="alt_omega_cut_in" valueReference="26" causality="parameter" variability="fixed"
+    <!-- 30 --><ScalarVariable name="alt_omega_cut_in" valueReference="27" causality="parameter" variability="fixed"
       description="Alternator cut-in speed (no output below it)">
       <Real unit="rad/s" min="0" start="104.71975511965977"/>
     </ScalarVariable>
-    <!-- 30 --><ScalarVariable name="alt_omega_knee" valueReference="27" causality="parameter" variability="fixed"
+    <!-- 31 --><ScalarVariable name="alt_omega_knee" valueReference="28" causality="parameter" variability="fixed"
       description="Knee speed of the alternator current curve">
       <Real unit="rad/s" min="0.001" start="104.71975511965977"/>
     </ScalarVariable>
-    <!-- 31 --><ScalarVariable name="alt_omega_max" valueReference="28" causality="parameter" variability="fixed"
+    <!-- 32 --><ScalarVariable name="alt_omega_max" valueReference="29" causality="parameter" variability="fixed"
       description="Highest alternator shaft speed">
       <Real unit="rad/s" min="0" start="1884.9555921538758"/>
     </ScalarVariable>
-    <!-- 32 --><ScalarVariable name="alt_t_friction" valueReference="29" causality="parameter" variability="fixed"
+    <!-- 33 --><ScalarVariable name="alt_t_friction" valueReference="30" causality="parameter" variability="fixed"
       description="Alternator bearing and brush friction torque">
       <Real unit="N.m" min="0" start="0.05"/>
     </ScalarVariable>
-    <!-- 33 --><ScalarVariable name="alt_k_windage" valueReference="30" causality="parameter" variability="fixed"
+    <!-- 34 --><ScalarVariable name="alt_k_windage" valueReference="31" causality="parameter" variability="fixed"
       description="Alternator fan and windage loss coefficient (loss k w^3)">
       <Real unit="W.s3" min="0" start="6.719069673583228e-08"/>
     </ScalarVariable>
-    <!-- 34 --><ScalarVariable name="alt_k_hysteresis" valueReference="31" causality="parameter" variability="fixed"
+    <!-- 35 --><ScalarVariable name="alt_k_hysteresis" valueReference="32" causality="parameter" variability="fixed"
       description="Alternator hysteresis loss coefficient (loss k w)">
       <Real unit="W.s" min="0" start="0.05"/>
     </ScalarVariable>
-    <!-- 35 --><ScalarVariable name="alt_k_eddy" valueReference="32" causality="parameter" variability="fixed"
+    <!-- 36 --><ScalarVariable name="alt_k_eddy" valueReference="33" causality="parameter" variability="fixed"
       description="Alternator eddy-current loss coefficient (loss k w^2)">
       <Real unit="W.s2" min="0" start="6e-05"/>
     </ScalarVariable>
-    <!-- 36 --><ScalarVariable name="alt_r_stator" valueReference="33" causality="parameter" variability="fixed"
+    <!-- 37 --><ScalarVariable name="alt_r_stator" valueReference="34" causality="parameter" variability="fixed"
       description="Alternator stator resistance seen from the DC side">
       <Real unit="Ohm" min="0" start="0.025"/>
     </ScalarVariable>
-    <!-- 37 --><ScalarVariable name="alt_v_rectifier" valueReference="34" causality="parameter" variability="fixed"
+    <!-- 38 --><ScalarVariable name="alt_v_rectifier" valueReference="35" causality="parameter" variability="fixed"
       description="Alternator rectifier voltage drop">
       <Real unit="V" min="0" start="1.8"/>
     </ScalarVariable>
-    <!-- 38 --><ScalarVariable name="alt_i_field_min" valueReference="35" causality="parameter" variability="fixed"
+    <!-- 39 --><ScalarVariable name="alt_i_field_min" valueReference="36" causality="parameter" variability="fixed"
       description="Alternator field current at no load">
       <Real unit="A" min="0" start="0.5"/>
     </ScalarVariable>
-    <!-- 39 --><ScalarVariable name="alt_i_field_max" valueReference="36" causality="parameter" variability="fixed"
+    <!-- 40 --><ScalarVariable name="alt_i_field_max" valueReference="37" causality="parameter" variability="fixed"
       description="Alternator field current at the current limit">
       <Real unit="A" min="0" start="5.0"/>
     </ScalarVariable>
-    <!-- 40 --><ScalarVariable name="E_cap" valueReference="37" causality="parameter" variability="fixed"
+    <!-- 41 --><ScalarVariable name="E_cap" valueReference="38" causality="parameter" variability="fixed"
       description="Battery energy capacity E_cap (2.12), (4.1)">
       <Real unit="J" min="1" start="2592000.0"/>
     </ScalarVariable>
-    <!-- 41 --><ScalarVariable name="eta_plus" valueReference="38" causality="parameter" variability="fixed"
+    <!-- 42 --><ScalarVariable name="eta_plus" valueReference="39" causality="parameter" variability="fixed"
       description="Battery charge efficiency eta+ (2.13); eta_bat = eta+ eta- = 0.85 split evenly">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 42 --><ScalarVariable name="eta_minus" valueReference="39" causality="parameter" variability="fixed"
+    <!-- 43 --><ScalarVariable name="eta_minus" valueReference="40" causality="parameter" variability="fixed"
       description="Battery discharge efficiency eta- (2.13)">
       <Real unit="1" min="0.001" max="1" start="0.9219544457292888"/>
     </ScalarVariable>
-    <!-- 43 --><ScalarVariable name="beta" valueReference="40" causality="parameter" variability="fixed"
+    <!-- 44 --><ScalarVariable name="beta" valueReference="41" causality="parameter" variability="fixed"
       description="Quadratic battery loss coefficient beta (2.15)">
       <Real unit="1/W" min="0" start="0.0"/>
     </ScalarVariable>
-    <!-- 44 --><ScalarVariable name="P_b_min" valueReference="41" causality="parameter" variability="fixed"
+    <!-- 45 --><ScalarVariable name="P_b_min" valueReference="42" causality="parameter" variability="fixed"
       description="Least battery terminal power (most discharge) P_b,min (3.67)">
       <Real unit="W" max="0" start="-3000"/>
     </ScalarVariable>
-    <!-- 45 --><ScalarVariable name="P_b_max" valueReference="42" causality="parameter" variability="fixed"
+    <!-- 46 --><ScalarVariable name="P_b_max" valueReference="43" causality="parameter" variability="fixed"
       description="Largest battery terminal power (most charge) P_b,max (3.67)">
       <Real unit="W" min="0" start="3000"/>
     </ScalarVariable>
-    <!-- 46 --><ScalarVariable name="SOE_min" valueReference="43" causality="parameter" variability="fixed"
+    <!-- 47 --><ScalarVariable name="SOE_min" valueReference="44" causality="parameter" variability="fixed"
       description="Lower SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="0.0"/>
     </ScalarVariable>
-    <!-- 47 --><ScalarVariable name="SOE_max" valueReference="44" causality="parameter" variability="fixed"
+    <!-- 48 --><ScalarVariable name="SOE_max" valueReference="45" causality="parameter" variability="fixed"
       description="Upper SOE limit (fraction)">
       <Real unit="1" min="0" max="1" start="1.0"/>
     </ScalarVariable>
-    <!-- 48 --><ScalarVariable name="P_L_base" valueReference="45" causality="parameter" variability="fixed"
+    <!-- 49 --><ScalarVariable name="P_L_base" valueReference="46" causality="parameter" variability="fixed"
       description="Electric load power P_L when loads are not flexible (Table 4.1)">
       <Real unit="W" min="0" start="220.0"/>
     </ScalarVariable>
-    <!-- 49 --><ScalarVariable name="P_L_min" valueReference="46" causality="parameter" variability="fixed"
+    <!-- 50 --><ScalarVariable name="P_L_min" valueReference="47" causality="parameter" variability="fixed"
       description="Least power of a flexible load P_L,min (6.13)">
       <Real unit="W" min="0" start="220.0"/>
     </ScalarVariable>
-    <!-- 50 --><ScalarVariable name="P_L_max" valueReference="47" causality="parameter" variability="fixed"
+    <!-- 51 --><ScalarVariable name="P_L_max" valueReference="48" causality="parameter" variability="fixed"
       description="Most power of a flexible load P_L,max (6.13)">
       <Real unit="W" min="0" start="720.0"/>
     </ScalarVariable>
-    <!-- 51 --><ScalarVariable name="regen_fraction" valueReference="48" causality="parameter" variability="fixed"
+    <!-- 52 --><ScalarVariable name="regen_fraction" valueReference="49" causality="parameter" variability="fixed"
       description="Share of a braking demand the powertrain may take; the rest goes to the friction brakes (3.49), (3.72)">
       <Real unit="1" min="0" max="1" start="0.6"/>
     </ScalarVariable>
-    <!-- 52 --><ScalarVariable name="v" valueReference="49" causality="input" variability="continuous"
+    <!-- 53 --><ScalarVariable name="v" valueReference="50" causality="input" variability="continuous"
       description="Vehicle speed v (plant measurement)">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 53 --><ScalarVariable name="a" valueReference="50" causality="input" variability="continuous"
+    <!-- 54 --><ScalarVariable name="a" valueReference="51" causality="input" variability="continuous"
       description="Acceleration (plant measurement)">
       <Real unit="m/s2" start="0.0"/>
     </ScalarVariable>
-    <!-- 54 --><ScalarVariable name="P_d" valueReference="51" causality="input" variability="continuous"
+    <!-- 55 --><ScalarVariable name="P_d" valueReference="52" causality="input" variability="continuous"
       description="Drive-train power demand of the coming step P_d (2.6) (plant measurement)">
       <Real unit="W" start="0.0"/>
     </ScalarVariable>
-    <!-- 55 --><ScalarVariable name="w_d" valueReference="52" causality="input" variability="continuous"
+    <!-- 56 --><ScalarVariable name="w_d" valueReference="53" causality="input" variability="continuous"
       description="Drive-train side speed of the machines w_d (2.3) (plant measurement)">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- 56 --><ScalarVariable name="gear" valueReference="1" causality="input" variability="discrete"
+    <!-- 57 --><ScalarVariable name="gear" valueReference="1" causality="input" variability="discrete"
       description="Engaged gear (plant measurement)">
       <Integer start="0"/>
     </ScalarVariable>
-    <!-- 57 --><ScalarVariable name="P_L" valueReference="53" causality="input" variability="continuous"
+    <!-- 58 --><ScalarVariable name="P_L" valueReference="54" causality="input" variability="continuous"
       description="Electric load power P_L (plant measurement)">
       <Real unit="W" start="220.0"/>
     </ScalarVariable>
-    <!-- 58 --><ScalarVariable name="SOE" valueReference="54" causality="input" variability="continuous"
+    <!-- 59 --><ScalarVariable name="SOE" valueReference="55" causality="input" variability="continuous"
       description="State of energy as a fraction (plant measurement)">
       <Real unit="1" start="0.75"/>
     </ScalarVariable>
-    <!-- 59 --><ScalarVariable name="SOE_ref" valueReference="55" causality="input" variability="continuous"
+    <!-- 60 --><ScalarVariable name="SOE_ref" valueReference="56" causality="input" variability="continuous"
       description="SOE reference of the PI estimate of lambda (3.55), e.g. from an e-horizon planner (5.13)">
       <Real unit="1" start="0.75"/>
     </ScalarVariable>
-    <!-- 60 --><ScalarVariable name="engine_on" valueReference="1" causality="output" variability="discrete"
+    <!-- 61 --><ScalarVariable name="engine_on" valueReference="1" causality="output" variability="discrete"
       description="Engine running setpoint S">
       <Boolean />
     </ScalarVariable>
-    <!-- 61 --><ScalarVariable name="P_em1" valueReference="56" causality="output" variability="continuous"
+    <!-- 62 --><ScalarVariable name="P_em1" valueReference="57" causality="output" variability="continuous"
       description="Machine 1 mechanical power setpoint (generator-positive), see the plant">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 62 --><ScalarVariable name="P_em2" valueReference="57" causality="output" variability="continuous"
+    <!-- 63 --><ScalarVariable name="P_em2" valueReference="58" causality="output" variability="continuous"
       description="Machine 2 mechanical power setpoint (generator-positive), see the plant">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 63 --><ScalarVariable name="P_L_set" valueReference="58" causality="output" variability="continuous"
+    <!-- 64 --><ScalarVariable name="P_L_set" valueReference="59" causality="output" variability="continuous"
       description="Load power setpoint">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 64 --><ScalarVariable name="lambda_used" valueReference="59" causality="output" variability="continuous"
+    <!-- 65 --><ScalarVariable name="lambda_used" valueReference="60" causality="output" variability="continuous"
       description="Incremental fuel cost lambda of this decision">
       <Real unit="g/J"/>
     </ScalarVariable>
-    <!-- 65 --><ScalarVariable name="mode" valueReference="2" causality="output" variability="discrete"
+    <!-- 66 --><ScalarVariable name="mode" valueReference="2" causality="output" variability="discrete"
       description="Operating mode of this decision">
       <Enumeration declaredType="ModeKind"/>
     </ScalarVariable>
-    <!-- 66 --><ScalarVariable name="P_s_exp" valueReference="60" causality="output" variability="continuous"
+    <!-- 67 --><ScalarVariable name="P_s_exp" valueReference="61" causality="output" variability="continuous"
       description="Net battery power P_s the control model expects for the coming step">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- 67 --><ScalarVariable name="fuel_rate_exp" valueReference="61" causality="output" variability="continuous"
+    <!-- 68 --><ScalarVariable name="fuel_rate_exp" valueReference="62" causality="output" variability="continuous"
       description="Fuel rate the control model expects for the coming step">
       <Real unit="g/s"/>
     </ScalarVariable>
-    <!-- 68 --><ScalarVariable name="cost" valueReference="62" causality="output" variability="continuous"
+    <!-- 69 --><ScalarVariable name="cost" valueReference="63" causality="output" variability="continuous"
       description="Equivalent fuel cost J of this decision">
       <Real unit="g/s"/>
     </ScalarVariable>
-    <!-- 69 --><ScalarVariable name="bad_input_count" valueReference="3" causality="output" variability="discrete"
+    <!-- 70 --><ScalarVariable name="bad_input_count" valueReference="3" causality="output" variability="discrete"
       description="Number of decisions made with unusable inputs (NaN, negative speed, SOE outside 0..1), which got the baseline setpoints">
       <Integer />
     </ScalarVariable>
@@ -358,19 +362,18 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="60" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="61" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="62" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="63" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="64" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="65" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="66" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="67" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="68" dependencies="54 55 56 57 58 59"/>
-      <Unknown index="69" dependencies="54 55 56 57 58 59"/>
+      <Unknown index="61" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="62" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="63" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="64" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="65" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="66" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="67" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="68" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="69" dependencies="55 56 57 58 59 60"/>
+      <Unknown index="70" dependencies="55 56 57 58 59 60"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
@@ -380,6 +383,7 @@
       <Unknown index="67"/>
       <Unknown index="68"/>
       <Unknown index="69"/>
+      <Unknown index="70"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -31,6 +31,7 @@ pub struct StrategyParams {
     pub pi: PiTuning,
     pub mu: f64,
     pub start_penalty: f64,
+    pub pdm_extra: f64,
     pub bl_r_mo_only: bool,
 }
 
@@ -85,6 +86,9 @@ impl ControllerCore {
             Controller::new(vehicle, data, kind_of(p.strategy)?).map_err(ModelError::error)?;
         c.pi = p.pi;
         c.bl_r_mo_only = p.bl_r_mo_only;
+        if c.vehicle().class == powernet::vehicle::VehicleClass::Conventional {
+            c.pdm_extra = p.pdm_extra;
+        }
         self.ctl = Some(c);
         self.h_next = h_default;
         self.bad_inputs = 0;
@@ -155,6 +159,9 @@ impl ControllerCore {
         w.bool(self.ctl.is_some());
         w.f64(self.ctl.as_ref().map_or(0.0, Controller::integral));
         w.bool(self.ctl.as_ref().is_none_or(Controller::engine_was_on));
+        let (e, t) = self.ctl.as_ref().map_or((0.0, 0.0), Controller::pdm_state);
+        w.f64(e);
+        w.f64(t);
         w.f64(self.h_next);
         w.u32(self.bad_inputs);
     }
@@ -170,6 +177,8 @@ impl ControllerCore {
         let initialized = r.bool()?;
         let integral = r.f64()?;
         let was_on = r.bool()?;
+        let pdm_energy = r.f64()?;
+        let pdm_time = r.f64()?;
         let h = r.f64()?;
         let bad = r.u32()?;
         if initialized {
@@ -188,6 +197,7 @@ impl ControllerCore {
                 c.pi = p.pi;
                 c.set_integral(integral);
                 c.set_engine_was_on(was_on);
+                c.set_pdm_state(pdm_energy, pdm_time);
             }
             self.apply_tunables(p);
         } else {
@@ -221,6 +231,7 @@ macro_rules! controller_fmu {
                     },
                     mu: v.mu_wear,
                     start_penalty: v.start_penalty,
+                    pdm_extra: v.pdm_extra_load,
                     bl_r_mo_only: v.bl_r_mo_only,
                 }
             }

@@ -67,6 +67,35 @@ fn main() {
             pi.m_fuel_corrected,
             t0.elapsed().as_secs_f64()
         );
+        if class == VehicleClass::Conventional {
+            // Table 6.2's pair: BL + 250 W against PDM with 250 W of flexible load on average.
+            let mut v250 = v.clone();
+            v250.loads.p_l = v.loads.p_l_min + 250.0;
+            let plant250 = || Plant::new(v250.clone(), &data).unwrap();
+            let bl250 = sim::run(
+                plant250(),
+                Controller::new(v250.clone(), &data, StrategyKind::Baseline).unwrap(),
+                &c,
+                1.0,
+                0.75,
+            );
+            let pdm = |l: f64| {
+                let mut k = Controller::new(v250.clone(), &data, StrategyKind::Ecms).unwrap();
+                k.lambda = l;
+                k.pdm_extra = 250.0;
+                k
+            };
+            let s = sim::lambda_star(plant250, pdm, &c, 1.0, 0.001);
+            let fuel = s.bracket.as_ref().map_or(s.run.m_fuel, |b| b.4);
+            println!(
+                "{:<14} {:>9.1} {:>11.4e} {:>10.1} {:>11.1}%",
+                "  BL+250W/PDM",
+                bl250.m_fuel,
+                s.lambda,
+                fuel,
+                fuel / bl250.m_fuel * 100.0
+            );
+        }
         if class == VehicleClass::ParallelHev {
             // The thesis' BL+R+MO variant (Table 4.3): engine-on modes restricted to baseline.
             let restricted = |l: f64| {

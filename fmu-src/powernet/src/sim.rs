@@ -33,6 +33,8 @@ pub struct RunResult {
     pub ledger_residual: f64,
     /// Times the engine started.
     pub engine_starts: usize,
+    /// Electric load energy delivered [J].
+    pub e_loads: f64,
 }
 
 /// Runs `controller` on `plant` over `cycle` with step `h` [s] and a fixed
@@ -45,6 +47,7 @@ pub fn run(
     soe_ref: f64,
 ) -> RunResult {
     plant.auto_gear = !cycle.has_gear_schedule();
+    plant.flexible_loads = controller.pdm_extra > 0.0;
     let mut segments = Vec::new();
     let n = ((cycle.t_end() - cycle.t_start()) / h).round().max(1.0) as usize;
     let soe_0 = plant.soe();
@@ -89,6 +92,7 @@ pub fn run(
     r.de_s = l.de_s;
     r.m_fuel_corrected = r.m_fuel - r.lambda_mean * l.de_s;
     r.e_unmet = l.e_unmet;
+    r.e_loads = l.e_loads;
     r.ledger_residual = l.relative_residual();
     r
 }
@@ -270,6 +274,22 @@ mod tests {
             free.engine_starts
         );
         assert!(free.engine_starts > 10);
+    }
+
+    #[test]
+    fn pdm_moves_the_flexible_load_and_keeps_its_energy() {
+        let mut v = Vehicle::builtin(VehicleClass::Conventional, &data()).unwrap();
+        v.loads.p_l = 470.0; // native 220 W + 250 W on average
+        let c = nedc();
+        let mut k = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
+        k.lambda = 7.0e-5;
+        k.pdm_extra = 250.0;
+        let r = run(Plant::new(v.clone(), &data()).unwrap(), k, &c, 1.0, 0.75);
+        let t = c.duration();
+        // (6.46): the load's energy above P_L,min keeps up with 250 W on average.
+        assert!(r.e_loads >= (220.0 + 250.0) * t - 250.0, "{} J", r.e_loads);
+        assert!(r.e_loads <= 720.0 * t);
+        assert!(r.ledger_residual < 1e-9);
     }
 
     #[test]

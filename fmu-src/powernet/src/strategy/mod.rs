@@ -144,6 +144,19 @@ pub struct Controller {
     /// step the start happens in (the thesis' recommendation in 4.3.2 against
     /// frequent stop/start); 0 (off) reproduces the thesis' results.
     pub start_penalty: f64,
+    /// Power demand management (conventional, (6.43)–(6.47)): the average
+    /// power the flexible load must take above `P_L,min` [W] (0: PSM only,
+    /// the loads take `P_L`). With it the controller sets `P_L_set` to the
+    /// load power of least equivalent fuel in `[P_L,min(t), P_L,max]`, where
+    /// `P_L,min(t)` rises by this average while the load's energy lags
+    /// behind it (6.46)–(6.47).
+    pub pdm_extra: f64,
+    /// Energy the flexible load took above `P_L,min` so far [J], and the
+    /// time it had [s] (6.46).
+    pdm_energy: f64,
+    pdm_time: f64,
+    /// The load power of the last decision [W].
+    decided_p_l: f64,
     /// Whether the engine ran in the last step taken.
     engine_was_on: bool,
     /// Whether the last decision started it (committed by [`Controller::advance`]).
@@ -181,6 +194,10 @@ impl Controller {
             pi: PiTuning::thesis(e_cap),
             mu: 0.0,
             start_penalty: 0.0,
+            pdm_extra: 0.0,
+            pdm_energy: 0.0,
+            pdm_time: 0.0,
+            decided_p_l: 0.0,
             engine_was_on: true,
             decided_on: true,
             kinetic_soe: 0.0,
@@ -229,6 +246,10 @@ impl Controller {
     /// taken with the decision made at measurement `m`).
     pub fn advance(&mut self, m: &Measurement, soe_ref: f64, h: f64) {
         self.engine_was_on = self.decided_on;
+        if self.pdm_extra > 0.0 && h > 0.0 {
+            self.pdm_energy += (self.decided_p_l - self.model.vehicle().loads.p_l_min) * h;
+            self.pdm_time += h;
+        }
         if self.kind != StrategyKind::EcmsPi || h.is_nan() || h <= 0.0 || !m.soe.is_finite() {
             return;
         }
@@ -288,6 +309,16 @@ impl Controller {
             + start
     }
 
+    /// The PDM load's energy above `P_L,min` and its time (for FMU state saving).
+    pub fn pdm_state(&self) -> (f64, f64) {
+        (self.pdm_energy, self.pdm_time)
+    }
+
+    pub fn set_pdm_state(&mut self, energy: f64, time: f64) {
+        self.pdm_energy = energy;
+        self.pdm_time = time;
+    }
+
     /// Whether the engine ran in the last step taken (for FMU state saving).
     pub fn engine_was_on(&self) -> bool {
         self.engine_was_on
@@ -311,6 +342,7 @@ impl Controller {
     }
 
     fn decide_with(&mut self, m: &Measurement, h: f64, lambda: f64, baseline: bool) -> Decision {
+        self.model.flexible_loads = self.pdm_extra > 0.0 && !baseline;
         self.model.e_s = m.soe * self.model.vehicle().battery.e_cap;
         let d = self.demand(m, h);
         let p_l = m.p_l;
@@ -343,6 +375,7 @@ impl Controller {
             0.0,
         ));
         self.decided_on = r.engine_on;
+        self.decided_p_l = sp.p_l;
         Decision {
             setpoints: sp,
             mode: mode_of(self.model.vehicle().class, &r, m.p_d),
@@ -384,11 +417,31 @@ impl Controller {
                 let alt = v.alternator.as_ref().expect("validated");
                 let w = self.crank_speed(d);
                 let p_e_max = alt.p_e_max(w);
-                out.push(on(alt.p_g(p_l.min(p_e_max), w), 0.0));
-                if !restricted {
-                    let n = 48;
-                    for k in 0..=n {
-                        out.push(on(alt.p_g(p_e_max * k as f64 / n as f64, w), 0.0));
+                // Load powers: P_L, or with PDM the bounds (6.44), (6.46)–(6.47).
+                let loads = &v.loads;
+                let p_ls = if self.pdm_extra > 0.0 && !baseline {
+                    let behind = self.pdm_energy < self.pdm_extra * self.pdm_time;
+                    let lo = loads.p_l_min + if behind { self.pdm_extra } else { 0.0 };
+                    [lo.min(loads.p_l_max), loads.p_l_max]
+                } else {
+                    [p_l, p_l]
+                };
+                for (i, &pl) in p_ls.iter().enumerate() {
+                    if i == 1 && pl == p_ls[0] {
+                        break;
+                    }
+                    let with = |p_g: f64| Setpoints {
+                        engine_on: true,
+                        p_em1: p_g,
+                        p_em2: 0.0,
+                        p_l: pl,
+                    };
+                    out.push(with(alt.p_g(pl.min(p_e_max), w)));
+                    if !restricted {
+                        let n = 48;
+                        for k in 0..=n {
+                            out.push(with(alt.p_g(p_e_max * k as f64 / n as f64, w)));
+                        }
                     }
                 }
             }
