@@ -155,3 +155,40 @@ def test_fmu_state_of_the_system_round_trip(fmu_dir):
     finally:
         p.free()
         c.free()
+
+
+@pytest.mark.parametrize("vehicle", ["SeriesHev", "ParallelHev", "PowerSplitHev"])
+def test_lambda_star_through_the_fmus(fmu_dir, vehicle):
+    """Bisection on λ over FMU runs: SOE(T) = SOE(0) within 0.1 %, or a
+    bracketing pair across which SOE(T) jumps; the fuel interpolated to
+    SOE(T) = SOE(0) saves more than 10 % against the baseline."""
+    bl, _ = system(fmu_dir, vehicle, "baseline")
+
+    def run(lam):
+        r, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": lam})
+        return r
+
+    lo, hi = 5.0e-5, 1.2e-4
+    r_lo, r_hi = run(lo), run(hi)
+    assert r_lo["SOE"] < 0.75 < r_hi["SOE"]
+    found = None
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        r = run(mid)
+        if abs(r["SOE"] - 0.75) <= 0.001:
+            found = r
+            break
+        if r["SOE"] < 0.75:
+            lo, r_lo = mid, r
+        else:
+            hi, r_hi = mid, r
+        if hi - lo <= 1e-6 * hi:
+            break
+    if found is None:
+        d_lo, d_hi = r_lo["ledger.dE_s"], r_hi["ledger.dE_s"]
+        w = -d_lo / (d_hi - d_lo)
+        fuel = r_lo["m_fuel"] + w * (r_hi["m_fuel"] - r_lo["m_fuel"])
+        assert hi - lo <= 1e-6 * hi and d_lo <= 0 <= d_hi
+    else:
+        fuel = found["m_fuel"]
+    assert fuel < 0.9 * bl["m_fuel"], (fuel, bl["m_fuel"])
