@@ -189,9 +189,7 @@ impl ControllerCore {
                 _ => false,
             };
             if !same {
-                self.initialize(vehicle, p, h, ctx).map_err(|e| match e {
-                    ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
-                })?;
+                self.initialize(vehicle, p, h, ctx)?;
             }
             if let Some(c) = self.ctl.as_mut() {
                 c.pi = p.pi;

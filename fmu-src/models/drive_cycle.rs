@@ -94,9 +94,7 @@ impl Model for DriveCycle {
         let same =
             matches!(&self.cycle, Some((_, k, f)) if *k == vars.cycle && *f == vars.cycle_file);
         if !same {
-            let c = cycle_source::load(vars.cycle, &vars.cycle_file, ctx).map_err(|e| match e {
-                ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
-            })?;
+            let c = cycle_source::load(vars.cycle, &vars.cycle_file, ctx)?;
             self.cycle = Some((Arc::new(c), vars.cycle, vars.cycle_file.clone()));
         }
         Ok(())

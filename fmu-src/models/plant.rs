@@ -82,12 +82,6 @@ pub struct Measurements {
     pub distance: f64,
 }
 
-fn model_error(e: ModelError) -> StateError {
-    match e {
-        ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
-    }
-}
-
 impl PlantCore {
     /// Builds the plant for `vehicle` and loads the cycle the parameters select.
     pub fn initialize(
@@ -317,8 +311,7 @@ impl PlantCore {
                 *v = r.f64()?;
             }
             p.ledger = ledger_from(values);
-            self.load_cycle(inputs.cycle, cycle_file, ctx)
-                .map_err(model_error)?;
+            self.load_cycle(inputs.cycle, cycle_file, ctx)?;
         } else {
             self.plant = None;
             self.cycle = None;

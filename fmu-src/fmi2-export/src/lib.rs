@@ -129,6 +129,16 @@ impl ModelError {
     }
 }
 
+/// A model error while restoring an FMU state (rebuilding data from the
+/// restored parameters) refuses the state with its message.
+impl From<ModelError> for StateError {
+    fn from(e: ModelError) -> Self {
+        match e {
+            ModelError::Error(m) | ModelError::Discard(m) => StateError(m),
+        }
+    }
+}
+
 /// What a model sees of its instance while the layer calls it.
 pub struct Context<'a> {
     /// The `resources/` folder of the unpacked FMU, when the host gave one.
