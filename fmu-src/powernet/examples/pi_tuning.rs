@@ -160,7 +160,8 @@ fn run_law(
         if !law.integrate_engine_on_only || engine_on {
             match law.aw {
                 Aw::Conditional => {
-                    let sat = (raw >= law.lambda_max && e > 0.0) || (raw <= law.lambda_min && e < 0.0);
+                    let sat =
+                        (raw >= law.lambda_max && e > 0.0) || (raw <= law.lambda_min && e < 0.0);
                     if !sat {
                         integ += ki * e * dt;
                     }
@@ -169,8 +170,7 @@ fn run_law(
                     integ += (ki * e + (lambda - raw) / t_t) * dt;
                 }
                 Aw::Band { band } => {
-                    integ = (integ + ki * e * dt)
-                        .clamp(-band * law.lambda_0, band * law.lambda_0);
+                    integ = (integ + ki * e * dt).clamp(-band * law.lambda_0, band * law.lambda_0);
                 }
                 Aw::Leak { t_leak } => {
                     integ += (ki * e - integ / t_leak) * dt;
@@ -250,7 +250,8 @@ fn cases(data: &Path, cycles: &[BuiltinCycle]) -> Vec<Case> {
                     let s = sim::lambda_star(
                         || Plant::new(veh.clone(), data).unwrap(),
                         |l| {
-                            let mut k = Controller::new(veh.clone(), data, StrategyKind::Ecms).unwrap();
+                            let mut k =
+                                Controller::new(veh.clone(), data, StrategyKind::Ecms).unwrap();
                             k.lambda = l;
                             k
                         },
@@ -282,7 +283,13 @@ fn cases(data: &Path, cycles: &[BuiltinCycle]) -> Vec<Case> {
 }
 
 /// Scores of a rule over all cases; returns (NEDC pass count, max |ΔSOE| NEDC, max fuel dev NEDC).
-fn evaluate(name: &str, cs: &[Case], data: &Path, rule: &dyn Fn(&Case) -> Law, verbose: bool) -> (usize, f64, f64, f64) {
+fn evaluate(
+    name: &str,
+    cs: &[Case],
+    data: &Path,
+    rule: &dyn Fn(&Case) -> Law,
+    verbose: bool,
+) -> (usize, f64, f64, f64) {
     let t0 = Instant::now();
     let mut pass = 0;
     let (mut worst_soe, mut worst_fuel, mut worst_other) = (0.0_f64, 0.0_f64, 0.0_f64);
@@ -345,7 +352,11 @@ fn evaluate(name: &str, cs: &[Case], data: &Path, rule: &dyn Fn(&Case) -> Law, v
 fn main() {
     let data = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
     let exp = std::env::args().nth(1).unwrap_or_else(|| "all".into());
-    let cycles = [BuiltinCycle::Nedc, BuiltinCycle::Wltc3b, BuiltinCycle::Ftp75];
+    let cycles = [
+        BuiltinCycle::Nedc,
+        BuiltinCycle::Wltc3b,
+        BuiltinCycle::Ftp75,
+    ];
     if exp == "check" {
         // The loop here against sim::run with the controller's own PI.
         for class in VehicleClass::ALL {
@@ -374,5 +385,207 @@ fn main() {
         return;
     }
     let cs = cases(&data, &cycles);
-    evaluate("thesis default", &cs, &data, &|c| Law::thesis(c.veh.battery.e_cap), true);
+    if exp == "trace" {
+        for c in &cs {
+            let mut star = Law::thesis(c.veh.battery.e_cap);
+            star.k = 0.0;
+            star.lambda_0 = c.lambda_star;
+            let mut a = Trace::default();
+            run_law(&c.veh, &data, &c.cyc, &star, Some(&mut a));
+            let mut b = Trace::default();
+            run_law(
+                &c.veh,
+                &data,
+                &c.cyc,
+                &Law::thesis(c.veh.battery.e_cap),
+                Some(&mut b),
+            );
+            println!("{} {}", cls(c.class), short(c.cycle));
+            let stride = if c.cycle == BuiltinCycle::Nedc {
+                50
+            } else {
+                100
+            };
+            for i in (0..a.t.len()).step_by(stride) {
+                println!(
+                    "  t {:5.0} v {:5.1} λ*-SOE {:6.3}  PI-SOE {:6.3} PI-λ {:.3e}",
+                    a.t[i],
+                    a.v[i] * 3.6,
+                    a.soe[i],
+                    b.soe[i],
+                    b.lambda[i]
+                );
+            }
+        }
+        return;
+    }
+    if exp == "gain" {
+        for c in &cs {
+            let mut line = format!(
+                "{:<6} {:<6} λ*={:.3e}:",
+                cls(c.class),
+                short(c.cycle),
+                c.lambda_star
+            );
+            for f in [0.8, 0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1, 1.2] {
+                let mut l = Law::thesis(c.veh.battery.e_cap);
+                l.k = 0.0;
+                l.lambda_0 = c.lambda_star * f;
+                let r = run_law(&c.veh, &data, &c.cyc, &l, None);
+                line += &format!(" {:.2}:{:.3}", f, r.soe_end);
+            }
+            println!("{line}");
+        }
+        return;
+    }
+    if exp == "grid" || exp == "grid_mean" || exp == "grid_star" {
+        let kfs = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
+        let taus = [85.0, 150.0, 300.0, 600.0, 1000.0, 3000.0, 1e9];
+        let mean_star = |class: VehicleClass| {
+            let v: Vec<f64> = cs
+                .iter()
+                .filter(|c| c.class == class)
+                .map(|c| c.lambda_star)
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        for class in VehicleClass::ALL {
+            let mine: Vec<&Case> = cs.iter().filter(|c| c.class == class).collect();
+            for kin in [0.0, 1.0] {
+                for &kf in &kfs {
+                    for &tau in &taus {
+                        let mut line = String::new();
+                        let mut ok = true;
+                        let mut worst = 0.0_f64;
+                        for c in &mine {
+                            let mut l = Law::thesis(c.veh.battery.e_cap);
+                            l.k *= kf;
+                            l.tau = tau;
+                            l.kin = kin;
+                            if exp == "grid_mean" {
+                                l.lambda_0 = mean_star(class);
+                            } else if exp == "grid_star" {
+                                l.lambda_0 = c.lambda_star;
+                            }
+                            let r = run_law(&c.veh, &data, &c.cyc, &l, None);
+                            let ds = r.soe_end - SOE_REF;
+                            let df = (r.m_fuel_corrected - c.fuel_star) / c.fuel_star;
+                            if c.cycle == BuiltinCycle::Nedc {
+                                ok = ds.abs() <= 0.015 && df.abs() <= 0.015;
+                            } else {
+                                worst = worst.max(ds.abs());
+                            }
+                            line += &format!(
+                                " {}:{:+.1}/{:+.2}",
+                                short(c.cycle),
+                                ds * 100.0,
+                                df * 100.0
+                            );
+                        }
+                        if ok || std::env::var("PI_ALL").is_ok_and(|x| x == cls(class)) {
+                            println!(
+                                "{:<6} kin={kin} k×{kf:<4} τ={tau:<6} other≤{:.1}% |{line}",
+                                cls(class),
+                                worst * 100.0
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        return;
+    }
+    if exp == "const" {
+        for c in &cs {
+            println!(
+                "{:<6} {:<6} λ*={:.4e} fuel*={:.1}",
+                cls(c.class),
+                short(c.cycle),
+                c.lambda_star,
+                c.fuel_star
+            );
+            for f in [
+                0.97, 0.98, 0.99, 0.995, 0.999, 1.001, 1.005, 1.01, 1.02, 1.03,
+            ] {
+                let mut l = Law::thesis(c.veh.battery.e_cap);
+                l.k = 0.0;
+                l.lambda_0 = c.lambda_star * f;
+                let r = run_law(&c.veh, &data, &c.cyc, &l, None);
+                println!(
+                    "   {:.3}: SOE {:.3} fuel {:.1} corr {:.1} ({:+.2}%)",
+                    f,
+                    r.soe_end,
+                    r.m_fuel,
+                    r.m_fuel_corrected,
+                    (r.m_fuel_corrected / c.fuel_star - 1.0) * 100.0
+                );
+            }
+        }
+        return;
+    }
+    if exp == "dump" {
+        // dump <class> <cycle> λ-law as kf tau kin l0fac
+        let args: Vec<String> = std::env::args().collect();
+        let class = VehicleClass::ALL
+            .into_iter()
+            .find(|&c| cls(c) == args[2])
+            .unwrap();
+        let cy = cycles.into_iter().find(|&c| short(c) == args[3]).unwrap();
+        let c = cs
+            .iter()
+            .find(|c| c.class == class && c.cycle == cy)
+            .unwrap();
+        let mut l = Law::thesis(c.veh.battery.e_cap);
+        l.k *= args[4].parse::<f64>().unwrap();
+        l.tau = args[5].parse().unwrap();
+        l.kin = args[6].parse().unwrap();
+        if let Some(x) = args.get(7).filter(|x| x.as_str() != "-") {
+            l.lambda_0 = c.lambda_star * x.parse::<f64>().unwrap();
+        }
+        let mut tr = Trace::default();
+        let r = run_law(&c.veh, &data, &c.cyc, &l, Some(&mut tr));
+        let mut out = String::from("t,v,soe,lambda\n");
+        for i in 0..tr.t.len() {
+            out += &format!("{},{},{},{}\n", tr.t[i], tr.v[i], tr.soe[i], tr.lambda[i]);
+        }
+        std::fs::write(format!("/tmp/pi_dump_{}.csv", args[8..].join("_")), out).unwrap();
+        println!(
+            "{:?} end {:.3} fuel {:.1} corr {:.1} ({:+.2}%)",
+            r.modes,
+            r.soe_end,
+            r.m_fuel,
+            r.m_fuel_corrected,
+            (r.m_fuel_corrected / c.fuel_star - 1.0) * 100.0
+        );
+        return;
+    }
+    if exp == "sweep1" {
+        for kin in [0.0, 1.0] {
+            for kf in [1.0, 4.0, 16.0, 64.0] {
+                for tau in [85.0, 300.0, 1000.0, 1e9] {
+                    evaluate(
+                        &format!("k×{kf} τ={tau} kin={kin}"),
+                        &cs,
+                        &data,
+                        &|c| {
+                            let mut l = Law::thesis(c.veh.battery.e_cap);
+                            l.k *= kf;
+                            l.tau = tau;
+                            l.kin = kin;
+                            l
+                        },
+                        false,
+                    );
+                }
+            }
+        }
+        return;
+    }
+    evaluate(
+        "thesis default",
+        &cs,
+        &data,
+        &|c| Law::thesis(c.veh.battery.e_cap),
+        true,
+    );
 }
