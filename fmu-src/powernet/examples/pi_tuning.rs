@@ -1,0 +1,662 @@
+//! Tuning study of the PI estimate of λ (thesis 3.1.6, (3.55), App. A) for
+//! every vehicle class on the NEDC, WLTC class 3b and FTP-75 (h = 1 s,
+//! SOE_ref = SOE(0) = 0.75), against the constant-λ* runs (thesis 4.2.1).
+//!
+//! ```text
+//! cargo run --release -q -p powernet --example pi_tuning            # the study
+//! cargo run --release -q -p powernet --example pi_tuning rule SPEC… # ad-hoc laws
+//! ```
+//!
+//! The PI loop is re-implemented here around a `Controller` of kind
+//! `StrategyKind::Ecms` (λ set every step) so that laws needing code changes
+//! in `Controller` (integrator clamp, other kinetic corrections, λ caps) can
+//! be evaluated; `check` shows that this loop reproduces `sim::run` with
+//! `StrategyKind::EcmsPi` exactly for the controller's own law. The law that
+//! needs no code change is run through `sim::run` and the controller itself.
+//!
+//! A SPEC is `key=value,…` with keys: `c` (A.10 curvature [g·s/J²]: k = 8·c·E_cap/τ),
+//! `kf` (k = kf × the thesis k), `tau` [s], `l0` (λ₀ [g/J]), `l0f` (λ₀ factor),
+//! `kin` (weight of the kinetic correction), `kinr=v` (the formula weighted by
+//! ΔSOE_rec/ΔSOE_formula at v [km/h]), `kr=1` (recoverable instead of
+//! the controller's formula), `band` (integral term clamped to ±band·λ₀),
+//! `leak` (leaky integrator time [s]), `bc` (back-calculation T_t [s]),
+//! `eoo=1` (integrate only with the engine on), `sched=ε:v_ref[km/h]` (P gain
+//! scaled by ε + (1 − ε)·min(1, (v/v_ref)²)), `lmin`/`lmax` (λ bounds as
+//! factors of λ₀), `lmaxs` (λ_max of the series HEV as a factor of
+//! bsfc_min/(η_g·η⁺)), `v=1` (full table).
+//!
+//! λ* searches are cached in /tmp/pi_tuning_lambda_star.txt when
+//! `PI_TUNING_CACHE` is set.
+
+use powernet::cycle::{BuiltinCycle, Cycle};
+use powernet::plant::Plant;
+use powernet::sim::{self, RunResult};
+use powernet::strategy::{Controller, Measurement, Mode, PiTuning, StrategyKind};
+use powernet::vehicle::{Vehicle, VehicleClass};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const SOE_REF: f64 = 0.75;
+const H: f64 = 1.0;
+/// Thesis λ₀ [g/J].
+const LAMBDA_0: f64 = 7.0e-5;
+/// Deceleration of the stop the recoverable kinetic share assumes [m/s²].
+const A_BRAKE: f64 = 1.0;
+/// Speed step of the kinetic-share table [m/s].
+const KIN_DV: f64 = 0.25;
+
+/// Anti-windup law of the integrator (integral term `I` in g/J).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Aw {
+    /// The controller's: stop integrating while λ̂ is saturated in the error's direction.
+    Conditional,
+    /// Back-calculation: `dI/dt = K_I·e + (λ_sat − λ_raw)/T_t`.
+    BackCalc { t_t: f64 },
+    /// `I` clamped to `±band·λ₀` after each update.
+    Band { band: f64 },
+    /// Leaky integrator `dI/dt = K_I·e − I/T_leak`.
+    Leak { t_leak: f64 },
+}
+
+/// A λ law for one vehicle: `λ̂ = clamp(λ₀ + k·s(v)·e + I, λ_min, λ_max)`,
+/// `e = SOE_ref − kin·ΔSOE_kin(v) − SOE`, `dI/dt = (k/τ)·e` with `aw`.
+#[derive(Clone, Copy, Debug)]
+struct Law {
+    lambda_0: f64,
+    k: f64,
+    tau: f64,
+    lambda_min: f64,
+    lambda_max: f64,
+    kin: f64,
+    /// ΔSOE_kin: the recoverable energy of a stop instead of the controller's formula.
+    kin_recoverable: bool,
+    aw: Aw,
+    /// Integrate only in steps the engine runs (App. A: the loop is closed only for S = 1).
+    integrate_engine_on_only: bool,
+    /// Speed schedule of the P gain (ε, v_ref [m/s]).
+    k_sched: Option<(f64, f64)>,
+}
+
+impl Law {
+    /// The controller's default ([`PiTuning::thesis`]).
+    fn thesis(e_cap: f64) -> Law {
+        let p = PiTuning::thesis(e_cap);
+        Law {
+            lambda_0: p.lambda_0,
+            k: p.k,
+            tau: p.tau,
+            lambda_min: p.lambda_min,
+            lambda_max: p.lambda_max,
+            kin: 0.0,
+            kin_recoverable: false,
+            aw: Aw::Conditional,
+            integrate_engine_on_only: false,
+            k_sched: None,
+        }
+    }
+}
+
+/// The A.10 gain `k = 8·c·E_cap/τ` [g/J].
+fn k_a10(c: f64, e_cap: f64, tau: f64) -> f64 {
+    8.0 * c * e_cap / tau
+}
+
+fn eta_regen(v: &Vehicle) -> f64 {
+    let eta_gm = v
+        .machine2
+        .as_ref()
+        .or(v.machine1.as_ref())
+        .map_or(0.0, |m| m.eta_gm);
+    v.regen_fraction * eta_gm * v.battery.eta_plus
+}
+
+/// Kinetic SOE share at speed `v` [m/s]: the controller's formula
+/// `regen_fraction·η_gm·η⁺·½mv²/E_cap`, or (`recoverable`) what a stop at
+/// deceleration `A_BRAKE` would store:
+/// `[η_gm·η⁺·∫₀^v min(r·max(0, m·a_b − F_res(u))·u, P_rg) du/a_b − P_L·v/(η⁻·a_b)]⁺ / E_cap`
+/// with `F_res(u) = ½ρC_dA_d u² + C_r m g`, `P_rg = min(P_em,max, P_b,max/η_gm)`.
+fn kinetic_share(veh: &Vehicle, v: f64, recoverable: bool) -> f64 {
+    if !recoverable {
+        let e_kin = 0.5 * veh.drivetrain.m * v * v;
+        return eta_regen(veh) * e_kin / veh.battery.e_cap;
+    }
+    let Some(mach) = veh.machine2.as_ref().or(veh.machine1.as_ref()) else {
+        return 0.0;
+    };
+    let dt = &veh.drivetrain;
+    let b = &veh.battery;
+    let p_regen = mach.p_em_max.min(b.p_b_max / mach.eta_gm);
+    let n = 200;
+    let du = v / n as f64;
+    let mut e = 0.0;
+    for i in 0..n {
+        let u = (i as f64 + 0.5) * du;
+        let f_res = 0.5 * dt.rho * dt.c_d * dt.a_d * u * u + dt.c_r * dt.m * dt.g;
+        let p_brake = (dt.m * A_BRAKE - f_res).max(0.0) * u;
+        let p_mech = (veh.regen_fraction * p_brake).min(p_regen);
+        e += p_mech * mach.eta_gm * b.eta_plus * du / A_BRAKE;
+    }
+    e -= veh.loads.p_l / b.eta_minus * v / A_BRAKE;
+    e.max(0.0) / b.e_cap
+}
+
+/// Best BSFC of the vehicle's (scaled) engine map [g/J].
+fn bsfc_min(veh: &Vehicle, data: &Path) -> f64 {
+    let plant = Plant::new(veh.clone(), data).unwrap();
+    let map = plant.engine();
+    let mut best = f64::INFINITY;
+    for (i, &w) in map.speeds().iter().enumerate() {
+        for (j, &t) in map.torques().iter().enumerate() {
+            if let Some(f) = map.grid_fuel_rate(i, j) {
+                let p = w * t;
+                if p > 1000.0 && t <= map.tau_max(w) + 1e-9 {
+                    best = best.min(f / p);
+                }
+            }
+        }
+    }
+    best
+}
+
+/// A closed loop with λ from `law`, in the order of `sim::run`.
+fn run_law(veh: &Vehicle, data: &Path, cycle: &Cycle, law: &Law) -> RunResult {
+    let mut plant = Plant::new(veh.clone(), data).unwrap();
+    let mut c = Controller::new(veh.clone(), data, StrategyKind::Ecms).unwrap();
+    plant.auto_gear = !cycle.has_gear_schedule();
+    let mut segments = Vec::new();
+    let n = ((cycle.t_end() - cycle.t_start()) / H).round().max(1.0) as usize;
+    let mut r = RunResult {
+        soe_0: plant.soe(),
+        ..RunResult::default()
+    };
+    let (mut lambda_sum, mut t_sum) = (0.0, 0.0);
+    let mut integ = 0.0;
+    let kin_table: Vec<f64> = (0..=240)
+        .map(|i| kinetic_share(veh, i as f64 * KIN_DV, law.kin_recoverable))
+        .collect();
+    let kin_at = |v: f64| {
+        let x = (v / KIN_DV).clamp(0.0, (kin_table.len() - 1) as f64);
+        let i = (x.floor() as usize).min(kin_table.len() - 2);
+        kin_table[i] + (kin_table[i + 1] - kin_table[i]) * (x - i as f64)
+    };
+    for step in 0..n {
+        let t0 = cycle.t_start() + step as f64 * H;
+        let t1 = if step + 1 == n { cycle.t_end() } else { t0 + H };
+        let dt = t1 - t0;
+        cycle.segments_into(t0, t1, &mut segments);
+        let preview = plant.preview(&segments);
+        let v = cycle.sample(t0).v;
+        let m = Measurement {
+            v,
+            p_d: preview.p_d,
+            w_d: preview.omega_d,
+            gear: preview.gear,
+            p_l: plant.vehicle().loads.p_l,
+            soe: plant.soe(),
+        };
+        let kin = if law.kin == 0.0 {
+            0.0
+        } else {
+            law.kin * kin_at(v)
+        };
+        let e = SOE_REF - kin - m.soe;
+        let sched = match law.k_sched {
+            Some((eps, v_ref)) => eps + (1.0 - eps) * (v / v_ref).powi(2).min(1.0),
+            None => 1.0,
+        };
+        let raw = law.lambda_0 + law.k * sched * e + integ;
+        let lambda = raw.clamp(law.lambda_min, law.lambda_max);
+        c.lambda = lambda;
+        let d = c.decide(&m, SOE_REF, dt);
+        plant.step(&segments, &d.setpoints);
+        c.advance(&m, SOE_REF, dt);
+        let ki = law.k / law.tau;
+        let engine_on = !matches!(d.mode, Mode::MO | Mode::R);
+        if !law.integrate_engine_on_only || engine_on {
+            match law.aw {
+                Aw::Conditional => {
+                    let sat =
+                        (raw >= law.lambda_max && e > 0.0) || (raw <= law.lambda_min && e < 0.0);
+                    if !sat {
+                        integ += ki * e * dt;
+                    }
+                }
+                Aw::BackCalc { t_t } => integ += (ki * e + (lambda - raw) / t_t) * dt,
+                Aw::Band { band } => {
+                    integ = (integ + ki * e * dt).clamp(-band * law.lambda_0, band * law.lambda_0)
+                }
+                Aw::Leak { t_leak } => integ += (ki * e - integ / t_leak) * dt,
+            }
+        }
+        lambda_sum += lambda * dt;
+        t_sum += dt;
+        r.modes[d.mode as usize - 1] += 1;
+    }
+    let l = &plant.ledger;
+    r.m_fuel = l.m_fuel;
+    r.soe_end = plant.soe();
+    r.lambda_mean = if t_sum > 0.0 { lambda_sum / t_sum } else { 0.0 };
+    r.de_s = l.de_s;
+    r.m_fuel_corrected = r.m_fuel - r.lambda_mean * l.de_s;
+    r.e_unmet = l.e_unmet;
+    r
+}
+
+struct Case {
+    class: VehicleClass,
+    cycle: BuiltinCycle,
+    veh: Vehicle,
+    cyc: Cycle,
+    lambda_star: f64,
+    fuel_star: f64,
+    bsfc_min: f64,
+}
+
+fn short(c: BuiltinCycle) -> &'static str {
+    match c {
+        BuiltinCycle::Nedc => "NEDC",
+        BuiltinCycle::Wltc3b => "WLTC",
+        BuiltinCycle::Ftp75 => "FTP75",
+        BuiltinCycle::Udds => "UDDS",
+        BuiltinCycle::Hwfet => "HWFET",
+    }
+}
+
+fn cls(c: VehicleClass) -> &'static str {
+    match c {
+        VehicleClass::Conventional => "Conv",
+        VehicleClass::SeriesHev => "SHEV",
+        VehicleClass::ParallelHev => "PHEV",
+        VehicleClass::PowerSplitHev => "SPHEV",
+    }
+}
+
+/// Every class on every cycle with its λ* (the fuel interpolated to
+/// ΔE_s = 0 where SOE(T) jumps with λ).
+fn cases(data: &Path, cycles: &[BuiltinCycle]) -> Vec<Case> {
+    let cache_path = PathBuf::from("/tmp/pi_tuning_lambda_star.txt");
+    let use_cache = std::env::var("PI_TUNING_CACHE").is_ok();
+    let mut cache: HashMap<String, (f64, f64)> = HashMap::new();
+    if use_cache {
+        if let Ok(s) = std::fs::read_to_string(&cache_path) {
+            for line in s.lines() {
+                let f: Vec<&str> = line.split_whitespace().collect();
+                if f.len() == 3 {
+                    cache.insert(f[0].into(), (f[1].parse().unwrap(), f[2].parse().unwrap()));
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for &cycle in cycles {
+        let cyc = Cycle::builtin(cycle, &data.join("cycles")).unwrap();
+        for class in VehicleClass::ALL {
+            let veh = Vehicle::builtin(class, data).unwrap();
+            let key = format!("{}-{}", cls(class), short(cycle));
+            let (ls, fs) = match cache.get(&key) {
+                Some(&x) => x,
+                None => {
+                    let s = sim::lambda_star(
+                        || Plant::new(veh.clone(), data).unwrap(),
+                        |l| {
+                            let mut k =
+                                Controller::new(veh.clone(), data, StrategyKind::Ecms).unwrap();
+                            k.lambda = l;
+                            k
+                        },
+                        &cyc,
+                        H,
+                        0.001,
+                    );
+                    let fs = s.bracket.as_ref().map_or(s.run.m_fuel, |b| b.4);
+                    cache.insert(key, (s.lambda, fs));
+                    (s.lambda, fs)
+                }
+            };
+            let bsfc = bsfc_min(&veh, data);
+            out.push(Case {
+                class,
+                cycle,
+                veh,
+                cyc: cyc.clone(),
+                lambda_star: ls,
+                fuel_star: fs,
+                bsfc_min: bsfc,
+            });
+        }
+    }
+    if use_cache {
+        let text: String = cache
+            .iter()
+            .map(|(k, (a, b))| format!("{k} {a:e} {b:e}\n"))
+            .collect();
+        let _ = std::fs::write(&cache_path, text);
+    }
+    out
+}
+
+/// Scores of a rule over all cases.
+struct Score {
+    pass: usize,
+    worst_soe: f64,
+    worst_fuel: f64,
+    worst_other: f64,
+}
+
+/// Runs `run(case)` on every case and prints the full table (`verbose`) or a
+/// one-line summary with `ΔSOE/Δfuel` per case [%].
+fn evaluate(name: &str, cs: &[Case], run: &dyn Fn(&Case) -> RunResult, verbose: bool) -> Score {
+    let t0 = Instant::now();
+    let mut s = Score {
+        pass: 0,
+        worst_soe: 0.0,
+        worst_fuel: 0.0,
+        worst_other: 0.0,
+    };
+    let mut line = String::new();
+    if verbose {
+        println!("\n== {name}");
+        println!(
+            "{:<6} {:<6} {:>8} {:>9} {:>9} {:>9} {:>7} {:>10} {:>10}",
+            "class",
+            "cycle",
+            "SOE(T)",
+            "fuel [g]",
+            "corr [g]",
+            "λ* [g]",
+            "Δcorr",
+            "λ̄ [g/J]",
+            "λ* [g/J]"
+        );
+    }
+    for c in cs {
+        let r = run(c);
+        let dsoe = r.soe_end - SOE_REF;
+        let dfuel = (r.m_fuel_corrected - c.fuel_star) / c.fuel_star;
+        if c.cycle == BuiltinCycle::Nedc {
+            if dsoe.abs() <= 0.015 && dfuel.abs() <= 0.015 {
+                s.pass += 1;
+            }
+            s.worst_soe = s.worst_soe.max(dsoe.abs());
+            s.worst_fuel = s.worst_fuel.max(dfuel.abs());
+        } else {
+            s.worst_other = s.worst_other.max(dsoe.abs());
+        }
+        if verbose {
+            println!(
+                "{:<6} {:<6} {:>7.2}% {:>9.1} {:>9.1} {:>9.1} {:>+6.2}% {:>10.3e} {:>10.3e}",
+                cls(c.class),
+                short(c.cycle),
+                r.soe_end * 100.0,
+                r.m_fuel,
+                r.m_fuel_corrected,
+                c.fuel_star,
+                dfuel * 100.0,
+                r.lambda_mean,
+                c.lambda_star
+            );
+        } else {
+            line += &format!(
+                " {}/{}:{:+.1}/{:+.1}",
+                cls(c.class),
+                short(c.cycle),
+                dsoe * 100.0,
+                dfuel * 100.0
+            );
+        }
+    }
+    println!(
+        "{name:<60} NEDC pass {}/4  max|ΔSOE| {:.2}%  max|Δfuel| {:.2}%  WLTC/FTP max|ΔSOE| {:.2}%  ({:.1} s){}",
+        s.pass,
+        s.worst_soe * 100.0,
+        s.worst_fuel * 100.0,
+        s.worst_other * 100.0,
+        t0.elapsed().as_secs_f64(),
+        if verbose {
+            String::new()
+        } else {
+            format!("\n   {line}")
+        }
+    );
+    s
+}
+
+/// A law from a spec "key=value,…" (see the module doc).
+fn law_of(spec: &str, c: &Case) -> Law {
+    let e_cap = c.veh.battery.e_cap;
+    let mut l = Law::thesis(e_cap);
+    let mut curv = None;
+    let mut kf = 1.0;
+    let mut bounds = (None, None);
+    let mut lmaxs = None;
+    for kv in spec.split(',') {
+        let Some((key, val)) = kv.split_once('=') else {
+            continue;
+        };
+        let num = || val.parse::<f64>().unwrap();
+        match key {
+            "c" => curv = Some(num()),
+            "kf" => kf = num(),
+            "tau" => l.tau = num(),
+            "l0" => l.lambda_0 = num(),
+            "l0f" => l.lambda_0 *= num(),
+            "kin" => l.kin = num(),
+            "kr" => l.kin_recoverable = num() != 0.0,
+            // The controller's formula weighted by ΔSOE_rec/ΔSOE_formula at `val` km/h.
+            "kinr" => {
+                let v = num() / 3.6;
+                let f = kinetic_share(&c.veh, v, false);
+                l.kin = if f > 0.0 {
+                    kinetic_share(&c.veh, v, true) / f
+                } else {
+                    0.0
+                };
+            }
+            "band" => l.aw = Aw::Band { band: num() },
+            "leak" => l.aw = Aw::Leak { t_leak: num() },
+            "bc" => l.aw = Aw::BackCalc { t_t: num() },
+            "eoo" => l.integrate_engine_on_only = num() != 0.0,
+            "sched" => {
+                let (e, vr) = val.split_once(':').unwrap();
+                l.k_sched = Some((e.parse().unwrap(), vr.parse::<f64>().unwrap() / 3.6));
+            }
+            "lmin" => bounds.0 = Some(num()),
+            "lmax" => bounds.1 = Some(num()),
+            "lmaxs" => lmaxs = Some(num()),
+            "v" => {}
+            _ => panic!("unknown key {key}"),
+        }
+    }
+    // Bounds relative to the thesis λ₀ (so that `l0f` probes λ₀ errors alone).
+    if let Some(f) = bounds.0 {
+        l.lambda_min = f * LAMBDA_0;
+    }
+    if let Some(f) = bounds.1 {
+        l.lambda_max = f * LAMBDA_0;
+    }
+    if let (Some(f), VehicleClass::SeriesHev) = (lmaxs, c.class) {
+        let eta_g = c.veh.generator.as_ref().map_or(1.0, |g| g.eta_g);
+        l.lambda_max = f * c.bsfc_min / (eta_g * c.veh.battery.eta_plus);
+    }
+    l.k = match curv {
+        Some(cv) => k_a10(cv, e_cap, l.tau),
+        None => l.k * kf,
+    };
+    l
+}
+
+/// The rule R1 (needs code changes): A.10 with c = 1e-9 g·s/J², τ = 60 s,
+/// λ₀ = 7e-5, integral term clamped to ±10 % λ₀, target lowered by the
+/// recoverable kinetic energy.
+const R1: &str = "c=1e-9,tau=60,band=0.1,kin=1,kr=1";
+/// R3: R1 with λ̂ ≤ 1.12·λ₀, for the series HEV λ̂ ≤ 1.02·bsfc_min/(η_g·η⁺)
+/// (the cap window that passes the NEDC is narrow: 1.10…1.13).
+const R3: &str = "c=1e-9,tau=60,band=0.1,kin=1,kr=1,lmax=1.12,lmaxs=1.02";
+
+/// The controller's own PI (no code change) with A.10 (c = 1e-9 g·s/J²,
+/// τ = 60 s), λ₀ = 7e-5, λ ∈ [lmin, lmax] and kinetic_soe =
+/// ΔSOE_rec/ΔSOE_formula at 90 km/h. R2: λ ∈ [0.8, 1.25]·λ₀. R3b: λ ∈ [0, 1.12·λ₀],
+/// for the series HEV λ ≤ 1.02·bsfc_min/(η_g·η⁺).
+fn pi_controller(c: &Case, data: &Path, capped: bool) -> Controller {
+    let e_cap = c.veh.battery.e_cap;
+    let mut k = Controller::new(c.veh.clone(), data, StrategyKind::EcmsPi).unwrap();
+    let tau = 60.0;
+    let (lambda_min, lambda_max) = if !capped {
+        (0.8 * LAMBDA_0, 1.25 * LAMBDA_0)
+    } else if c.class == VehicleClass::SeriesHev {
+        let eta_g = c.veh.generator.as_ref().map_or(1.0, |g| g.eta_g);
+        (0.0, 1.02 * c.bsfc_min / (eta_g * c.veh.battery.eta_plus))
+    } else {
+        (0.0, 1.12 * LAMBDA_0)
+    };
+    k.pi = PiTuning {
+        lambda_0: LAMBDA_0,
+        k: k_a10(1.0e-9, e_cap, tau),
+        tau,
+        lambda_min,
+        lambda_max,
+    };
+    let v = 90.0 / 3.6;
+    let f = kinetic_share(&c.veh, v, false);
+    k.kinetic_soe = if f > 0.0 {
+        kinetic_share(&c.veh, v, true) / f
+    } else {
+        0.0
+    };
+    k
+}
+
+fn main() {
+    let data = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
+    let args: Vec<String> = std::env::args().collect();
+    let exp = args.get(1).cloned().unwrap_or_else(|| "study".into());
+    let cycles = [
+        BuiltinCycle::Nedc,
+        BuiltinCycle::Wltc3b,
+        BuiltinCycle::Ftp75,
+    ];
+    if exp == "check" {
+        // This loop against sim::run with the controller's own PI.
+        for class in VehicleClass::ALL {
+            let veh = Vehicle::builtin(class, &data).unwrap();
+            for &cy in &cycles {
+                let cyc = Cycle::builtin(cy, &data.join("cycles")).unwrap();
+                let a = sim::run(
+                    Plant::new(veh.clone(), &data).unwrap(),
+                    Controller::new(veh.clone(), &data, StrategyKind::EcmsPi).unwrap(),
+                    &cyc,
+                    H,
+                    SOE_REF,
+                );
+                let b = run_law(&veh, &data, &cyc, &Law::thesis(veh.battery.e_cap));
+                println!(
+                    "{:<6} {:<6} sim::run SOE {:.5} fuel {:.3}   here SOE {:.5} fuel {:.3}",
+                    cls(class),
+                    short(cy),
+                    a.soe_end,
+                    a.m_fuel,
+                    b.soe_end,
+                    b.m_fuel
+                );
+            }
+        }
+        return;
+    }
+    let t0 = Instant::now();
+    let cs = cases(&data, &cycles);
+    println!("λ* searches: {:.1} s", t0.elapsed().as_secs_f64());
+    let spec_run = |spec: &str| {
+        let spec = spec.to_string();
+        let data = data.clone();
+        move |c: &Case| run_law(&c.veh, &data, &c.cyc, &law_of(&spec, c))
+    };
+    if exp == "rule" {
+        for spec in &args[2..] {
+            evaluate(spec, &cs, &spec_run(spec), spec.contains("v=1"));
+        }
+        return;
+    }
+
+    // The tables.
+    let thesis = |c: &Case| {
+        sim::run(
+            Plant::new(c.veh.clone(), &data).unwrap(),
+            Controller::new(c.veh.clone(), &data, StrategyKind::EcmsPi).unwrap(),
+            &c.cyc,
+            H,
+            SOE_REF,
+        )
+    };
+    evaluate("thesis default (sim::run, EcmsPi)", &cs, &thesis, true);
+    evaluate(&format!("R1 {R1}"), &cs, &spec_run(R1), true);
+    let pi = |capped: bool| {
+        let data = data.clone();
+        move |c: &Case| {
+            sim::run(
+                Plant::new(c.veh.clone(), &data).unwrap(),
+                pi_controller(c, &data, capped),
+                &c.cyc,
+                H,
+                SOE_REF,
+            )
+        }
+    };
+    evaluate(
+        "R2 no code change (sim::run, EcmsPi)",
+        &cs,
+        &pi(false),
+        true,
+    );
+    evaluate(&format!("R3 {R3}"), &cs, &spec_run(R3), true);
+    evaluate(
+        "R3b no code change (sim::run, EcmsPi)",
+        &cs,
+        &pi(true),
+        true,
+    );
+
+    println!("\n== Variants (ΔSOE/Δfuel per case [%])");
+    for spec in [
+        "kin=1",
+        "tau=300",
+        "tau=1e12",
+        "kf=4,tau=300",
+        "kf=16,tau=85",
+        "kf=16,tau=85,kin=1",
+        "c=1e-9,tau=60,kin=1",
+        "c=1e-9,tau=60,kin=1,kr=1",
+        "c=1e-9,tau=60,kin=1,kr=1,bc=20",
+        "c=1e-9,tau=60,kin=1,kr=1,leak=1000",
+        "c=1e-9,tau=60,kin=1,kr=1,eoo=1",
+        "c=4e-9,tau=85,kin=1,kr=1,band=0.1",
+        "c=1e-9,tau=60,kin=1,kr=1,band=0.1,sched=0.05:90",
+        "c=1e-9,tau=60,kin=1,kr=1,bc=20,lmin=0.9,lmax=1.1",
+    ] {
+        evaluate(spec, &cs, &spec_run(spec), false);
+    }
+
+    println!("\n== Sensitivity of SOE(T) on the NEDC to λ₀ (×0.98, ×1.02) [%]");
+    let nedc: Vec<&Case> = cs
+        .iter()
+        .filter(|c| c.cycle == BuiltinCycle::Nedc)
+        .collect();
+    for spec in ["tau=1e12", R1, R3] {
+        let mut line = format!("{spec:<56}");
+        for c in &nedc {
+            line += &format!(" {}:", cls(c.class));
+            for f in [0.98, 1.02] {
+                let r = run_law(
+                    &c.veh,
+                    &data,
+                    &c.cyc,
+                    &law_of(&format!("{spec},l0f={f}"), c),
+                );
+                line += &format!("{:+.1}/", (r.soe_end - SOE_REF) * 100.0);
+            }
+            line.pop();
+        }
+        println!("{line}");
+    }
+    println!("total {:.1} s", t0.elapsed().as_secs_f64());
+}
