@@ -138,12 +138,8 @@ impl Vehicle {
 
     /// Rejects parameters that make no physical sense, naming the field.
     pub fn validate(&self) -> Result<(), String> {
-        self.drivetrain
-            .validate()
-            .map_err(|e| format!("drivetrain: {e}"))?;
-        self.battery
-            .validate()
-            .map_err(|e| format!("battery: {e}"))?;
+        self.drivetrain.validate()?;
+        self.battery.validate()?;
         if self.engine.map != "saturn_1_9" {
             return Err(format!(
                 "engine.map `{}` is not a known map (saturn_1_9)",
@@ -229,13 +225,13 @@ impl Vehicle {
             m.validate().map_err(|e| format!("machine2: {e}"))?;
         }
         if let Some(g) = &self.generator {
-            g.validate().map_err(|e| format!("generator: {e}"))?;
+            g.validate()?;
         }
         if let Some(a) = &self.alternator {
-            a.validate().map_err(|e| format!("alternator: {e}"))?;
+            a.validate()?;
         }
         if let Some(p) = &self.planetary {
-            p.validate().map_err(|e| format!("planetary: {e}"))?;
+            p.validate()?;
         }
         Ok(())
     }
