@@ -269,16 +269,7 @@ mod tests {
         (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
     }
 
-    /// xorshift64*: reproducible pseudo-random numbers in [0, 1).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::testing::Rng;
 
     fn seg(dt: f64, v0: f64, v1: f64, alpha: f64, gear: i32) -> Segment {
         Segment {

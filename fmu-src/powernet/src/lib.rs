@@ -17,6 +17,7 @@ pub mod planetary;
 pub mod plant;
 pub mod sim;
 pub mod strategy;
+pub mod testing;
 pub mod vehicle;
 
 /// NaN counts as 0: the rule of the component modules for NaN arguments
