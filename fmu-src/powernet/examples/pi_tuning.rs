@@ -233,13 +233,7 @@ fn run_law(veh: &Vehicle, data: &Path, cycle: &Cycle, law: &Law) -> RunResult {
         t_sum += dt;
         r.modes[d.mode as usize - 1] += 1;
     }
-    let l = &plant.ledger;
-    r.m_fuel = l.m_fuel;
-    r.soe_end = plant.soe();
-    r.lambda_mean = if t_sum > 0.0 { lambda_sum / t_sum } else { 0.0 };
-    r.de_s = l.de_s;
-    r.m_fuel_corrected = r.m_fuel - r.lambda_mean * l.de_s;
-    r.e_unmet = l.e_unmet;
+    r.close(&plant, lambda_sum, t_sum);
     r
 }
 

@@ -85,15 +85,7 @@ pub fn run(
         r.e_s_expected += d.p_s * dt;
         r.modes[d.mode as usize - 1] += 1;
     }
-    let l = &plant.ledger;
-    r.m_fuel = l.m_fuel;
-    r.soe_end = plant.soe();
-    r.lambda_mean = if t_sum > 0.0 { lambda_sum / t_sum } else { 0.0 };
-    r.de_s = l.de_s;
-    r.m_fuel_corrected = r.m_fuel - r.lambda_mean * l.de_s;
-    r.e_unmet = l.e_unmet;
-    r.e_loads = l.e_loads;
-    r.ledger_residual = l.relative_residual();
+    r.close(&plant, lambda_sum, t_sum);
     r
 }
 
@@ -187,6 +179,24 @@ pub fn lambda_star(
 pub const MODE_NAMES: [&str; 6] = ["BL", "MO", "MA", "C", "PSM", "R"];
 
 impl RunResult {
+    /// Fills in the results the plant holds at the end of a run, with the
+    /// time integral of λ [g·s/J] over the run's duration [s].
+    pub fn close(&mut self, plant: &Plant, lambda_integral: f64, duration: f64) {
+        let l = &plant.ledger;
+        self.m_fuel = l.m_fuel;
+        self.soe_end = plant.soe();
+        self.lambda_mean = if duration > 0.0 {
+            lambda_integral / duration
+        } else {
+            0.0
+        };
+        self.de_s = l.de_s;
+        self.m_fuel_corrected = self.m_fuel - self.lambda_mean * l.de_s;
+        self.e_unmet = l.e_unmet;
+        self.e_loads = l.e_loads;
+        self.ledger_residual = l.relative_residual();
+    }
+
     /// Steps spent in `mode`.
     pub fn steps_in(&self, mode: Mode) -> usize {
         self.modes[mode as usize - 1]
