@@ -84,12 +84,12 @@
       <Real unit="g/J" min="0" max="0.01" start="7e-05"/>
     </ScalarVariable>
     <!-- 4 --><ScalarVariable name="k_pi" valueReference="2" causality="parameter" variability="fixed"
-      description="PI gain k = K_P (3.55), (A.6); default: the thesis S-HEV tuning 2.4e-5 g/J scaled with E_cap by the critical-damping rule k = 8 c E_cap / tau (A.10)">
-      <Real unit="g/J" min="0" start="1.2e-05"/>
+      description="PI gain k = K_P (3.55), (A.6); default: critical damping (A.10) k = 8 c E_cap / tau with c = 1e-9 g s/J2 and tau = tau_pi (the thesis S-HEV tuning is k = 2.4e-5 g/J at E_cap = 4 MJ, tau = 85 s)">
+      <Real unit="g/J" min="0" start="0.0002666666666666667"/>
     </ScalarVariable>
     <!-- 5 --><ScalarVariable name="tau_pi" valueReference="3" causality="parameter" variability="fixed"
-      description="PI time constant tau, K_I = k/tau (A.6); thesis: 85 s">
-      <Real unit="s" min="1e-06" start="85.0"/>
+      description="PI time constant tau, K_I = k/tau (A.6); closed-loop bandwidth 2/tau (A.11); thesis: 85 s">
+      <Real unit="s" min="1e-06" start="60.0"/>
     </ScalarVariable>
     <!-- 6 --><ScalarVariable name="lambda_min" valueReference="4" causality="parameter" variability="fixed"
       description="Lower limit of the PI estimate (anti-windup)">
@@ -306,6 +306,14 @@
     <!-- 59 --><ScalarVariable name="bad_input_count" valueReference="3" causality="output" variability="discrete"
       description="Number of decisions made with unusable inputs (NaN, negative speed, SOE outside 0..1), which got the baseline setpoints">
       <Integer />
+    </ScalarVariable>
+    <!-- 60 --><ScalarVariable name="pi_integral_max" valueReference="53" causality="parameter" variability="fixed"
+      description="Bound of the PI integral term |K_I int(e) dt| (anti-windup band); default 0.1 lambda_0; a huge value (1e300) turns it off">
+      <Real unit="g/J" min="0" start="7e-06"/>
+    </ScalarVariable>
+    <!-- 61 --><ScalarVariable name="pi_kinetic" valueReference="54" causality="parameter" variability="fixed"
+      description="Weight w_kin of the recoverable kinetic energy in the PI target SOE_ref - w_kin dSOE_rec(v), dSOE_rec being what a stop from speed v would recover; 0 is the thesis fixed target">
+      <Real unit="1" min="0" max="10" start="1.0"/>
     </ScalarVariable>
   </ModelVariables>
 

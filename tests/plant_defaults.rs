@@ -64,3 +64,69 @@ fn a_changed_parameter_changes_the_vehicle() {
     assert_eq!(v.drivetrain.m, 1500.0);
     assert_ne!(v, builtin(VehicleClass::SeriesHev));
 }
+
+/// The controller FMUs' control models are the same vehicle definitions, and
+/// their PI defaults are `PiTuning::critical` of the class's battery.
+#[test]
+fn controller_defaults_are_the_vehicle_definitions_and_the_default_pi() {
+    use powernet::strategy::{PiTuning, LAMBDA_0};
+    use powernet_fmus::{conventional_em, parallel_hev_em, power_split_hev_em, series_hev_em};
+    let pairs = [
+        (
+            conventional_em::ConventionalEm::vehicle(&md::conventional_em::Vars::default()),
+            conventional_em::ConventionalEm::params(&md::conventional_em::Vars::default()),
+            VehicleClass::Conventional,
+        ),
+        (
+            series_hev_em::SeriesHevEm::vehicle(&md::series_hev_em::Vars::default()),
+            series_hev_em::SeriesHevEm::params(&md::series_hev_em::Vars::default()),
+            VehicleClass::SeriesHev,
+        ),
+        (
+            parallel_hev_em::ParallelHevEm::vehicle(&md::parallel_hev_em::Vars::default()),
+            parallel_hev_em::ParallelHevEm::params(&md::parallel_hev_em::Vars::default()),
+            VehicleClass::ParallelHev,
+        ),
+        (
+            power_split_hev_em::PowerSplitHevEm::vehicle(&md::power_split_hev_em::Vars::default()),
+            power_split_hev_em::PowerSplitHevEm::params(&md::power_split_hev_em::Vars::default()),
+            VehicleClass::PowerSplitHev,
+        ),
+    ];
+    for (vehicle, params, class) in pairs {
+        let mut vehicle = vehicle.unwrap();
+        let file = builtin(class);
+        // A controller measures the SOE: its control model has no initial SOE.
+        vehicle.soe_0 = file.soe_0;
+        let differences: Vec<String> = vehicle
+            .to_toml()
+            .lines()
+            .zip(file.to_toml().lines())
+            .filter(|(x, y)| x != y)
+            .map(|(x, y)| format!("  FMU: {x}\n  file: {y}"))
+            .collect();
+        assert!(
+            vehicle == file,
+            "{class:?}: the controller's control model differs from data/vehicles/{}.toml:\n{}",
+            class.file_stem(),
+            differences.join("\n")
+        );
+        let want = PiTuning::critical(file.battery.e_cap);
+        let got = params.pi;
+        for (name, a, b) in [
+            ("lambda_0", got.lambda_0, want.lambda_0),
+            ("k_pi", got.k, want.k),
+            ("tau_pi", got.tau, want.tau),
+            ("lambda_min", got.lambda_min, want.lambda_min),
+            ("lambda_max", got.lambda_max, want.lambda_max),
+            ("pi_integral_max", got.integral_max, want.integral_max),
+            ("pi_kinetic", got.kinetic, want.kinetic),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs(),
+                "{class:?}: {name} = {a} in the modelDescription, {b} in PiTuning::critical"
+            );
+        }
+        assert_eq!(params.lambda, LAMBDA_0, "{class:?}: lambda");
+    }
+}

@@ -216,7 +216,8 @@ macro_rules! controller_fmu {
         }
 
         impl $name {
-            fn params(v: &$vars) -> $crate::controller::StrategyParams {
+            /// The strategy parameters the variables set.
+            pub fn params(v: &$vars) -> $crate::controller::StrategyParams {
                 $crate::controller::StrategyParams {
                     strategy: v.strategy,
                     lambda: v.lambda,
@@ -226,6 +227,8 @@ macro_rules! controller_fmu {
                         tau: v.tau_pi,
                         lambda_min: v.lambda_min,
                         lambda_max: v.lambda_max,
+                        integral_max: v.pi_integral_max,
+                        kinetic: v.pi_kinetic,
                     },
                     mu: v.mu_wear,
                     start_penalty: v.start_penalty,

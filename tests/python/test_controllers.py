@@ -157,26 +157,37 @@ def test_fmu_state_of_the_system_round_trip(fmu_dir):
         c.free()
 
 
-@pytest.mark.parametrize("vehicle", ["SeriesHev", "ParallelHev", "PowerSplitHev"])
-def test_lambda_star_through_the_fmus(fmu_dir, vehicle):
-    """Bisection on λ over FMU runs: SOE(T) = SOE(0) within 0.1 %, or a
-    bracketing pair across which SOE(T) jumps; the fuel interpolated to
-    SOE(T) = SOE(0) saves more than 10 % against the baseline."""
-    bl, _ = system(fmu_dir, vehicle, "baseline")
+_LAMBDA_STAR = {}
+
+
+def lambda_star(fmu_dir, vehicle, **controller_start):
+    """Bisection on λ over FMU runs of the NEDC: the run that ends at
+    SOE(0) = 0.75 within 0.1 %, or the bracketing pair across which SOE(T)
+    jumps (width ≤ 1e-6 relative) with the fuel interpolated to ΔE_s = 0.
+    Cached per vehicle and controller parameters."""
+    key = (vehicle, tuple(sorted(controller_start.items())))
+    if key in _LAMBDA_STAR:
+        return _LAMBDA_STAR[key]
 
     def run(lam):
-        r, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": lam})
+        r, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": lam, **controller_start})
         return r
 
     lo, hi = 5.0e-5, 1.2e-4
     r_lo, r_hi = run(lo), run(hi)
+    for _ in range(6):
+        if r_hi["SOE"] > 0.75:
+            break
+        lo, r_lo = hi, r_hi
+        hi *= 2.0
+        r_hi = run(hi)
     assert r_lo["SOE"] < 0.75 < r_hi["SOE"]
-    found = None
+    out = None
     for _ in range(40):
         mid = 0.5 * (lo + hi)
         r = run(mid)
         if abs(r["SOE"] - 0.75) <= 0.001:
-            found = r
+            out = {"lambda": mid, "fuel": r["m_fuel"], "bracket": None}
             break
         if r["SOE"] < 0.75:
             lo, r_lo = mid, r
@@ -184,11 +195,54 @@ def test_lambda_star_through_the_fmus(fmu_dir, vehicle):
             hi, r_hi = mid, r
         if hi - lo <= 1e-6 * hi:
             break
-    if found is None:
+    if out is None:
         d_lo, d_hi = r_lo["ledger.dE_s"], r_hi["ledger.dE_s"]
+        assert hi - lo <= 1e-6 * hi and d_lo <= 0 <= d_hi
         w = -d_lo / (d_hi - d_lo)
         fuel = r_lo["m_fuel"] + w * (r_hi["m_fuel"] - r_lo["m_fuel"])
-        assert hi - lo <= 1e-6 * hi and d_lo <= 0 <= d_hi
-    else:
-        fuel = found["m_fuel"]
-    assert fuel < 0.9 * bl["m_fuel"], (fuel, bl["m_fuel"])
+        out = {"lambda": 0.5 * (lo + hi), "fuel": fuel, "bracket": (lo, hi)}
+    _LAMBDA_STAR[key] = out
+    return out
+
+
+@pytest.mark.parametrize("vehicle", ["SeriesHev", "ParallelHev", "PowerSplitHev"])
+def test_lambda_star_through_the_fmus(fmu_dir, vehicle):
+    """λ* ends at SOE(0) within 0.1 % or is a bracket across a jump of
+    SOE(T); its fuel saves more than 10 % against the baseline."""
+    bl, _ = system(fmu_dir, vehicle, "baseline")
+    star = lambda_star(fmu_dir, vehicle)
+    assert star["fuel"] < 0.9 * bl["m_fuel"], (star, bl["m_fuel"])
+
+
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_pi_ends_near_soe_ref_and_near_lambda_star(fmu_dir, vehicle):
+    """ECMS with the PI estimate (default tuning) ends within 1.5 % (SOE
+    points) of SOE_ref; its fuel corrected with the mean λ is within 2 % of
+    λ* for the conventional vehicle, the S-HEV and the P-HEV (thesis: 0.4 %
+    and 1.4 %, Tables 4.2, 4.3) and within 5 % for the S/P-HEV
+    (docs/controller.md: its end SOE and fuel trade against each other)."""
+    pi, _ = system(fmu_dir, vehicle, "ecms_pi")
+    assert abs(pi["SOE"] - 0.75) <= 0.015, pi["SOE"]
+    if vehicle == "Conventional":
+        return
+    star = lambda_star(fmu_dir, vehicle)
+    gap = pi["m_fuel_corrected"] / star["fuel"] - 1.0
+    limit = 0.05 if vehicle == "PowerSplitHev" else 0.02
+    assert abs(gap) <= limit, (pi["m_fuel_corrected"], star["fuel"], gap)
+
+
+@pytest.mark.parametrize(
+    "vehicle, start, thesis",
+    [
+        ("SeriesHev", {}, 81.1),
+        ("ParallelHev", {}, 75.4),
+        ("ParallelHev", {"bl_r_mo_only": True}, 84.2),
+    ],
+)
+def test_lambda_star_fuel_against_baseline_near_the_thesis(fmu_dir, vehicle, start, thesis):
+    """Fuel of λ* relative to the baseline within 5 points of the thesis'
+    (Table 4.2: S-HEV 81.1 %; Table 4.3: P-HEV 75.4 %, BL+R+MO only 84.2 %)."""
+    bl, _ = system(fmu_dir, vehicle, "baseline")
+    star = lambda_star(fmu_dir, vehicle, **start)
+    relative = 100.0 * star["fuel"] / bl["m_fuel"]
+    assert abs(relative - thesis) <= 5.0, (relative, thesis)

@@ -5,20 +5,24 @@
 //! ```text
 //! cargo run --release -q -p powernet --example pi_tuning            # the study
 //! cargo run --release -q -p powernet --example pi_tuning rule SPEC… # ad-hoc laws
+//! cargo run --release -q -p powernet --example pi_tuning frontier   # S/P-HEV trade-off
+//! cargo run --release -q -p powernet --example pi_tuning check      # this loop = sim::run
 //! ```
 //!
-//! The PI loop is re-implemented here around a `Controller` of kind
-//! `StrategyKind::Ecms` (λ set every step) so that laws needing code changes
-//! in `Controller` (integrator clamp, other kinetic corrections, λ caps) can
-//! be evaluated; `check` shows that this loop reproduces `sim::run` with
-//! `StrategyKind::EcmsPi` exactly for the controller's own law. The law that
-//! needs no code change is run through `sim::run` and the controller itself.
+//! The study runs the controller's default (`PiTuning::critical`) and the
+//! thesis' tuning (`PiTuning::thesis`) through `sim::run`. For other laws
+//! the PI loop is re-implemented here around a `Controller` of kind
+//! `StrategyKind::Ecms` (λ set every step), so that laws the controller does
+//! not have (leaks, back-calculation, gain schedules, λ caps, other kinetic
+//! corrections) can be evaluated; `check` shows that this loop reproduces
+//! `sim::run` with the default `StrategyKind::EcmsPi` to the last digit.
 //!
 //! A SPEC is `key=value,…` with keys: `c` (A.10 curvature [g·s/J²]: k = 8·c·E_cap/τ),
 //! `kf` (k = kf × the thesis k), `tau` [s], `l0` (λ₀ [g/J]), `l0f` (λ₀ factor),
 //! `kin` (weight of the kinetic correction), `kinr=v` (the formula weighted by
-//! ΔSOE_rec/ΔSOE_formula at v [km/h]), `kr=1` (recoverable instead of
-//! the controller's formula), `band` (integral term clamped to ±band·λ₀),
+//! ΔSOE_rec/ΔSOE_formula at v [km/h]), `kr=1` (the recoverable share of the
+//! controller instead of
+//! the plain formula), `band` (integral term clamped to ±band·λ₀),
 //! `leak` (leaky integrator time [s]), `bc` (back-calculation T_t [s]),
 //! `eoo=1` (integrate only with the engine on), `sched=ε:v_ref[km/h]` (P gain
 //! scaled by ε + (1 − ε)·min(1, (v/v_ref)²)), `lmin`/`lmax` (λ bounds as
@@ -31,7 +35,7 @@
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::plant::Plant;
 use powernet::sim::{self, RunResult};
-use powernet::strategy::{Controller, Measurement, Mode, PiTuning, StrategyKind};
+use powernet::strategy::{recoverable_soe, Controller, Measurement, Mode, PiTuning, StrategyKind};
 use powernet::vehicle::{Vehicle, VehicleClass};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -41,8 +45,6 @@ const SOE_REF: f64 = 0.75;
 const H: f64 = 1.0;
 /// Thesis λ₀ [g/J].
 const LAMBDA_0: f64 = 7.0e-5;
-/// Deceleration of the stop the recoverable kinetic share assumes [m/s²].
-const A_BRAKE: f64 = 1.0;
 /// Speed step of the kinetic-share table [m/s].
 const KIN_DV: f64 = 0.25;
 
@@ -79,21 +81,31 @@ struct Law {
 }
 
 impl Law {
-    /// The controller's default ([`PiTuning::thesis`]).
-    fn thesis(e_cap: f64) -> Law {
-        let p = PiTuning::thesis(e_cap);
+    /// The law of a [`PiTuning`] (what `Controller` runs).
+    fn of(p: &PiTuning) -> Law {
         Law {
             lambda_0: p.lambda_0,
             k: p.k,
             tau: p.tau,
             lambda_min: p.lambda_min,
             lambda_max: p.lambda_max,
-            kin: 0.0,
-            kin_recoverable: false,
-            aw: Aw::Conditional,
+            kin: p.kinetic,
+            kin_recoverable: true,
+            aw: if p.integral_max.is_finite() {
+                Aw::Band {
+                    band: p.integral_max / p.lambda_0,
+                }
+            } else {
+                Aw::Conditional
+            },
             integrate_engine_on_only: false,
             k_sched: None,
         }
+    }
+
+    /// The thesis' tuning ([`PiTuning::thesis`]).
+    fn thesis(e_cap: f64) -> Law {
+        Law::of(&PiTuning::thesis(e_cap))
     }
 }
 
@@ -111,34 +123,14 @@ fn eta_regen(v: &Vehicle) -> f64 {
     v.regen_fraction * eta_gm * v.battery.eta_plus
 }
 
-/// Kinetic SOE share at speed `v` [m/s]: the controller's formula
-/// `regen_fraction·η_gm·η⁺·½mv²/E_cap`, or (`recoverable`) what a stop at
-/// deceleration `A_BRAKE` would store:
-/// `[η_gm·η⁺·∫₀^v min(r·max(0, m·a_b − F_res(u))·u, P_rg) du/a_b − P_L·v/(η⁻·a_b)]⁺ / E_cap`
-/// with `F_res(u) = ½ρC_dA_d u² + C_r m g`, `P_rg = min(P_em,max, P_b,max/η_gm)`.
+/// Kinetic SOE share at speed `v` [m/s]: `regen_fraction·η_gm·η⁺·½mv²/E_cap`,
+/// or (`recoverable`) [`recoverable_soe`].
 fn kinetic_share(veh: &Vehicle, v: f64, recoverable: bool) -> f64 {
     if !recoverable {
         let e_kin = 0.5 * veh.drivetrain.m * v * v;
         return eta_regen(veh) * e_kin / veh.battery.e_cap;
     }
-    let Some(mach) = veh.machine2.as_ref().or(veh.machine1.as_ref()) else {
-        return 0.0;
-    };
-    let dt = &veh.drivetrain;
-    let b = &veh.battery;
-    let p_regen = mach.p_em_max.min(b.p_b_max / mach.eta_gm);
-    let n = 200;
-    let du = v / n as f64;
-    let mut e = 0.0;
-    for i in 0..n {
-        let u = (i as f64 + 0.5) * du;
-        let f_res = 0.5 * dt.rho * dt.c_d * dt.a_d * u * u + dt.c_r * dt.m * dt.g;
-        let p_brake = (dt.m * A_BRAKE - f_res).max(0.0) * u;
-        let p_mech = (veh.regen_fraction * p_brake).min(p_regen);
-        e += p_mech * mach.eta_gm * b.eta_plus * du / A_BRAKE;
-    }
-    e -= veh.loads.p_l / b.eta_minus * v / A_BRAKE;
-    e.max(0.0) / b.e_cap
+    recoverable_soe(veh, v)
 }
 
 /// Best BSFC of the vehicle's (scaled) engine map [g/J].
@@ -224,7 +216,12 @@ fn run_law(veh: &Vehicle, data: &Path, cycle: &Cycle, law: &Law) -> RunResult {
                 }
                 Aw::BackCalc { t_t } => integ += (ki * e + (lambda - raw) / t_t) * dt,
                 Aw::Band { band } => {
-                    integ = (integ + ki * e * dt).clamp(-band * law.lambda_0, band * law.lambda_0)
+                    let sat =
+                        (raw >= law.lambda_max && e > 0.0) || (raw <= law.lambda_min && e < 0.0);
+                    if !sat {
+                        integ += ki * e * dt;
+                    }
+                    integ = integ.clamp(-band * law.lambda_0, band * law.lambda_0)
                 }
                 Aw::Leak { t_leak } => integ += (ki * e - integ / t_leak) * dt,
             }
@@ -480,46 +477,13 @@ fn law_of(spec: &str, c: &Case) -> Law {
     l
 }
 
-/// The rule R1 (needs code changes): A.10 with c = 1e-9 g·s/J², τ = 60 s,
-/// λ₀ = 7e-5, integral term clamped to ±10 % λ₀, target lowered by the
-/// recoverable kinetic energy.
+/// The controller's default ([`PiTuning::critical`]) as a spec: A.10 with
+/// c = 1e-9 g·s/J², τ = 60 s, λ₀ = 7e-5, integral term held within ±10 % λ₀,
+/// target lowered by the recoverable kinetic energy.
 const R1: &str = "c=1e-9,tau=60,band=0.1,kin=1,kr=1";
 /// R3: R1 with λ̂ ≤ 1.12·λ₀, for the series HEV λ̂ ≤ 1.02·bsfc_min/(η_g·η⁺)
 /// (the cap window that passes the NEDC is narrow: 1.10…1.13).
 const R3: &str = "c=1e-9,tau=60,band=0.1,kin=1,kr=1,lmax=1.12,lmaxs=1.02";
-
-/// The controller's own PI (no code change) with A.10 (c = 1e-9 g·s/J²,
-/// τ = 60 s), λ₀ = 7e-5, λ ∈ [lmin, lmax] and kinetic_soe =
-/// ΔSOE_rec/ΔSOE_formula at 90 km/h. R2: λ ∈ [0.8, 1.25]·λ₀. R3b: λ ∈ [0, 1.12·λ₀],
-/// for the series HEV λ ≤ 1.02·bsfc_min/(η_g·η⁺).
-fn pi_controller(c: &Case, data: &Path, capped: bool) -> Controller {
-    let e_cap = c.veh.battery.e_cap;
-    let mut k = Controller::new(c.veh.clone(), data, StrategyKind::EcmsPi).unwrap();
-    let tau = 60.0;
-    let (lambda_min, lambda_max) = if !capped {
-        (0.8 * LAMBDA_0, 1.25 * LAMBDA_0)
-    } else if c.class == VehicleClass::SeriesHev {
-        let eta_g = c.veh.generator.as_ref().map_or(1.0, |g| g.eta_g);
-        (0.0, 1.02 * c.bsfc_min / (eta_g * c.veh.battery.eta_plus))
-    } else {
-        (0.0, 1.12 * LAMBDA_0)
-    };
-    k.pi = PiTuning {
-        lambda_0: LAMBDA_0,
-        k: k_a10(1.0e-9, e_cap, tau),
-        tau,
-        lambda_min,
-        lambda_max,
-    };
-    let v = 90.0 / 3.6;
-    let f = kinetic_share(&c.veh, v, false);
-    k.kinetic_soe = if f > 0.0 {
-        kinetic_share(&c.veh, v, true) / f
-    } else {
-        0.0
-    };
-    k
-}
 
 fn main() {
     let data = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"));
@@ -543,7 +507,12 @@ fn main() {
                     H,
                     SOE_REF,
                 );
-                let b = run_law(&veh, &data, &cyc, &Law::thesis(veh.battery.e_cap));
+                let b = run_law(
+                    &veh,
+                    &data,
+                    &cyc,
+                    &Law::of(&PiTuning::critical(veh.battery.e_cap)),
+                );
                 println!(
                     "{:<6} {:<6} sim::run SOE {:.5} fuel {:.3}   here SOE {:.5} fuel {:.3}",
                     cls(class),
@@ -572,24 +541,22 @@ fn main() {
         return;
     }
 
+    if exp == "frontier" {
+        frontier(&cs, &data);
+        return;
+    }
+
     // The tables.
-    let thesis = |c: &Case| {
-        sim::run(
-            Plant::new(c.veh.clone(), &data).unwrap(),
-            Controller::new(c.veh.clone(), &data, StrategyKind::EcmsPi).unwrap(),
-            &c.cyc,
-            H,
-            SOE_REF,
-        )
-    };
-    evaluate("thesis default (sim::run, EcmsPi)", &cs, &thesis, true);
-    evaluate(&format!("R1 {R1}"), &cs, &spec_run(R1), true);
-    let pi = |capped: bool| {
+    let pi_run = |thesis: bool| {
         let data = data.clone();
         move |c: &Case| {
+            let mut k = Controller::new(c.veh.clone(), &data, StrategyKind::EcmsPi).unwrap();
+            if thesis {
+                k.pi = PiTuning::thesis(c.veh.battery.e_cap);
+            }
             sim::run(
                 Plant::new(c.veh.clone(), &data).unwrap(),
-                pi_controller(c, &data, capped),
+                k,
                 &c.cyc,
                 H,
                 SOE_REF,
@@ -597,18 +564,18 @@ fn main() {
         }
     };
     evaluate(
-        "R2 no code change (sim::run, EcmsPi)",
+        "thesis tuning (sim::run, PiTuning::thesis)",
         &cs,
-        &pi(false),
+        &pi_run(true),
+        true,
+    );
+    evaluate(
+        "default (sim::run, PiTuning::critical)",
+        &cs,
+        &pi_run(false),
         true,
     );
     evaluate(&format!("R3 {R3}"), &cs, &spec_run(R3), true);
-    evaluate(
-        "R3b no code change (sim::run, EcmsPi)",
-        &cs,
-        &pi(true),
-        true,
-    );
 
     println!("\n== Variants (ΔSOE/Δfuel per case [%])");
     for spec in [
@@ -653,4 +620,49 @@ fn main() {
         println!("{line}");
     }
     println!("total {:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// The S/P-HEV on the NEDC over a grid of laws (c, τ, integral band, kinetic
+/// target): the trade-off between the end SOE and the fuel against λ*.
+fn frontier(cs: &[Case], data: &Path) {
+    let Some(c) = cs
+        .iter()
+        .find(|c| c.class == VehicleClass::PowerSplitHev && c.cycle == BuiltinCycle::Nedc)
+    else {
+        return;
+    };
+    println!("S/P-HEV, NEDC: λ* fuel {:.1} g", c.fuel_star);
+    println!("{:<44} {:>8} {:>8}", "law", "ΔSOE", "Δcorr");
+    let mut best_fuel_on_soe: Option<(f64, String)> = None;
+    let mut best_soe_on_fuel: Option<(f64, String)> = None;
+    for cv in [1e-10, 3e-10, 1e-9, 3e-9] {
+        for tau in [30.0, 60.0, 85.0, 150.0] {
+            for band in [0.05, 0.1, 0.2, f64::INFINITY] {
+                for kin in [0.0, 1.0] {
+                    let mut spec = format!("c={cv:e},tau={tau},kin={kin},kr=1");
+                    if band.is_finite() {
+                        spec += &format!(",band={band}");
+                    }
+                    let r = run_law(&c.veh, data, &c.cyc, &law_of(&spec, c));
+                    let dsoe = (r.soe_end - SOE_REF) * 100.0;
+                    let dfuel = (r.m_fuel_corrected - c.fuel_star) / c.fuel_star * 100.0;
+                    println!("{spec:<44} {dsoe:>+7.2}% {dfuel:>+7.2}%");
+                    if dsoe.abs() <= 2.0 && best_fuel_on_soe.as_ref().map_or(true, |b| dfuel < b.0)
+                    {
+                        best_fuel_on_soe = Some((dfuel, spec.clone()));
+                    }
+                    if dfuel <= 1.5 && best_soe_on_fuel.as_ref().map_or(true, |b| dsoe.abs() < b.0)
+                    {
+                        best_soe_on_fuel = Some((dsoe.abs(), spec.clone()));
+                    }
+                }
+            }
+        }
+    }
+    if let Some((f, s)) = best_fuel_on_soe {
+        println!("least fuel with |ΔSOE| ≤ 2 %: {f:+.2} % ({s})");
+    }
+    if let Some((d, s)) = best_soe_on_fuel {
+        println!("least |ΔSOE| with Δcorr ≤ 1.5 %: {d:.2} % ({s})");
+    }
 }

@@ -99,10 +99,18 @@ pub struct Decision {
     pub cost: f64,
 }
 
-/// PI estimate of λ (3.55): `λ̂ = λ₀ + K_P·e + K_I·∫e dt`, `e = SOE_ref − SOE`
-/// (SOE as a fraction), clamped to `[lambda_min, lambda_max]` with
-/// conditional integration (the integral stops while λ̂ is saturated in the
-/// direction the error pushes).
+/// PI estimate of λ (3.55): `λ̂ = λ₀ + K_P·e + K_I·∫e dt`, clamped to
+/// `[lambda_min, lambda_max]`, with the SOE error
+///
+/// ```text
+/// e = SOE_ref − w_kin·ΔSOE_rec(v) − SOE        (SOE as a fraction)
+/// ```
+///
+/// where `ΔSOE_rec(v)` is the share of the battery a stop from speed `v`
+/// would recover ([`recoverable_soe`]; `w_kin` = [`PiTuning::kinetic`]). Two
+/// anti-windup measures: conditional integration (the integral stops while
+/// λ̂ is saturated in the direction the error pushes) and a band on the
+/// integral term, `|K_I·∫e dt| ≤ integral_max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PiTuning {
     /// Initial guess `λ₀` [g/J].
@@ -113,22 +121,101 @@ pub struct PiTuning {
     pub tau: f64,
     pub lambda_min: f64,
     pub lambda_max: f64,
+    /// Bound of the integral term `|K_I·∫e dt|` [g/J] (`f64::INFINITY`: none).
+    pub integral_max: f64,
+    /// Weight `w_kin` of the recoverable kinetic energy in the SOE target [-]
+    /// (0: the thesis' fixed target).
+    pub kinetic: f64,
 }
+
+/// Thesis λ₀ [g/J] (A.2, the S-HEV on the NEDC).
+pub const LAMBDA_0: f64 = 7.0e-5;
+/// Curvature `c` of (A.2) the default gain is designed for [g·s/J²]: inside
+/// the thesis' range for the S-HEV, `1e-12 ≤ c ≤ 4e-9` (A.1.1).
+pub const C_PI: f64 = 1.0e-9;
+/// Default PI time constant `τ` [s]: closed-loop bandwidth `2/τ` (A.11).
+pub const TAU_PI: f64 = 60.0;
+/// Default bound of the integral term as a share of `λ₀` [-].
+pub const INTEGRAL_BAND: f64 = 0.1;
 
 impl PiTuning {
     /// The thesis' S-HEV tuning (k = 2.4e-5 g/J, τ = 85 s, A.2) carried to a
     /// battery of `e_cap` [J] by the critical-damping rule (A.10),
     /// `k = 8·c·E_cap/τ`: the same `c` and `τ`, so `k` scales with `E_cap`.
+    /// Fixed SOE target, no band on the integral.
     pub fn thesis(e_cap: f64) -> PiTuning {
         PiTuning {
-            lambda_0: 7.0e-5,
+            lambda_0: LAMBDA_0,
             k: 2.4e-5 * e_cap / 4.0e6,
             tau: 85.0,
             lambda_min: 0.0,
             lambda_max: 1.0e-3,
+            integral_max: f64::INFINITY,
+            kinetic: 0.0,
+        }
+    }
+
+    /// The default for a battery of `e_cap` [J]: critical damping (A.10) for
+    /// `c` = [`C_PI`] and `τ` = [`TAU_PI`], `k = 8·c·E_cap/τ`, the SOE target
+    /// lowered by the recoverable kinetic energy (`w_kin = 1`) and the
+    /// integral term held within ±[`INTEGRAL_BAND`]·λ₀ (docs/controller.md
+    /// gives the study behind these choices).
+    pub fn critical(e_cap: f64) -> PiTuning {
+        PiTuning {
+            lambda_0: LAMBDA_0,
+            k: 8.0 * C_PI * e_cap / TAU_PI,
+            tau: TAU_PI,
+            lambda_min: 0.0,
+            lambda_max: 1.0e-3,
+            integral_max: INTEGRAL_BAND * LAMBDA_0,
+            kinetic: 1.0,
         }
     }
 }
+
+/// Deceleration of the stop [`recoverable_soe`] assumes `a_b` [m/s²].
+pub const A_BRAKE: f64 = 1.0;
+
+/// Share of the battery a stop from speed `v` [m/s] at deceleration
+/// `a_b` = [`A_BRAKE`] would recover, `ΔSOE_rec(v)` [-]:
+///
+/// ```text
+/// ΔSOE_rec = [η_gm·η⁺·∫₀^v min(r·max(0, m·a_b − F_res(u))·u, P_rg) du/a_b − P_L·v/(η⁻·a_b)]⁺ / E_cap
+/// F_res(u) = ½·ρ·C_d·A_d·u² + C_r·m·g                                   (2.4)–(2.5)
+/// P_rg = min(P_em,max, P_b,max/η_gm)
+/// ```
+///
+/// with `r` the regenerative share of braking (60 %), the machine that
+/// recovers (MG2, else the ISG) and the loads' power drawn during the stop;
+/// 0 for the conventional vehicle (no traction machine).
+pub fn recoverable_soe(veh: &Vehicle, v: f64) -> f64 {
+    let Some(mach) = veh.machine2.as_ref().or(veh.machine1.as_ref()) else {
+        return 0.0;
+    };
+    if !v.is_finite() || v <= 0.0 {
+        return 0.0;
+    }
+    let dt = &veh.drivetrain;
+    let b = &veh.battery;
+    let p_regen = mach.p_em_max.min(b.p_b_max / mach.eta_gm);
+    let n = 200;
+    let du = v / n as f64;
+    let mut e = 0.0;
+    for i in 0..n {
+        let u = (i as f64 + 0.5) * du;
+        let f_res = 0.5 * dt.rho * dt.c_d * dt.a_d * u * u + dt.c_r * dt.m * dt.g;
+        let p_brake = (dt.m * A_BRAKE - f_res).max(0.0) * u;
+        let p_mech = (veh.regen_fraction * p_brake).min(p_regen);
+        e += p_mech * mach.eta_gm * b.eta_plus * du / A_BRAKE;
+    }
+    e -= veh.loads.p_l / b.eta_minus * v / A_BRAKE;
+    e.max(0.0) / b.e_cap
+}
+
+/// Speed step of the controller's table of [`recoverable_soe`] [m/s].
+const REC_DV: f64 = 0.25;
+/// Entries of that table (0 to 60 m/s).
+const REC_N: usize = 241;
 
 /// An energy-management controller with its control model.
 #[derive(Clone, Debug)]
@@ -161,16 +248,13 @@ pub struct Controller {
     engine_was_on: bool,
     /// Whether the last decision started it (committed by [`Controller::advance`]).
     decided_on: bool,
-    /// Weight of the kinetic-energy correction of the SOE reference: the
-    /// PI controller aims at `SOE_ref − c·ΔSOE_kin(v)`, where `ΔSOE_kin` is
-    /// the share of the vehicle's kinetic energy regenerative braking would
-    /// store (`regen_fraction·η_gm·η⁺·½mv²/E_cap`); 0 is the thesis' PI.
-    pub kinetic_soe: f64,
     /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
     /// variant, Table 4.3).
     pub bl_r_mo_only: bool,
     /// Integral of the SOE error `∫e dt` [s].
     integral: f64,
+    /// [`recoverable_soe`] every [`REC_DV`] from 0 [-].
+    rec_table: Vec<f64>,
 }
 
 /// Equivalent fuel rate charged per watt of unmet demand [g/J]: far above
@@ -186,12 +270,15 @@ impl Controller {
         kind: StrategyKind,
     ) -> Result<Controller, String> {
         let e_cap = vehicle.battery.e_cap;
+        let rec_table = (0..REC_N)
+            .map(|i| recoverable_soe(&vehicle, i as f64 * REC_DV))
+            .collect();
         let model = Plant::new(vehicle, data_dir)?;
         Ok(Controller {
             model,
             kind,
-            lambda: 7.0e-5,
-            pi: PiTuning::thesis(e_cap),
+            lambda: LAMBDA_0,
+            pi: PiTuning::critical(e_cap),
             mu: 0.0,
             start_penalty: 0.0,
             pdm_extra: 0.0,
@@ -200,9 +287,9 @@ impl Controller {
             decided_p_l: 0.0,
             engine_was_on: true,
             decided_on: true,
-            kinetic_soe: 0.0,
             bl_r_mo_only: false,
             integral: 0.0,
+            rec_table,
         })
     }
 
@@ -210,22 +297,16 @@ impl Controller {
         self.model.vehicle()
     }
 
-    /// The SOE the PI controller aims at for speed `v` [m/s]: `SOE_ref`
-    /// less the kinetic-energy correction ([`Controller::kinetic_soe`]).
+    /// The SOE the PI controller aims at for speed `v` [m/s]:
+    /// `SOE_ref − w_kin·ΔSOE_rec(v)` ([`PiTuning`]).
     pub fn soe_target(&self, soe_ref: f64, v: f64) -> f64 {
-        if self.kinetic_soe == 0.0 || !v.is_finite() {
+        if self.pi.kinetic == 0.0 || !v.is_finite() || v <= 0.0 {
             return soe_ref;
         }
-        let veh = self.model.vehicle();
-        let eta_gm = veh
-            .machine2
-            .as_ref()
-            .or(veh.machine1.as_ref())
-            .map_or(0.0, |m| m.eta_gm);
-        let e_kin = 0.5 * veh.drivetrain.m * v * v;
-        soe_ref
-            - self.kinetic_soe * veh.regen_fraction * eta_gm * veh.battery.eta_plus * e_kin
-                / veh.battery.e_cap
+        let t = &self.rec_table;
+        let x = (v / REC_DV).min((t.len() - 1) as f64);
+        let i = (x.floor() as usize).min(t.len() - 2);
+        soe_ref - self.pi.kinetic * (t[i] + (t[i + 1] - t[i]) * (x - i as f64))
     }
 
     /// The λ the next decision uses [g/J] at measurement `m`.
@@ -259,6 +340,12 @@ impl Controller {
         let saturated = (raw >= p.lambda_max && e > 0.0) || (raw <= p.lambda_min && e < 0.0);
         if !saturated {
             self.integral += e * h;
+        }
+        // Band on the integral term: |K_I·∫e dt| ≤ integral_max.
+        let k_i = p.k / p.tau;
+        if k_i > 0.0 && p.integral_max.is_finite() {
+            let bound = p.integral_max.max(0.0) / k_i;
+            self.integral = self.integral.clamp(-bound, bound);
         }
     }
 
@@ -592,5 +679,82 @@ fn mode_of(class: VehicleClass, r: &StepReport, p_d: f64) -> Mode {
         }
     } else {
         Mode::BL
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn data() -> PathBuf {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+    }
+
+    #[test]
+    fn recoverable_soe_is_the_closed_form_where_no_limit_binds() {
+        let mut v = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+        v.loads.p_l = 0.0;
+        let m2 = v.machine2.as_mut().unwrap();
+        m2.p_em_max = 1e9;
+        v.battery.p_b_max = 1e9;
+        let (dt, eta) = (&v.drivetrain, m2.eta_gm * v.battery.eta_plus);
+        let speed = 20.0;
+        // ∫₀^v r·(m·a − C_r·m·g − ½ρC_dA_d u²)·u du / a, a = 1 m/s².
+        let f0 = dt.m * A_BRAKE - dt.c_r * dt.m * dt.g;
+        let q = 0.5 * dt.rho * dt.c_d * dt.a_d;
+        let e =
+            v.regen_fraction * eta * (f0 * speed * speed / 2.0 - q * speed.powi(4) / 4.0) / A_BRAKE;
+        let got = recoverable_soe(&v, speed);
+        let want = e / v.battery.e_cap;
+        assert!((got - want).abs() <= 1e-4 * want, "{got} vs {want}");
+    }
+
+    #[test]
+    fn recoverable_soe_grows_with_speed_and_is_zero_without_a_machine() {
+        let v = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+        let mut last = 0.0;
+        for k in 1..=40 {
+            let x = recoverable_soe(&v, k as f64);
+            assert!(x >= last, "{k} m/s");
+            last = x;
+        }
+        assert!(last > 0.02 && last < 0.2, "{last}");
+        assert_eq!(recoverable_soe(&v, 0.0), 0.0);
+        assert_eq!(recoverable_soe(&v, f64::NAN), 0.0);
+        let conv = Vehicle::builtin(VehicleClass::Conventional, &data()).unwrap();
+        assert_eq!(recoverable_soe(&conv, 30.0), 0.0);
+    }
+
+    #[test]
+    fn the_pi_target_and_the_integral_band() {
+        let v = Vehicle::builtin(VehicleClass::ParallelHev, &data()).unwrap();
+        let mut c = Controller::new(v.clone(), &data(), StrategyKind::EcmsPi).unwrap();
+        assert_eq!(c.pi, PiTuning::critical(v.battery.e_cap));
+        assert_eq!(c.soe_target(0.75, 0.0), 0.75);
+        let t = c.soe_target(0.75, 25.0);
+        let want = 0.75 - recoverable_soe(&v, 25.0);
+        assert!((t - want).abs() < 1e-4 && t < 0.75, "{t} vs {want}");
+        // A long deficit: the integral term stops at the band.
+        let m = Measurement {
+            soe: 0.6,
+            ..Measurement::default()
+        };
+        for _ in 0..10_000 {
+            c.advance(&m, 0.75, 1.0);
+        }
+        let p = c.pi;
+        let term = p.k / p.tau * c.integral();
+        assert!((term - p.integral_max).abs() <= 1e-12, "{term}");
+        let lam = c.lambda_hat(&m, 0.75);
+        assert!((lam - (p.lambda_0 + p.k * 0.15 + p.integral_max)).abs() < 1e-15);
+        // The thesis' tuning has no band and a fixed target.
+        c.pi = PiTuning::thesis(v.battery.e_cap);
+        c.set_integral(0.0);
+        for _ in 0..10_000 {
+            c.advance(&m, 0.75, 1.0);
+        }
+        assert!(c.integral() > 1000.0);
+        assert_eq!(c.soe_target(0.75, 25.0), 0.75);
     }
 }
