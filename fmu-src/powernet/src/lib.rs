@@ -9,6 +9,7 @@
 
 pub mod battery;
 pub mod cycle;
+pub mod dp;
 pub mod drivetrain;
 pub mod engine;
 pub mod ledger;

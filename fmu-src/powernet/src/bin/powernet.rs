@@ -2,10 +2,18 @@
 //! the constant λ for which ECMS returns the battery to its initial SOE on a
 //! cycle (thesis 4.2.1), with the vehicle definitions and data of the crate.
 //!
+//!
+//! `powernet dp --class CLASS [--cycle CYCLE] [--step H] [--dp W[,W…]] [--de J]
+//! [--start-penalty G] [--threads N]`: the DP optimum (thesis 3.1.4) on an
+//! input grid of `W` watts and a state grid of `J` joules; a list of input
+//! grids prints the grid-convergence table (each optimum also replayed
+//! through the plant).
+//!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
 //! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
 
 use powernet::cycle::{BuiltinCycle, Cycle};
+use powernet::dp::{self, DpOptions};
 use powernet::plant::Plant;
 use powernet::sim;
 use powernet::strategy::{Controller, StrategyKind};
@@ -15,15 +23,19 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
+    eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 10000] [--start-penalty 0] [--threads N]");
     ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.first().map(String::as_str) != Some("lambda-star") {
+    let command = args.first().cloned().unwrap_or_default();
+    if command != "lambda-star" && command != "dp" {
         return usage();
     }
     let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
+    let mut opts = DpOptions::default();
+    let mut dps = vec![opts.dp];
     let mut it = args[1..].iter();
     while let Some(a) = it.next() {
         let v = it.next();
@@ -38,6 +50,22 @@ fn main() -> ExitCode {
             },
             ("--tol", Some(x)) => match x.parse() {
                 Ok(x) => tol = x,
+                Err(_) => return usage(),
+            },
+            ("--dp", Some(x)) => match x.split(',').map(str::parse).collect() {
+                Ok(x) => dps = x,
+                Err(_) => return usage(),
+            },
+            ("--de", Some(x)) => match x.parse() {
+                Ok(x) => opts.de = x,
+                Err(_) => return usage(),
+            },
+            ("--start-penalty", Some(x)) => match x.parse() {
+                Ok(x) => opts.start_penalty = x,
+                Err(_) => return usage(),
+            },
+            ("--threads", Some(x)) => match x.parse() {
+                Ok(x) => opts.threads = x,
                 Err(_) => return usage(),
             },
             _ => return usage(),
@@ -63,6 +91,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if command == "dp" {
+        return dp_table(&vehicle, &data, &cyc, h, opts, &dps);
+    }
     let s = sim::lambda_star(
         || Plant::new(vehicle.clone(), &data).expect("validated vehicle"),
         |l| {
@@ -103,6 +134,71 @@ fn main() -> ExitCode {
             );
             println!("  fuel interpolated to SOE(T) = SOE(0): {fuel:.2} g");
         }
+    }
+    ExitCode::SUCCESS
+}
+
+/// DP on each input grid of `dps`, printed as a table.
+fn dp_table(
+    vehicle: &Vehicle,
+    data: &Path,
+    cyc: &Cycle,
+    h: f64,
+    opts: DpOptions,
+    dps: &[f64],
+) -> ExitCode {
+    let plant = Plant::new(vehicle.clone(), data).expect("validated vehicle");
+    println!(
+        "{} on {} (h = {h} s), state grid {} J, {} thread(s)",
+        vehicle.name,
+        cyc.name(),
+        opts.de,
+        opts.threads
+    );
+    println!(
+        "{:>8} {:>10} {:>9} {:>10} {:>7} {:>8} {:>9} {:>9} {:>9}",
+        "dp [W]",
+        "fuel [g]",
+        "Δ [%]",
+        "replay [g]",
+        "starts",
+        "inputs",
+        "t_in [s]",
+        "t_dp [s]",
+        "MiB"
+    );
+    let mut last: Option<f64> = None;
+    for &dp_w in dps {
+        let o = DpOptions { dp: dp_w, ..opts };
+        let t = std::time::Instant::now();
+        let solved = dp::problem(&plant, cyc, h, &o).and_then(|p| {
+            let t_in = t.elapsed().as_secs_f64();
+            dp::solve(&p, &o).map(|r| (r, t_in))
+        });
+        let (r, t_in) = match solved {
+            Ok(x) => x,
+            Err(e) => {
+                eprintln!("powernet: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        let (replay, _) = dp::replay(plant.clone(), cyc, h, &r.schedule);
+        let delta = last.map_or(String::new(), |l| {
+            format!("{:+.3}", (r.m_fuel / l - 1.0) * 100.0)
+        });
+        println!(
+            "{:>8} {:>10.2} {:>9} {:>10.2} {:>7} {:>8.0} {:>9.2} {:>9.2} {:>9.0}",
+            dp_w,
+            r.m_fuel,
+            delta,
+            replay,
+            r.engine_starts,
+            r.mean_inputs,
+            t_in,
+            r.t_dp,
+            r.bytes as f64 / (1024.0 * 1024.0)
+        );
+        last = Some(r.m_fuel);
     }
     ExitCode::SUCCESS
 }
