@@ -12,3 +12,6 @@ echo
 echo
 echo "Strategies on the NEDC (baseline, ECMS with lambda*, ECMS with the PI estimate), h = 1 s:"
 cargo run --quiet --release -p powernet --example nedc_strategies
+echo
+echo "Dynamic programming, S/P-HEV on the NEDC (input grid 10 W, state grid 1 kJ, all cores):"
+cargo run --quiet --release -p powernet --bin powernet -- dp --class power_split_hev --dp 10

@@ -34,7 +34,7 @@ fn main() {
         }
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    println!("NEDC, h = 1 s, state grid 5 kJ, {threads} thread(s)");
+    println!("NEDC, h = 1 s, state grid 1 kJ, {threads} thread(s)");
     println!(
         "{:<22} {:>7} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
         "class",
@@ -52,7 +52,7 @@ fn main() {
         for dp_w in [200.0, 100.0, 50.0, 20.0, 10.0] {
             let opts = DpOptions {
                 dp: dp_w,
-                de: 5000.0,
+                de: 1000.0,
                 threads,
                 ..DpOptions::default()
             };

@@ -48,7 +48,7 @@ impl Default for DpOptions {
     fn default() -> Self {
         DpOptions {
             dp: 200.0,
-            de: 10.0e3,
+            de: 1.0e3,
             start_penalty: 0.0,
             threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
         }
