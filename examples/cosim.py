@@ -15,7 +15,7 @@ from plant_baselines import CYCLES, ROOT, Plant, quiet_callbacks
 
 MEASUREMENTS = ["v", "a", "P_d", "w_d", "gear", "P_L", "SOE"]
 SETPOINTS = ["engine_on", "P_em1", "P_em2", "P_L_set"]
-STRATEGIES = {"baseline": 1, "ecms": 2, "ecms_pi": 3}
+STRATEGIES = {"baseline": 1, "ecms": 2, "ecms_pi": 3, "schedule": 4}
 T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0, "UDDS": 1369.0, "HWFET": 765.0}
 
 
@@ -74,8 +74,11 @@ def main():
     ap.add_argument("--lambda", dest="lam", type=float, help="lambda for --strategy ecms [g/J]")
     ap.add_argument("--cycle", default="NEDC", choices=list(CYCLES))
     ap.add_argument("--step", type=float, default=1.0)
+    ap.add_argument("--schedule-file", help="setpoint CSV for --strategy schedule (e.g. from `powernet dp --schedule-out`)")
     args = ap.parse_args()
     cs = {"lambda": args.lam} if args.lam is not None else {}
+    if args.schedule_file:
+        cs["schedule_file"] = str(pathlib.Path(args.schedule_file).resolve())
     r, _ = run_system(args.vehicle, args.strategy, args.cycle, args.step, controller_start=cs,
                       callbacks=quiet_callbacks())
     print(f"{args.vehicle} {args.strategy} on the {args.cycle}: fuel {r['m_fuel']:.1f} g, SOE end {r['SOE'] * 100:.2f} %, "

@@ -54,6 +54,7 @@
         <Item name="baseline" value="1" description="Engine always on, no battery power (series HEV: engine on the e-line)"/>
         <Item name="ecms" value="2" description="ECMS with the fixed incremental fuel cost lambda"/>
         <Item name="ecms_pi" value="3" description="ECMS with lambda estimated by the PI controller on SOE (3.55)"/>
+        <Item name="schedule" value="4" description="Replay the setpoints of schedule_file (e.g. the DP optimum)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="ModeKind" description="Operating mode">
@@ -79,7 +80,7 @@
 
   <ModelVariables>
     <!-- 1 --><ScalarVariable name="strategy" valueReference="0" causality="parameter" variability="fixed"
-      description="Energy-management strategy: baseline, ecms (fixed lambda), ecms_pi (lambda from the PI controller on SOE)">
+      description="Energy-management strategy: baseline, ecms (fixed lambda), ecms_pi (lambda from the PI controller on SOE), schedule (replay schedule_file)">
       <Enumeration declaredType="StrategyKind" start="3"/>
     </ScalarVariable>
     <!-- 2 --><ScalarVariable name="lambda" valueReference="0" causality="parameter" variability="tunable"
@@ -365,6 +366,10 @@
     <!-- 72 --><ScalarVariable name="pi_kinetic" valueReference="65" causality="parameter" variability="fixed"
       description="Weight w_kin of the recoverable kinetic energy in the PI target SOE_ref - w_kin dSOE_rec(v), dSOE_rec being what a stop from speed v would recover; 0 is the thesis fixed target">
       <Real unit="1" min="0" max="10" start="1.0"/>
+    </ScalarVariable>
+    <!-- 73 --><ScalarVariable name="schedule_file" valueReference="0" causality="parameter" variability="fixed"
+      description="CSV of setpoints for strategy = schedule: columns time_s, engine_on (0/1), optional P_em1, P_em2, P_L_set [W]; each row holds from its time to the next; an absolute path, or relative to the FMU's resources folder">
+      <String start=""/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -18,6 +18,7 @@
 //!   then at powers of two) and a count in `bad_input_count`.
 
 use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
+use powernet::schedule::Schedule;
 use powernet::strategy::{Controller, Decision, Measurement, PiTuning, StrategyKind};
 use powernet::vehicle::Vehicle;
 
@@ -57,6 +58,7 @@ fn kind_of(strategy: i32) -> Result<StrategyKind, ModelError> {
         1 => Ok(StrategyKind::Baseline),
         2 => Ok(StrategyKind::Ecms),
         3 => Ok(StrategyKind::EcmsPi),
+        4 => Ok(StrategyKind::Schedule),
         k => Err(ModelError::error(format!(
             "strategy = {k} is not a StrategyKind"
         ))),
@@ -68,6 +70,7 @@ impl ControllerCore {
         &mut self,
         vehicle: Result<Vehicle, String>,
         p: &StrategyParams,
+        schedule_file: &str,
         h_default: f64,
         ctx: &Context,
     ) -> Result<(), ModelError> {
@@ -86,6 +89,18 @@ impl ControllerCore {
             Controller::new(vehicle, data, kind_of(p.strategy)?).map_err(ModelError::error)?;
         c.pi = p.pi;
         c.bl_r_mo_only = p.bl_r_mo_only;
+        if c.kind == StrategyKind::Schedule {
+            if schedule_file.trim().is_empty() {
+                return Err(ModelError::error(
+                    "strategy = schedule, but schedule_file is empty",
+                ));
+            }
+            let path = ctx.resolve(schedule_file);
+            c.schedule = Some(
+                Schedule::from_csv_file(&path)
+                    .map_err(|e| ModelError::error(format!("schedule_file: {e}")))?,
+            );
+        }
         if c.vehicle().class == powernet::vehicle::VehicleClass::Conventional {
             c.pdm_extra = p.pdm_extra;
         }
@@ -110,7 +125,7 @@ impl ControllerCore {
     pub fn decide(&mut self, i: &CtlInputs, ctx: &mut Context) -> Option<Decision> {
         let h = self.h_next;
         let c = self.ctl.as_mut()?;
-        let m = i.m;
+        let m = Measurement { t: ctx.time, ..i.m };
         let finite = [m.v, i.a, m.p_d, m.w_d, m.p_l, m.soe, i.soe_ref]
             .iter()
             .all(|x| x.is_finite());
@@ -131,6 +146,7 @@ impl ControllerCore {
         }
         let fix = |x: f64, d: f64| if x.is_finite() { x } else { d };
         let safe = Measurement {
+            t: m.t,
             v: fix(m.v, 0.0).max(0.0),
             p_d: fix(m.p_d, 0.0),
             w_d: fix(m.w_d, 0.0).max(0.0),
@@ -172,6 +188,7 @@ impl ControllerCore {
         r: &mut StateReader,
         vehicle: Result<Vehicle, String>,
         p: &StrategyParams,
+        schedule_file: &str,
         ctx: &Context,
     ) -> Result<(), StateError> {
         let initialized = r.bool()?;
@@ -183,13 +200,16 @@ impl ControllerCore {
         let bad = r.u32()?;
         if initialized {
             let same = match (&self.ctl, &vehicle) {
+                // A schedule is read again from its file.
                 (Some(c), Ok(v)) => {
-                    c.vehicle() == v && kind_of(p.strategy).is_ok_and(|k| k == c.kind)
+                    c.vehicle() == v
+                        && c.kind != StrategyKind::Schedule
+                        && kind_of(p.strategy).is_ok_and(|k| k == c.kind)
                 }
                 _ => false,
             };
             if !same {
-                self.initialize(vehicle, p, h, ctx)?;
+                self.initialize(vehicle, p, schedule_file, h, ctx)?;
             }
             if let Some(c) = self.ctl.as_mut() {
                 c.pi = p.pi;
@@ -241,6 +261,7 @@ macro_rules! controller_fmu {
                 $crate::controller::CtlInputs {
                     a: v.a,
                     m: ::powernet::strategy::Measurement {
+                        t: 0.0,
                         v: v.v,
                         p_d: v.P_d,
                         w_d: v.w_d,
@@ -294,8 +315,13 @@ macro_rules! controller_fmu {
                 let h = <$vars as ::fmi2_export::Variables>::model_info()
                     .default_step_size
                     .unwrap_or(1.0);
-                self.core
-                    .initialize(Self::vehicle(v), &Self::params(v), h, ctx)?;
+                self.core.initialize(
+                    Self::vehicle(v),
+                    &Self::params(v),
+                    &v.schedule_file,
+                    h,
+                    ctx,
+                )?;
                 self.write_outputs(v, ctx);
                 Ok(())
             }
@@ -331,7 +357,7 @@ macro_rules! controller_fmu {
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::StateError> {
                 self.core
-                    .read_state(r, Self::vehicle(v), &Self::params(v), ctx)
+                    .read_state(r, Self::vehicle(v), &Self::params(v), &v.schedule_file, ctx)
             }
         }
     };

@@ -3,6 +3,7 @@ PowerSplitHevEm) driving the plant FMUs through a small fmpy master
 (examples/cosim.py), in the order with no one-step delay."""
 
 import math
+import subprocess
 import pathlib
 import sys
 
@@ -246,3 +247,49 @@ def test_lambda_star_fuel_against_baseline_near_the_thesis(fmu_dir, vehicle, sta
     star = lambda_star(fmu_dir, vehicle, **start)
     relative = 100.0 * star["fuel"] / bl["m_fuel"]
     assert abs(relative - thesis) <= 5.0, (relative, thesis)
+
+
+def powernet_cli():
+    """The `powernet` binary of the release build (`cargo fmu` builds it)."""
+    path = pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "powernet"
+    if not path.is_file():
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"], check=True)
+    return path
+
+
+@pytest.mark.parametrize("vehicle, cls", [("SeriesHev", "series_hev"), ("ParallelHev", "parallel_hev"),
+                                          ("PowerSplitHev", "power_split_hev")])
+def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cls):
+    """The DP schedule (200 W, 2 kJ grids) replayed by the controller FMU's
+    strategy = schedule through the plant FMU gives the DP's fuel within
+    0.5 % and ends at SOE(0) or above; the DP is not above λ*'s fuel by more
+    than 0.5 %."""
+    out = tmp_path / "dp.csv"
+    text = subprocess.run(
+        [str(powernet_cli()), "dp", "--class", cls, "--dp", "200", "--de", "2000", "--schedule-out", str(out)],
+        check=True, capture_output=True, text=True).stdout
+    dp_fuel = float(text.strip().splitlines()[-1].split()[1])
+    r, trace = system(fmu_dir, vehicle, "schedule", controller_start={"schedule_file": str(out)},
+                      record=["mode"])
+    assert abs(r["m_fuel"] - dp_fuel) <= 0.005 * dp_fuel, (r["m_fuel"], dp_fuel)
+    assert r["SOE"] >= 0.75 - 1e-6
+    assert r["ledger.E_unmet"] < 1.0
+    assert r["bad_input_count"] == 0
+    assert {2, 6} <= set(trace["mode"]), "the optimum uses motor-only and regeneration"
+    star = lambda_star(fmu_dir, vehicle)
+    assert dp_fuel <= star["fuel"] * 1.005, (dp_fuel, star)
+
+
+def test_a_bad_schedule_file_is_refused_with_its_line(fmu_dir, tmp_path):
+    path = fmu(fmu_dir, "SeriesHevEm")
+    md = read_model_description(str(path))
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,engine_on,P_em1\n0,1,100\n1,7,0\n")
+    for value, want in [(str(bad), "bad.csv:3: engine_on `7`"), ("", "schedule_file is empty")]:
+        inst = Instance(extract(str(path)), md, "ctl").instantiate()
+        try:
+            with pytest.raises(Exception):
+                inst.initialize({"strategy": 4, "schedule_file": value})
+            assert any(want in m for m in inst.messages()), inst.messages()
+        finally:
+            inst.free()

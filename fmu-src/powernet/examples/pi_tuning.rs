@@ -180,6 +180,7 @@ fn run_law(veh: &Vehicle, data: &Path, cycle: &Cycle, law: &Law) -> RunResult {
         let preview = plant.preview(&segments);
         let v = cycle.sample(t0).v;
         let m = Measurement {
+            t: t0,
             v,
             p_d: preview.p_d,
             w_d: preview.omega_d,

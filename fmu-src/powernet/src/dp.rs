@@ -22,6 +22,7 @@
 use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints};
+use crate::schedule::Schedule;
 use crate::strategy::power_split::PowerSplitModel;
 use crate::vehicle::VehicleClass;
 use std::time::Instant;
@@ -101,6 +102,20 @@ pub struct DpResult {
     pub t_dp: f64,
     /// Bytes held by the input tables and the cost-to-go.
     pub bytes: usize,
+}
+
+impl DpResult {
+    /// The forward pass as a setpoint schedule for steps of `h` [s] from
+    /// `t_start` [s] (for a controller's `strategy = schedule`).
+    pub fn to_schedule(&self, t_start: f64, h: f64) -> Schedule {
+        let rows = self
+            .schedule
+            .iter()
+            .enumerate()
+            .map(|(k, u)| (t_start + k as f64 * h, u.setpoints))
+            .collect();
+        Schedule::new(rows, false).expect("finite setpoints at increasing times")
+    }
 }
 
 /// The DP problem of `plant`'s vehicle on `cycle` with steps of `h` [s]:

@@ -16,8 +16,10 @@ pub mod ledger;
 pub mod machine;
 pub mod planetary;
 pub mod plant;
+pub mod schedule;
 pub mod sim;
 pub mod strategy;
+pub(crate) mod table;
 pub mod testing;
 pub mod vehicle;
 

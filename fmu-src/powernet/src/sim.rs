@@ -64,6 +64,7 @@ pub fn run(
         cycle.segments_into(t0, t1, &mut segments);
         let preview = plant.preview(&segments);
         let m = Measurement {
+            t: t0,
             v: cycle.sample(t0).v,
             p_d: preview.p_d,
             w_d: preview.omega_d,

@@ -4,10 +4,12 @@
 //!
 //!
 //! `powernet dp --class CLASS [--cycle CYCLE] [--step H] [--dp W[,W…]] [--de J]
-//! [--start-penalty G] [--threads N]`: the DP optimum (thesis 3.1.4) on an
-//! input grid of `W` watts and a state grid of `J` joules; a list of input
-//! grids prints the grid-convergence table (each optimum also replayed
-//! through the plant).
+//! [--start-penalty G] [--threads N] [--schedule-out FILE]`: the DP optimum
+//! (thesis 3.1.4) on an input grid of `W` watts and a state grid of `J`
+//! joules; a list of input grids prints the grid-convergence table (each
+//! optimum also replayed through the plant); `--schedule-out` writes the
+//! optimum of the last grid as a setpoint schedule for the controller FMUs'
+//! `strategy = schedule`.
 //!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
 //! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
@@ -23,7 +25,7 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
-    eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 10000] [--start-penalty 0] [--threads N]");
+    eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 1000] [--start-penalty 0] [--threads N] [--schedule-out FILE]");
     ExitCode::from(2)
 }
 
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
     let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
     let mut opts = DpOptions::default();
     let mut dps = vec![opts.dp];
+    let mut schedule_out: Option<PathBuf> = None;
     let mut it = args[1..].iter();
     while let Some(a) = it.next() {
         let v = it.next();
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
                 Ok(x) => opts.start_penalty = x,
                 Err(_) => return usage(),
             },
+            ("--schedule-out", Some(x)) => schedule_out = Some(PathBuf::from(x)),
             ("--threads", Some(x)) => match x.parse() {
                 Ok(x) => opts.threads = x,
                 Err(_) => return usage(),
@@ -92,7 +96,15 @@ fn main() -> ExitCode {
         }
     };
     if command == "dp" {
-        return dp_table(&vehicle, &data, &cyc, h, opts, &dps);
+        return dp_table(
+            &vehicle,
+            &data,
+            &cyc,
+            h,
+            opts,
+            &dps,
+            schedule_out.as_deref(),
+        );
     }
     let s = sim::lambda_star(
         || Plant::new(vehicle.clone(), &data).expect("validated vehicle"),
@@ -146,6 +158,7 @@ fn dp_table(
     h: f64,
     opts: DpOptions,
     dps: &[f64],
+    schedule_out: Option<&Path>,
 ) -> ExitCode {
     let plant = Plant::new(vehicle.clone(), data).expect("validated vehicle");
     println!(
@@ -199,6 +212,12 @@ fn dp_table(
             r.bytes as f64 / (1024.0 * 1024.0)
         );
         last = Some(r.m_fuel);
+        if let Some(path) = schedule_out {
+            if let Err(e) = std::fs::write(path, r.to_schedule(cyc.t_start(), h).to_csv()) {
+                eprintln!("powernet: {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+        }
     }
     ExitCode::SUCCESS
 }

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use super::{check_points, Cycle, CycleError};
+use crate::table::{self, clean, find, Col};
 
 /// Names of the time column \[s\], in order of preference (lower case).
 const TIME: &[&str] = &["time_s", "t", "time", "cycsecs"];
@@ -66,89 +67,19 @@ impl Parsed {
     }
 }
 
-/// Trims whitespace and one pair of surrounding double quotes.
-fn clean(field: &str) -> &str {
-    let f = field.trim();
-    f.strip_prefix('"')
-        .and_then(|f| f.strip_suffix('"'))
-        .map_or(f, str::trim)
-}
-
-/// Index of the first of `names` (in their order) present in `header`.
-fn find(header: &[&str], names: &[&str]) -> Option<usize> {
-    names
-        .iter()
-        .find_map(|n| header.iter().position(|h| h.eq_ignore_ascii_case(n)))
-}
-
-/// A used column: index in the row and name as written in the header.
-#[derive(Clone, Copy)]
-struct Col<'a> {
-    index: usize,
-    name: &'a str,
-}
-
-impl<'a> Col<'a> {
-    fn new(header: &[&'a str], index: usize) -> Self {
-        Col {
-            index,
-            name: header[index],
-        }
-    }
-
-    /// The column's field of `row` as a finite number.
-    fn number(self, row: &[&str]) -> Result<f64, String> {
-        let s = clean(row[self.index]);
-        if s.is_empty() {
-            return Err(format!("empty field in column `{}`", self.name));
-        }
-        let x: f64 = s
-            .parse()
-            .map_err(|_| format!("`{s}` in column `{}` is not a number", self.name))?;
-        if !x.is_finite() {
-            return Err(format!(
-                "`{s}` in column `{}` is not a finite number",
-                self.name
-            ));
-        }
-        Ok(x)
-    }
-}
-
 /// Parses CSV text into columns in SI units. Errors name `source` and the line.
 pub(super) fn parse(text: &str, source: &str) -> Result<Parsed, CycleError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
-        .filter(|(_, l)| {
-            let l = l.trim();
-            !l.is_empty() && !l.starts_with('#')
-        });
+    let csv = table::read(text, source)?;
+    let (header_line, header) = (csv.header_line, &csv.header);
     let err = |line: usize, msg: String| CycleError::new(source, Some(line), msg);
 
-    let Some((header_line, header_text)) = lines.next() else {
-        return Err(CycleError::new(
-            source,
-            None,
-            "no header: the file holds no data",
-        ));
-    };
-    let sep = if !header_text.contains(',') && header_text.contains(';') {
-        ';'
-    } else {
-        ','
-    };
-    let header: Vec<&str> = header_text.split(sep).map(clean).collect();
-
-    let time = find(&header, TIME).ok_or_else(|| {
+    let time = find(header, TIME).ok_or_else(|| {
         err(
             header_line,
             "no time column in header (expected one of time_s, t, time, cycSecs)".into(),
         )
     })?;
-    let (speed, speed_factor) = match (find(&header, SPEED_MPS), find(&header, SPEED_KMH)) {
+    let (speed, speed_factor) = match (find(header, SPEED_MPS), find(header, SPEED_KMH)) {
         (Some(i), _) => (i, 1.0),
         (None, Some(i)) => (i, KMH),
         (None, None) => {
@@ -159,17 +90,17 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Parsed, CycleError> {
             ))
         }
     };
-    let slope = match (find(&header, SLOPE_RAD), find(&header, GRADE)) {
+    let slope = match (find(header, SLOPE_RAD), find(header, GRADE)) {
         (Some(i), _) => Some((i, false)),
         (None, Some(i)) => Some((i, true)),
         (None, None) => None,
     };
-    let gear = find(&header, GEAR);
+    let gear = find(header, GEAR);
 
-    let time = Col::new(&header, time);
-    let speed = Col::new(&header, speed);
-    let slope = slope.map(|(i, is_grade)| (Col::new(&header, i), is_grade));
-    let gear = gear.map(|i| Col::new(&header, i));
+    let time = Col::new(header, time);
+    let speed = Col::new(header, speed);
+    let slope = slope.map(|(i, is_grade)| (Col::new(header, i), is_grade));
+    let gear = gear.map(|i| Col::new(header, i));
     let needed = [
         Some(time.index),
         Some(speed.index),
@@ -190,10 +121,7 @@ pub(super) fn parse(text: &str, source: &str) -> Result<Parsed, CycleError> {
         header_line,
         has_gear: gear.is_some(),
     };
-    let mut row: Vec<&str> = Vec::with_capacity(header.len());
-    for (line, text) in lines {
-        row.clear();
-        row.extend(text.split(sep));
+    for (line, row) in csv.rows() {
         if row.len() < needed {
             return Err(err(
                 line,

@@ -35,6 +35,7 @@ pub mod power_split;
 
 use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints, StepReport};
+use crate::schedule::Schedule;
 use crate::vehicle::{Vehicle, VehicleClass};
 use std::path::Path;
 
@@ -66,11 +67,15 @@ pub enum StrategyKind {
     Ecms,
     /// ECMS with λ estimated by the PI controller (3.55).
     EcmsPi,
+    /// Replays [`Controller::schedule`] (e.g. the DP optimum).
+    Schedule,
 }
 
 /// What a controller measures at a communication point (its inputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurement {
+    /// Time of the communication point `t` [s] (the start of the coming step).
+    pub t: f64,
     /// Vehicle speed `v` [m/s].
     pub v: f64,
     /// Demand of the coming step `P_d` [W] (2.6).
@@ -251,6 +256,8 @@ pub struct Controller {
     /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
     /// variant, Table 4.3).
     pub bl_r_mo_only: bool,
+    /// Setpoints replayed by [`StrategyKind::Schedule`] (none: baseline).
+    pub schedule: Option<Schedule>,
     /// Integral of the SOE error `∫e dt` [s].
     integral: f64,
     /// [`recoverable_soe`] every [`REC_DV`] from 0 [-].
@@ -288,6 +295,7 @@ impl Controller {
             engine_was_on: true,
             decided_on: true,
             bl_r_mo_only: false,
+            schedule: None,
             integral: 0.0,
             rec_table,
         })
@@ -312,7 +320,7 @@ impl Controller {
     /// The λ the next decision uses [g/J] at measurement `m`.
     pub fn lambda_hat(&self, m: &Measurement, soe_ref: f64) -> f64 {
         match self.kind {
-            StrategyKind::Baseline => 0.0,
+            StrategyKind::Baseline | StrategyKind::Schedule => 0.0,
             StrategyKind::Ecms => self.lambda,
             StrategyKind::EcmsPi => {
                 let e = self.soe_target(soe_ref, m.v) - m.soe;
@@ -418,6 +426,12 @@ impl Controller {
 
     /// Decides the setpoints of the coming step of length `h` [s].
     pub fn decide(&mut self, m: &Measurement, soe_ref: f64, h: f64) -> Decision {
+        if self.kind == StrategyKind::Schedule {
+            if let Some(sp) = self.schedule.as_ref().map(|s| s.at(m.t, m.p_l)) {
+                return self.decide_given(m, h, sp);
+            }
+            return self.decide_baseline(m, h);
+        }
         let lambda = self.lambda_hat(m, soe_ref);
         self.decide_with(m, h, lambda, self.kind == StrategyKind::Baseline)
     }
@@ -426,6 +440,38 @@ impl Controller {
     /// strategy: the safe setpoints for unusable inputs.
     pub fn decide_baseline(&mut self, m: &Measurement, h: f64) -> Decision {
         self.decide_with(m, h, 0.0, true)
+    }
+
+    /// The decision of setpoints `sp` (a schedule's): what the control model
+    /// expects of them.
+    pub fn decide_given(&mut self, m: &Measurement, h: f64, sp: Setpoints) -> Decision {
+        self.model.flexible_loads = self.pdm_extra > 0.0;
+        self.model.e_s = m.soe * self.model.vehicle().battery.e_cap;
+        let d = self.demand(m, h);
+        let r = self.model.evaluate(&d, &sp);
+        let c = self.cost(&r, 0.0);
+        self.decision(sp, &r, c, 0.0, m.p_d)
+    }
+
+    /// Commits a decision: the engine state and load power it leaves.
+    fn decision(
+        &mut self,
+        sp: Setpoints,
+        r: &StepReport,
+        cost: f64,
+        lambda: f64,
+        p_d: f64,
+    ) -> Decision {
+        self.decided_on = r.engine_on;
+        self.decided_p_l = sp.p_l;
+        Decision {
+            setpoints: sp,
+            mode: mode_of(self.model.vehicle().class, r, p_d),
+            p_s: r.flows.p_s,
+            fuel_rate: r.flows.fuel_rate,
+            lambda,
+            cost,
+        }
     }
 
     fn decide_with(&mut self, m: &Measurement, h: f64, lambda: f64, baseline: bool) -> Decision {
@@ -461,16 +507,7 @@ impl Controller {
             StepReport::default(),
             0.0,
         ));
-        self.decided_on = r.engine_on;
-        self.decided_p_l = sp.p_l;
-        Decision {
-            setpoints: sp,
-            mode: mode_of(self.model.vehicle().class, &r, m.p_d),
-            p_s: r.flows.p_s,
-            fuel_rate: r.flows.fuel_rate,
-            lambda,
-            cost: c,
-        }
+        self.decision(sp, &r, c, lambda, m.p_d)
     }
 
     /// The candidate setpoints of a step (see the module doc).

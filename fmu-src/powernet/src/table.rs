@@ -1,0 +1,104 @@
+//! Reading of the crate's CSV inputs (driving cycles, setpoint schedules):
+//! an optional UTF-8 BOM, `#` comment lines and blank lines skipped, a
+//! header row, `,` or (when the header has no comma) `;` separated fields,
+//! fields trimmed and unquoted. Errors name the source and the line.
+
+use crate::cycle::CycleError;
+
+/// A CSV text split into its header and data rows.
+pub(crate) struct Csv<'a> {
+    /// 1-based file line of the header.
+    pub(crate) header_line: usize,
+    pub(crate) header: Vec<&'a str>,
+    sep: char,
+    rows: Vec<(usize, &'a str)>,
+}
+
+impl<'a> Csv<'a> {
+    /// The data rows: 1-based file line and fields (not yet cleaned).
+    pub(crate) fn rows(&self) -> impl Iterator<Item = (usize, Vec<&'a str>)> + '_ {
+        self.rows
+            .iter()
+            .map(move |&(line, text)| (line, text.split(self.sep).collect()))
+    }
+}
+
+/// Splits `text` into header and rows; an error when it holds no header.
+pub(crate) fn read<'a>(text: &'a str, source: &str) -> Result<Csv<'a>, CycleError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l))
+        .filter(|(_, l)| {
+            let l = l.trim();
+            !l.is_empty() && !l.starts_with('#')
+        });
+    let Some((header_line, header_text)) = lines.next() else {
+        return Err(CycleError::new(
+            source,
+            None,
+            "no header: the file holds no data",
+        ));
+    };
+    let sep = if !header_text.contains(',') && header_text.contains(';') {
+        ';'
+    } else {
+        ','
+    };
+    Ok(Csv {
+        header_line,
+        header: header_text.split(sep).map(clean).collect(),
+        sep,
+        rows: lines.collect(),
+    })
+}
+
+/// Trims whitespace and one pair of surrounding double quotes.
+pub(crate) fn clean(field: &str) -> &str {
+    let f = field.trim();
+    f.strip_prefix('"')
+        .and_then(|f| f.strip_suffix('"'))
+        .map_or(f, str::trim)
+}
+
+/// Index of the first of `names` (in their order) present in `header`.
+pub(crate) fn find(header: &[&str], names: &[&str]) -> Option<usize> {
+    names
+        .iter()
+        .find_map(|n| header.iter().position(|h| h.eq_ignore_ascii_case(n)))
+}
+
+/// A used column: index in the row and name as written in the header.
+#[derive(Clone, Copy)]
+pub(crate) struct Col<'a> {
+    pub(crate) index: usize,
+    pub(crate) name: &'a str,
+}
+
+impl<'a> Col<'a> {
+    pub(crate) fn new(header: &[&'a str], index: usize) -> Self {
+        Col {
+            index,
+            name: header[index],
+        }
+    }
+
+    /// The column's field of `row` as a finite number.
+    pub(crate) fn number(self, row: &[&str]) -> Result<f64, String> {
+        let s = clean(row[self.index]);
+        if s.is_empty() {
+            return Err(format!("empty field in column `{}`", self.name));
+        }
+        let x: f64 = s
+            .parse()
+            .map_err(|_| format!("`{s}` in column `{}` is not a number", self.name))?;
+        if !x.is_finite() {
+            return Err(format!(
+                "`{s}` in column `{}` is not a finite number",
+                self.name
+            ));
+        }
+        Ok(x)
+    }
+}
