@@ -67,6 +67,50 @@ def run_system(vehicle, strategy="ecms_pi", cycle="NEDC", h=1.0, fmu_dir=None, p
     return res, trace
 
 
+def lambda_star(vehicle, cycle="NEDC", h=1.0, fmu_dir=None, callbacks=None, progress=None, **controller_start):
+    """Bisection on λ of ECMS runs through the FMUs (thesis 4.2.1): the run
+    that ends at SOE(0) = 0.75 within 0.1 %, or the bracketing pair across
+    which SOE(T) jumps (width ≤ 1e-6 relative), with the fuel interpolated
+    to ΔE_s = 0. Returns {"lambda", "fuel", "bracket", "runs"}; `progress`
+    is called with the number of runs so far."""
+    runs = 0
+
+    def run(lam):
+        nonlocal runs
+        r, _ = run_system(vehicle, "ecms", cycle, h, fmu_dir=fmu_dir, callbacks=callbacks,
+                          controller_start={"lambda": lam, **controller_start})
+        runs += 1
+        if progress:
+            progress(runs)
+        return r
+
+    lo, hi = 5.0e-5, 1.2e-4
+    r_lo, r_hi = run(lo), run(hi)
+    for _ in range(6):
+        if r_hi["SOE"] > 0.75:
+            break
+        lo, r_lo = hi, r_hi
+        hi *= 2.0
+        r_hi = run(hi)
+    if not r_lo["SOE"] < 0.75 < r_hi["SOE"]:
+        raise RuntimeError(f"lambda in [{lo}, {hi}] g/J does not bracket SOE(0) = 0.75")
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        r = run(mid)
+        if abs(r["SOE"] - 0.75) <= 0.001:
+            return {"lambda": mid, "fuel": r["m_fuel"], "bracket": None, "runs": runs}
+        if r["SOE"] < 0.75:
+            lo, r_lo = mid, r
+        else:
+            hi, r_hi = mid, r
+        if hi - lo <= 1e-6 * hi:
+            break
+    d_lo, d_hi = r_lo["ledger.dE_s"], r_hi["ledger.dE_s"]
+    w = -d_lo / (d_hi - d_lo)
+    fuel = r_lo["m_fuel"] + w * (r_hi["m_fuel"] - r_lo["m_fuel"])
+    return {"lambda": 0.5 * (lo + hi), "fuel": fuel, "bracket": (lo, hi, r_lo, r_hi), "runs": runs}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("vehicle", choices=["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"])

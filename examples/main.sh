@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: set-up, build every FMU into target/fmu/, then play the
-# built-in driving cycles through the DriveCycle FMU with fmpy.
+# The main job: set-up, build every FMU into target/fmu/, play the built-in
+# driving cycles, the plant baselines and the strategies, and run the NEDC
+# S/P-HEV study with its table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,5 +14,5 @@ echo
 echo "Strategies on the NEDC (baseline, ECMS with lambda*, ECMS with the PI estimate), h = 1 s:"
 cargo run --quiet --release -p powernet --example nedc_strategies
 echo
-echo "Dynamic programming, S/P-HEV on the NEDC (input grid 10 W, state grid 1 kJ, all cores):"
-cargo run --quiet --release -p powernet --bin powernet -- dp --class power_split_hev --dp 10
+echo "The S/P-HEV study on the NEDC (thesis Table 4.5): DP, ECMS with lambda*, ECMS with the PI estimate, through the FMUs:"
+.venv/bin/python examples/study.py nedc_sp

@@ -162,48 +162,16 @@ _LAMBDA_STAR = {}
 
 
 def lambda_star(fmu_dir, vehicle, **controller_start):
-    """Bisection on λ over FMU runs of the NEDC: the run that ends at
-    SOE(0) = 0.75 within 0.1 %, or the bracketing pair across which SOE(T)
-    jumps (width ≤ 1e-6 relative) with the fuel interpolated to ΔE_s = 0.
-    Cached per vehicle and controller parameters."""
+    """`cosim.lambda_star` on the NEDC, cached per vehicle and parameters."""
     key = (vehicle, tuple(sorted(controller_start.items())))
-    if key in _LAMBDA_STAR:
-        return _LAMBDA_STAR[key]
-
-    def run(lam):
-        r, _ = system(fmu_dir, vehicle, "ecms", controller_start={"lambda": lam, **controller_start})
-        return r
-
-    lo, hi = 5.0e-5, 1.2e-4
-    r_lo, r_hi = run(lo), run(hi)
-    for _ in range(6):
-        if r_hi["SOE"] > 0.75:
-            break
-        lo, r_lo = hi, r_hi
-        hi *= 2.0
-        r_hi = run(hi)
-    assert r_lo["SOE"] < 0.75 < r_hi["SOE"]
-    out = None
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        r = run(mid)
-        if abs(r["SOE"] - 0.75) <= 0.001:
-            out = {"lambda": mid, "fuel": r["m_fuel"], "bracket": None}
-            break
-        if r["SOE"] < 0.75:
-            lo, r_lo = mid, r
-        else:
-            hi, r_hi = mid, r
-        if hi - lo <= 1e-6 * hi:
-            break
-    if out is None:
-        d_lo, d_hi = r_lo["ledger.dE_s"], r_hi["ledger.dE_s"]
-        assert hi - lo <= 1e-6 * hi and d_lo <= 0 <= d_hi
-        w = -d_lo / (d_hi - d_lo)
-        fuel = r_lo["m_fuel"] + w * (r_hi["m_fuel"] - r_lo["m_fuel"])
-        out = {"lambda": 0.5 * (lo + hi), "fuel": fuel, "bracket": (lo, hi)}
-    _LAMBDA_STAR[key] = out
-    return out
+    if key not in _LAMBDA_STAR:
+        star = cosim.lambda_star(vehicle, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(),
+                                 **controller_start)
+        if star["bracket"] is not None:
+            lo, hi, r_lo, r_hi = star["bracket"]
+            assert hi - lo <= 1e-6 * hi and r_lo["ledger.dE_s"] <= 0 <= r_hi["ledger.dE_s"]
+        _LAMBDA_STAR[key] = star
+    return _LAMBDA_STAR[key]
 
 
 @pytest.mark.parametrize("vehicle", ["SeriesHev", "ParallelHev", "PowerSplitHev"])

@@ -1,0 +1,189 @@
+"""The thesis' result tables, reproduced through the FMUs, side by side with
+the thesis' numbers (NEDC, h = 1 s):
+
+    .venv/bin/python examples/study.py nedc_sp     # Table 4.5, S/P-HEV: DP, λ*, PI
+    .venv/bin/python examples/study.py shev        # Table 4.2, S-HEV: BL, DP, λ*, PI
+    .venv/bin/python examples/study.py phev        # Tables 4.3 and 4.4, P-HEV
+    .venv/bin/python examples/study.py all
+
+The causal strategies run as controller FMU + plant FMU through the fmpy
+master of examples/cosim.py; λ* is the bisection of `cosim.lambda_star`; the
+DP optimum comes from `powernet dp` (input grid `--dp`, default 50 W, state
+grid 1 kJ; docs/dp.md) and is replayed through the FMUs (`strategy =
+schedule`). Each study writes target/study/<name>.csv and a plot of SOE and
+λ over the cycle, target/study/<name>.png.
+"""
+
+import argparse
+import csv
+import pathlib
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from cosim import ROOT, lambda_star, quiet_callbacks, run_system  # noqa: E402
+
+OUT = ROOT / "target" / "study"
+CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
+RECORD = ["v", "SOE", "lambda_used", "m_fuel"]
+T_CITY = 780.0
+
+
+def progress(label):
+    def show(n):
+        print(f"\r  {label}: {n} runs", end="", file=sys.stderr, flush=True)
+
+    return show
+
+
+def powernet():
+    exe = ROOT / "target" / "release" / "powernet"
+    if not exe.is_file():
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"],
+                       cwd=ROOT, check=True)
+    return exe
+
+
+def dp_run(vehicle, dp_w):
+    """The DP optimum from the CLI, replayed through the FMUs."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    sched = OUT / f"dp_{CLASS[vehicle]}_{dp_w:g}W.csv"
+    print(f"  DP at {dp_w:g} W …", file=sys.stderr, flush=True)
+    text = subprocess.run([str(powernet()), "dp", "--class", CLASS[vehicle], "--dp", f"{dp_w:g}",
+                           "--schedule-out", str(sched)], check=True, capture_output=True, text=True).stdout
+    dp_fuel = float(text.strip().splitlines()[-1].split()[1])
+    r, tr = run_system(vehicle, "schedule", controller_start={"schedule_file": str(sched)},
+                       callbacks=quiet_callbacks(), record=RECORD)
+    r["dp_fuel"] = dp_fuel
+    return r, tr
+
+
+def star_run(vehicle, **start):
+    """λ* and the trace of its run at the upper end of the bracket."""
+    star = lambda_star(vehicle, callbacks=quiet_callbacks(), progress=progress("λ* bisection"), **start)
+    print(file=sys.stderr)
+    lam = star["bracket"][1] if star["bracket"] else star["lambda"]
+    r, tr = run_system(vehicle, "ecms", controller_start={"lambda": lam, **start},
+                       callbacks=quiet_callbacks(), record=RECORD)
+    r["star_fuel"] = star["fuel"]
+    r["lambda_star"] = star["lambda"]
+    return r, tr
+
+
+def table(name, rows, ref_label):
+    """Prints and writes rows (label, ours [g], thesis [g] or None, SOE end, note)."""
+    ref = next((r for r in rows if r[0] == ref_label), None)
+    thesis_ref = ref[2] if ref else None
+    print(f"\n{name}")
+    print(f"{'strategy':<34} {'ours [g]':>9} {'thesis [g]':>10} {'ours/ref':>9} {'thesis/ref':>10} {'SOE end':>8}  note")
+    out = []
+    for label, ours, thesis, soe, note in rows:
+        rel = f"{100 * ours / ref[1]:.1f} %" if ref else ""
+        trel = f"{100 * thesis / thesis_ref:.1f} %" if thesis and thesis_ref else ""
+        th = f"{thesis:.0f}" if thesis else "–"
+        print(f"{label:<34} {ours:>9.1f} {th:>10} {rel:>9} {trel:>10} {100 * soe:>7.2f}%  {note}")
+        out.append({"strategy": label, "fuel_g": round(ours, 3), "thesis_g": thesis or "",
+                    "relative_pct": rel.replace(" %", ""), "thesis_relative_pct": trel.replace(" %", ""),
+                    "soe_end": round(soe, 5), "note": note})
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / f"{name.split(':')[0].strip().replace(' ', '_').lower()}.csv"
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(out[0]))
+        w.writeheader()
+        w.writerows(out)
+    print(f"({ref_label} = 100 %; {path.relative_to(ROOT)})")
+
+
+def plot(name, traces):
+    fig, ax = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    first = next(iter(traces.values()))
+    ax[0].plot(first["t"], [x * 3.6 for x in first["v"]], color="k")
+    ax[0].set_ylabel("speed [km/h]")
+    for k, (label, tr) in enumerate(traces.items()):
+        ax[1].plot(tr["t"], [x * 100 for x in tr["SOE"]], label=label, color=f"C{k}")
+        if any(tr["lambda_used"]):
+            ax[2].plot(tr["t"], [x * 1e6 for x in tr["lambda_used"]], label=label, color=f"C{k}")
+    ax[1].set_ylabel("SOE [%]")
+    ax[1].legend()
+    ax[2].set_ylabel("λ [g/MJ]")
+    ax[2].legend()
+    ax[-1].set_xlabel("time [s]")
+    for a in ax:
+        a.grid(True)
+    fig.suptitle(name)
+    fig.tight_layout()
+    path = OUT / f"{name.split(':')[0].strip().replace(' ', '_').lower()}.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    print(f"plot: {path.relative_to(ROOT)}")
+
+
+def hev_study(vehicle, name, thesis, dp_w, extra=()):
+    """Baseline (unless thesis has none), DP, λ*, PI; `thesis` maps row labels to grams."""
+    rows, traces = [], {}
+    if "BL" in thesis:
+        bl, _ = run_system(vehicle, "baseline", callbacks=quiet_callbacks())
+        rows.append(("BL (baseline)", bl["m_fuel"], thesis["BL"], bl["SOE"], ""))
+    dp, traces["DP"] = dp_run(vehicle, dp_w)
+    rows.append((f"DP ({dp_w:g} W grid)", dp["m_fuel"], thesis["DP"], dp["SOE"],
+                 f"powernet dp: {dp['dp_fuel']:.2f} g"))
+    st, traces["λ*"] = star_run(vehicle)
+    rows.append(("ECMS, λ* fixed", st["star_fuel"], thesis["λ*"], 0.75,
+                 f"λ* = {st['lambda_star']:.4e} g/J, interpolated to ΔE_s = 0"))
+    pi, traces["PI"] = run_system(vehicle, "ecms_pi", callbacks=quiet_callbacks(), record=RECORD)
+    rows.append(("ECMS, PI estimate of λ (corrected)", pi["m_fuel_corrected"], thesis["PI"], pi["SOE"],
+                 f"uncorrected {pi['m_fuel']:.1f} g, mean λ {pi['lambda_mean']:.3e} g/J"))
+    for label, start, key in extra:
+        r, _ = star_run(vehicle, **start)
+        rows.append((label, r["star_fuel"], thesis[key], 0.75, "λ* fixed"))
+    table(name, rows, "BL (baseline)" if "BL" in thesis else f"DP ({dp_w:g} W grid)")
+    plot(name, traces)
+    return rows, traces
+
+
+def city_extra(trace, total):
+    """Fuel [g] and distance [km] of the city (0–780 s) and extra-urban parts
+    (the trace holds each step's start; `total` is the run's fuel)."""
+    t, fuel, v = trace["t"], trace["m_fuel"], trace["v"]
+    k = next(i for i, x in enumerate(t) if x >= T_CITY)
+    d_city = sum(v[:k]) / 1000.0
+    d_extra = sum(v[k:]) / 1000.0
+    return fuel[k], total - fuel[k], d_city, d_extra
+
+
+def phev_table_4_4(dp_w):
+    bl, bl_tr = run_system("ParallelHev", "baseline", callbacks=quiet_callbacks(), record=RECORD)
+    dp, dp_tr = dp_run("ParallelHev", dp_w)
+    thesis = {"S1 (BL)": (279, 69.3, 298, 42.9), "S2 (DP)": (119, 29.5, 318, 45.7)}
+    print("\nTable 4.4: P-HEV fuel on the city (0–780 s) and extra-urban (780–1180 s) parts")
+    print(f"{'':<10} {'city [g]':>9} {'thesis':>7} {'[g/km]':>7} {'thesis':>7} {'extra [g]':>10} {'thesis':>7} {'[g/km]':>7} {'thesis':>7}")
+    for label, r, tr in [("S1 (BL)", bl, bl_tr), ("S2 (DP)", dp, dp_tr)]:
+        fc, fe, dc, de = city_extra(tr, r["m_fuel"])
+        th = thesis[label]
+        print(f"{label:<10} {fc:>9.1f} {th[0]:>7} {fc / dc:>7.1f} {th[1]:>7} {fe:>10.1f} {th[2]:>7} {fe / de:>7.1f} {th[3]:>7}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "all"])
+    ap.add_argument("--dp", type=float, default=50.0, help="DP input grid [W] (default 50)")
+    args = ap.parse_args()
+    todo = ["nedc_sp", "shev", "phev"] if args.study == "all" else [args.study]
+    for s in todo:
+        if s == "nedc_sp":
+            hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC", {"DP": 405, "λ*": 403, "PI": 405}, args.dp)
+        elif s == "shev":
+            hev_study("SeriesHev", "Table 4.2: S-HEV on the NEDC", {"BL": 582, "DP": 476, "λ*": 472, "PI": 474}, args.dp)
+        elif s == "phev":
+            hev_study("ParallelHev", "Table 4.3: P-HEV on the NEDC",
+                      {"BL": 577, "DP": 436, "λ*": 435, "PI": 441, "BL+R+MO": 486}, args.dp,
+                      extra=[("ECMS, only BL+R+MO, λ* fixed", {"bl_r_mo_only": True}, "BL+R+MO")])
+            phev_table_4_4(args.dp)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,25 @@
+"""The study runner (examples/study.py): the S/P-HEV study of Table 4.5 on a
+coarse DP grid, through the FMUs."""
+
+import csv
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def test_the_nedc_sp_study_prints_and_writes_its_table(fmu_dir):
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / "study.py"), "nedc_sp", "--dp", "200"],
+                         check=True, capture_output=True, text=True, cwd=ROOT).stdout
+    assert "Table 4.5" in out and "403" in out, out
+    with open(ROOT / "target" / "study" / "table_4.5.csv") as f:
+        rows = {r["strategy"]: r for r in csv.DictReader(f)}
+    dp = float(rows["DP (200 W grid)"]["fuel_g"])
+    star = float(rows["ECMS, λ* fixed"]["fuel_g"])
+    pi = float(rows["ECMS, PI estimate of λ (corrected)"]["fuel_g"])
+    # SPEC §4: λ* within about 1 % of DP; the DP ends charge-sustaining.
+    assert abs(star / dp - 1.0) <= 0.01, (star, dp)
+    assert float(rows["DP (200 W grid)"]["soe_end"]) >= 0.75 - 1e-6
+    assert dp <= pi
+    assert (ROOT / "target" / "study" / "table_4.5.png").stat().st_size > 10_000
