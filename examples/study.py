@@ -4,6 +4,7 @@ the thesis' numbers (NEDC, h = 1 s):
     .venv/bin/python examples/study.py nedc_sp     # Table 4.5, S/P-HEV: DP, λ*, PI
     .venv/bin/python examples/study.py shev        # Table 4.2, S-HEV: BL, DP, λ*, PI
     .venv/bin/python examples/study.py phev        # Tables 4.3 and 4.4, P-HEV
+    .venv/bin/python examples/study.py conv        # Table 6.2 and Fig. 6.5, conventional
     .venv/bin/python examples/study.py all
 
 The causal strategies run as controller FMU + plant FMU through the fmpy
@@ -167,12 +168,92 @@ def phev_table_4_4(dp_w):
         print(f"{label:<10} {fc:>9.1f} {th[0]:>7} {fc / dc:>7.1f} {th[1]:>7} {fe:>10.1f} {th[2]:>7} {fe / de:>7.1f} {th[3]:>7}")
 
 
+NEDC_KM = 11.01319
+
+
+def qp_cli(*args):
+    """`powernet qp …`: rows (N_p or "cycle", fuel [g], SOE end)."""
+    text = subprocess.run([str(powernet()), "qp", *args], check=True, capture_output=True, text=True).stdout
+    rows = []
+    for line in text.strip().splitlines()[2:]:
+        f = line.split()
+        rows.append((f[0], float(f[1]), float(f[3].rstrip("%")) / 100.0))
+    return rows
+
+
+def conv_study(horizons):
+    """Table 6.2 (simulation, hot start) and Fig. 6.5 (fuel against the MPC horizon)."""
+    pdm_plant = {"P_L_base": 470.0}
+    rows = []
+    bl, _ = run_system("Conventional", "baseline", callbacks=quiet_callbacks())
+    rows.append(("BL", bl["m_fuel"], 59.61, bl["SOE"], ""))
+    (_, qp_fuel, qp_soe), = qp_cli()
+    rows.append(("PSM MPC (QP over the cycle)", qp_fuel, 58.70, qp_soe, "powernet qp"))
+    pi, _ = run_system("Conventional", "ecms_pi", callbacks=quiet_callbacks())
+    rows.append(("PSM on-line (ECMS, PI)", pi["m_fuel"], 58.73, pi["SOE"],
+                 f"corrected {pi['m_fuel_corrected']:.1f} g"))
+    bl250, _ = run_system("Conventional", "baseline", plant_start=pdm_plant, controller_start=pdm_plant,
+                          callbacks=quiet_callbacks())
+    rows.append(("BL + 250 W", bl250["m_fuel"], 61.09, bl250["SOE"], ""))
+    (_, pdm_fuel, pdm_soe), = qp_cli("--pdm", "250")
+    rows.append(("PDM MPC (QP over the cycle)", pdm_fuel, 60.42, pdm_soe, "powernet qp --pdm 250"))
+    pdm, _ = run_system("Conventional", "ecms_pi", plant_start={**pdm_plant, "flexible_loads": True},
+                        controller_start={**pdm_plant, "pdm_extra_load": 250.0}, callbacks=quiet_callbacks())
+    rows.append(("PDM on-line (ECMS, PI)", pdm["m_fuel"], 60.42, pdm["SOE"],
+                 f"corrected {pdm['m_fuel_corrected']:.1f} g"))
+    print("\nTable 6.2: conventional vehicle on the NEDC (thesis in g/km; saving against BL, PDM against BL + 250 W)")
+    print(f"{'strategy':<30} {'ours [g]':>9} {'[g/km]':>7} {'thesis':>7} {'saving':>7} {'thesis':>7} {'SOE end':>8}  note")
+    out = []
+    for label, fuel, thesis, soe, note in rows:
+        ref, tref = (bl250["m_fuel"], 61.09) if "250" in label or "PDM" in label else (bl["m_fuel"], 59.61)
+        saving = 100 * (1 - fuel / ref)
+        tsaving = 100 * (1 - thesis / tref)
+        print(f"{label:<30} {fuel:>9.1f} {fuel / NEDC_KM:>7.2f} {thesis:>7.2f} {saving:>6.2f}% {tsaving:>6.1f}% {100 * soe:>7.2f}%  {note}")
+        out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / NEDC_KM, 3),
+                    "thesis_g_per_km": thesis, "saving_pct": round(saving, 3), "thesis_saving_pct": round(tsaving, 2),
+                    "soe_end": round(soe, 5), "note": note})
+    OUT.mkdir(parents=True, exist_ok=True)
+    with open(OUT / "table_6.2.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(out[0]))
+        w.writeheader()
+        w.writerows(out)
+    print(f"({(OUT / 'table_6.2.csv').relative_to(ROOT)})")
+    # Fig. 6.5: MPC horizons.
+    print(f"\nFig. 6.5: MPC with horizon N_p (PSM and PDM), N_p = {horizons}", file=sys.stderr, flush=True)
+    psm = qp_cli("--horizon", horizons)
+    pdm_h = qp_cli("--horizon", horizons, "--pdm", "250")
+    print("\nFig. 6.5: fuel saving of MPC against the prediction horizon")
+    print(f"{'N_p':>6} {'PSM [g]':>9} {'saving':>7} {'PDM [g]':>9} {'saving':>7}")
+    with open(OUT / "fig_6.5.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["N_p", "psm_fuel_g", "psm_saving_pct", "pdm_fuel_g", "pdm_saving_pct"])
+        for (n, fa, _), (_, fb, _) in zip(psm, pdm_h):
+            sa, sb = 100 * (1 - fa / bl["m_fuel"]), 100 * (1 - fb / bl250["m_fuel"])
+            print(f"{n:>6} {fa:>9.2f} {sa:>6.2f}% {fb:>9.2f} {sb:>6.2f}%")
+            w.writerow([n, fa, round(sa, 4), fb, round(sb, 4)])
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ns = [int(r[0]) for r in psm]
+    ax.semilogx(ns, [100 * (1 - r[1] / bl["m_fuel"]) for r in psm], "o-", label="PSM")
+    ax.semilogx(ns, [100 * (1 - r[1] / bl250["m_fuel"]) for r in pdm_h], "s-", label="PDM")
+    ax.set_xlabel("prediction horizon N_p [periods of 1 s]")
+    ax.set_ylabel("fuel saving [%]")
+    ax.grid(True, which="both")
+    ax.legend()
+    fig.suptitle("Fig. 6.5: MPC on the NEDC, conventional vehicle")
+    fig.tight_layout()
+    fig.savefig(OUT / "fig_6.5.png", dpi=90)
+    plt.close(fig)
+    print(f"plot: {(OUT / 'fig_6.5.png').relative_to(ROOT)}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "all"])
+    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "conv", "all"])
+    ap.add_argument("--horizons", default="1,2,5,10,20,50,100,200,500,1181",
+                    help="MPC horizons of Fig. 6.5 (study conv)")
     ap.add_argument("--dp", type=float, default=50.0, help="DP input grid [W] (default 50)")
     args = ap.parse_args()
-    todo = ["nedc_sp", "shev", "phev"] if args.study == "all" else [args.study]
+    todo = ["nedc_sp", "shev", "phev", "conv"] if args.study == "all" else [args.study]
     for s in todo:
         if s == "nedc_sp":
             hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC", {"DP": 405, "λ*": 403, "PI": 405}, args.dp)
@@ -183,6 +264,8 @@ def main():
                       {"BL": 577, "DP": 436, "λ*": 435, "PI": 441, "BL+R+MO": 486}, args.dp,
                       extra=[("ECMS, only BL+R+MO, λ* fixed", {"bl_r_mo_only": True}, "BL+R+MO")])
             phev_table_4_4(args.dp)
+        elif s == "conv":
+            conv_study(args.horizons)
 
 
 if __name__ == "__main__":

@@ -23,3 +23,21 @@ def test_the_nedc_sp_study_prints_and_writes_its_table(fmu_dir):
     assert float(rows["DP (200 W grid)"]["soe_end"]) >= 0.75 - 1e-6
     assert dp <= pi
     assert (ROOT / "target" / "study" / "table_4.5.png").stat().st_size > 10_000
+
+
+def test_the_conventional_study_orders_the_strategies(fmu_dir):
+    """Table 6.2 and a short Fig. 6.5: the QP over the cycle uses less fuel
+    than the baseline and than MPC with a one-period horizon, which is
+    nearly the baseline (the end point at each horizon's end)."""
+    subprocess.run([sys.executable, str(ROOT / "examples" / "study.py"), "conv", "--horizons", "1,20"],
+                   check=True, capture_output=True, text=True, cwd=ROOT)
+    with open(ROOT / "target" / "study" / "table_6.2.csv") as f:
+        rows = {r["strategy"]: r for r in csv.DictReader(f)}
+    fuel = {k: float(r["fuel_g"]) for k, r in rows.items()}
+    assert fuel["PSM MPC (QP over the cycle)"] < fuel["BL"]
+    assert fuel["PDM MPC (QP over the cycle)"] < fuel["BL + 250 W"]
+    assert abs(float(rows["PSM MPC (QP over the cycle)"]["soe_end"]) - 0.75) < 0.002
+    with open(ROOT / "target" / "study" / "fig_6.5.csv") as f:
+        fig = list(csv.DictReader(f))
+    n1, n20 = (float(r["psm_fuel_g"]) for r in fig)
+    assert fuel["PSM MPC (QP over the cycle)"] <= n20 <= n1 <= fuel["BL"] + 1e-6

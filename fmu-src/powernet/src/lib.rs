@@ -16,6 +16,7 @@ pub mod ledger;
 pub mod machine;
 pub mod planetary;
 pub mod plant;
+pub mod qp;
 pub mod schedule;
 pub mod sim;
 pub mod strategy;

@@ -11,12 +11,18 @@
 //! optimum of the last grid as a setpoint schedule for the controller FMUs'
 //! `strategy = schedule`.
 //!
+//! `powernet qp [--cycle CYCLE] [--step H] [--horizon N[,N…]] [--pdm W]`:
+//! the QP of chapter 6 for the conventional vehicle over the whole cycle,
+//! or MPC with each horizon `N` (periods), run through the plant; `--pdm W`
+//! adds a flexible load of average `W` above `P_L,min` (PDM), else PSM.
+//!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
 //! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
 
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::dp::{self, DpOptions};
 use powernet::plant::Plant;
+use powernet::qp::{self, QpOptions};
 use powernet::sim;
 use powernet::strategy::{Controller, StrategyKind};
 use powernet::vehicle::{Vehicle, VehicleClass};
@@ -25,6 +31,7 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
+    eprintln!("       powernet qp [--cycle NEDC] [--step 1.0] [--horizon N[,N…]] [--pdm W]");
     eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 1000] [--start-penalty 0] [--threads N] [--schedule-out FILE]");
     ExitCode::from(2)
 }
@@ -32,13 +39,15 @@ fn usage() -> ExitCode {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let command = args.first().cloned().unwrap_or_default();
-    if command != "lambda-star" && command != "dp" {
+    if !matches!(command.as_str(), "lambda-star" | "dp" | "qp") {
         return usage();
     }
     let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
     let mut opts = DpOptions::default();
     let mut dps = vec![opts.dp];
     let mut schedule_out: Option<PathBuf> = None;
+    let mut horizons: Vec<Option<usize>> = vec![None];
+    let mut pdm = 0.0;
     let mut it = args[1..].iter();
     while let Some(a) = it.next() {
         let v = it.next();
@@ -68,12 +77,25 @@ fn main() -> ExitCode {
                 Err(_) => return usage(),
             },
             ("--schedule-out", Some(x)) => schedule_out = Some(PathBuf::from(x)),
+            ("--horizon", Some(x)) => {
+                match x.split(',').map(|n| n.parse::<usize>().map(Some)).collect() {
+                    Ok(x) => horizons = x,
+                    Err(_) => return usage(),
+                }
+            }
+            ("--pdm", Some(x)) => match x.parse() {
+                Ok(x) => pdm = x,
+                Err(_) => return usage(),
+            },
             ("--threads", Some(x)) => match x.parse() {
                 Ok(x) => opts.threads = x,
                 Err(_) => return usage(),
             },
             _ => return usage(),
         }
+    }
+    if command == "qp" {
+        class = Some(VehicleClass::Conventional);
     }
     let Some(class) = class else { return usage() };
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data");
@@ -95,6 +117,9 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if command == "qp" {
+        return qp_table(&vehicle, &data, &cyc, h, pdm, &horizons);
+    }
     if command == "dp" {
         return dp_table(
             &vehicle,
@@ -215,6 +240,62 @@ fn dp_table(
         if let Some(path) = schedule_out {
             if let Err(e) = std::fs::write(path, r.to_schedule(cyc.t_start(), h).to_csv()) {
                 eprintln!("powernet: {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// The QP (no horizon) or MPC for each horizon, printed as a table.
+fn qp_table(
+    vehicle: &Vehicle,
+    data: &Path,
+    cyc: &Cycle,
+    h: f64,
+    pdm: f64,
+    horizons: &[Option<usize>],
+) -> ExitCode {
+    let plant = Plant::new(vehicle.clone(), data).expect("validated vehicle");
+    println!(
+        "{} on {} (h = {h} s), {}",
+        vehicle.name,
+        cyc.name(),
+        if pdm > 0.0 {
+            format!("PDM: flexible load of {pdm} W on average")
+        } else {
+            "PSM".to_owned()
+        }
+    );
+    println!(
+        "{:>8} {:>10} {:>11} {:>9} {:>9} {:>7} {:>9} {:>9}",
+        "N_p", "fuel [g]", "QP [g]", "SOE end", "P_L [W]", "solves", "failed", "t [s]"
+    );
+    for &hz in horizons {
+        let o = QpOptions {
+            horizon: hz,
+            pdm_extra: pdm,
+            ..QpOptions::default()
+        };
+        match qp::run(plant.clone(), cyc, h, &o) {
+            Ok(r) => println!(
+                "{:>8} {:>10.2} {:>11} {:>8.2}% {:>9.1} {:>7} {:>9} {:>9.2}",
+                hz.map_or("cycle".to_owned(), |n| n.to_string()),
+                r.m_fuel,
+                // The QP's own prediction, for the whole cycle only.
+                if hz.is_none() {
+                    format!("{:.2}", r.m_fuel_predicted)
+                } else {
+                    "–".to_owned()
+                },
+                r.soe_end * 100.0,
+                r.p_l_mean,
+                r.solves,
+                r.failures,
+                r.t_solve
+            ),
+            Err(e) => {
+                eprintln!("powernet: {e}");
                 return ExitCode::FAILURE;
             }
         }
