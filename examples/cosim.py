@@ -16,7 +16,7 @@ from plant_baselines import CYCLES, ROOT, Plant, quiet_callbacks
 MEASUREMENTS = ["v", "a", "P_d", "w_d", "gear", "P_L", "SOE"]
 SETPOINTS = ["engine_on", "P_em1", "P_em2", "P_L_set"]
 STRATEGIES = {"baseline": 1, "ecms": 2, "ecms_pi": 3, "schedule": 4}
-T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0, "UDDS": 1369.0, "HWFET": 765.0}
+T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0, "UDDS": 1369.0, "HWFET": 765.0, "mountain_trip": 1098.0}
 
 
 def run_system(vehicle, strategy="ecms_pi", cycle="NEDC", h=1.0, fmu_dir=None, plant_start=None,
@@ -24,7 +24,8 @@ def run_system(vehicle, strategy="ecms_pi", cycle="NEDC", h=1.0, fmu_dir=None, p
     """Runs `<vehicle>Em` on `<vehicle>Plant`; returns (results, trace).
 
     `vehicle` is one of Conventional, SeriesHev, ParallelHev, PowerSplitHev;
-    `record` names controller and plant outputs to trace per step."""
+    `soe_ref` is a number or a function of time (e.g. the e-horizon's
+    reference); `record` names controller and plant outputs to trace per step."""
     fmu_dir = pathlib.Path(fmu_dir or ROOT / "target" / "fmu")
     sv = {"cycle": CYCLES[cycle]}
     sv.update(plant_start or {})
@@ -39,7 +40,7 @@ def run_system(vehicle, strategy="ecms_pi", cycle="NEDC", h=1.0, fmu_dir=None, p
     for _ in range(n):
         for name in MEASUREMENTS:
             ctl.set(name, plant.get(name))
-        ctl.set("SOE_ref", soe_ref)
+        ctl.set("SOE_ref", soe_ref(plant.t) if callable(soe_ref) else soe_ref)
         sp = {name: ctl.get(name) for name in SETPOINTS}
         for name, value in sp.items():
             plant.set(name, value)

@@ -28,7 +28,7 @@ from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2Ca
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 PLANTS = ["ConventionalPlant", "SeriesHevPlant", "ParallelHevPlant", "PowerSplitHevPlant"]
 THESIS_BASELINE_G = {"SeriesHevPlant": 582.0, "ParallelHevPlant": 577.0}
-CYCLES = {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5}
+CYCLES = {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "mountain_trip": 8}
 
 
 def quiet_callbacks():

@@ -5,6 +5,7 @@ the thesis' numbers (NEDC, h = 1 s):
     .venv/bin/python examples/study.py shev        # Table 4.2, S-HEV: BL, DP, λ*, PI
     .venv/bin/python examples/study.py phev        # Tables 4.3 and 4.4, P-HEV
     .venv/bin/python examples/study.py conv        # Table 6.2 and Fig. 6.5, conventional
+    .venv/bin/python examples/study.py mountain    # Table 5.1, S-HEV on the mountain trip with the e-horizon
     .venv/bin/python examples/study.py all
 
 The causal strategies run as controller FMU + plant FMU through the fmpy
@@ -32,6 +33,7 @@ OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
 RECORD = ["v", "SOE", "lambda_used", "m_fuel"]
 T_CITY = 780.0
+CLI_CYCLE = {"NEDC": "NEDC", "mountain_trip": "mountain"}
 
 
 def progress(label):
@@ -49,15 +51,16 @@ def powernet():
     return exe
 
 
-def dp_run(vehicle, dp_w):
+def dp_run(vehicle, dp_w, cycle="NEDC"):
     """The DP optimum from the CLI, replayed through the FMUs."""
     OUT.mkdir(parents=True, exist_ok=True)
-    sched = OUT / f"dp_{CLASS[vehicle]}_{dp_w:g}W.csv"
+    sched = OUT / f"dp_{CLASS[vehicle]}_{cycle}_{dp_w:g}W.csv"
     print(f"  DP at {dp_w:g} W …", file=sys.stderr, flush=True)
-    text = subprocess.run([str(powernet()), "dp", "--class", CLASS[vehicle], "--dp", f"{dp_w:g}",
-                           "--schedule-out", str(sched)], check=True, capture_output=True, text=True).stdout
+    text = subprocess.run([str(powernet()), "dp", "--class", CLASS[vehicle], "--cycle", CLI_CYCLE[cycle],
+                           "--dp", f"{dp_w:g}", "--schedule-out", str(sched)],
+                          check=True, capture_output=True, text=True).stdout
     dp_fuel = float(text.strip().splitlines()[-1].split()[1])
-    r, tr = run_system(vehicle, "schedule", controller_start={"schedule_file": str(sched)},
+    r, tr = run_system(vehicle, "schedule", cycle, controller_start={"schedule_file": str(sched)},
                        callbacks=quiet_callbacks(), record=RECORD)
     r["dp_fuel"] = dp_fuel
     return r, tr
@@ -106,6 +109,8 @@ def plot(name, traces):
     ax[0].set_ylabel("speed [km/h]")
     for k, (label, tr) in enumerate(traces.items()):
         ax[1].plot(tr["t"], [x * 100 for x in tr["SOE"]], label=label, color=f"C{k}")
+        if "SOE_ref" in tr:
+            ax[1].plot(tr["t"], [x * 100 for x in tr["SOE_ref"]], "--", label="SOE_ref (e-horizon)", color=f"C{k}")
         if any(tr["lambda_used"]):
             ax[2].plot(tr["t"], [x * 1e6 for x in tr["lambda_used"]], label=label, color=f"C{k}")
     ax[1].set_ylabel("SOE [%]")
@@ -246,14 +251,50 @@ def conv_study(horizons):
     print(f"plot: {(OUT / 'fig_6.5.png').relative_to(ROOT)}")
 
 
+def mountain_study(dp_w):
+    """Table 5.1: the S-HEV on the mountain trip, with and without the e-horizon."""
+    vehicle, cycle = "SeriesHev", "mountain_trip"
+    rows, traces = [], {}
+    bl, _ = run_system(vehicle, "baseline", cycle, callbacks=quiet_callbacks())
+    rows.append(("BL (baseline)", bl["m_fuel"], 352, bl["SOE"], ""))
+    dp, traces["DP"] = dp_run(vehicle, dp_w, cycle)
+    rows.append((f"DP ({dp_w:g} W grid)", dp["m_fuel"], 272, dp["SOE"], f"powernet dp: {dp['dp_fuel']:.2f} g"))
+    pi, traces["PI, SOE_ref fixed"] = run_system(vehicle, "ecms_pi", cycle, callbacks=quiet_callbacks(),
+                                                  record=RECORD)
+    rows.append(("PI, SOE_ref = 75 % (corrected)", pi["m_fuel_corrected"], 276, pi["SOE"],
+                 f"uncorrected {pi['m_fuel']:.1f} g"))
+    ref_file = OUT / "ehorizon_series_hev_mountain.csv"
+    print("  e-horizon …", file=sys.stderr, flush=True)
+    plan = subprocess.run([str(powernet()), "ehorizon", "--class", "series_hev", "--cycle", "mountain",
+                           "--out", str(ref_file)], check=True, capture_output=True, text=True).stdout
+    with open(ref_file) as f:
+        knots = [(float(r["time_s"]), float(r["SOE_ref"])) for r in csv.DictReader(f)]
+
+    def soe_ref(t):
+        for (t0, a), (t1, b) in zip(knots, knots[1:]):
+            if t <= t1:
+                return a + (b - a) * max(0.0, t - t0) / (t1 - t0)
+        return knots[-1][1]
+
+    eh, tr = run_system(vehicle, "ecms_pi", cycle, soe_ref=soe_ref, callbacks=quiet_callbacks(), record=RECORD)
+    tr["SOE_ref"] = [soe_ref(t) for t in tr["t"]]
+    traces["PI + e-horizon"] = tr
+    rows.append(("PI + e-horizon (corrected)", eh["m_fuel_corrected"], 271, eh["SOE"],
+                 f"uncorrected {eh['m_fuel']:.1f} g"))
+    table("Table 5.1: S-HEV on the mountain trip", rows, "BL (baseline)")
+    print("e-horizon plan (powernet ehorizon):")
+    print(plan.rstrip())
+    plot("Table 5.1: S-HEV on the mountain trip", traces)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "conv", "all"])
+    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "conv", "mountain", "all"])
     ap.add_argument("--horizons", default="1,2,5,10,20,50,100,200,500,1181",
                     help="MPC horizons of Fig. 6.5 (study conv)")
     ap.add_argument("--dp", type=float, default=50.0, help="DP input grid [W] (default 50)")
     args = ap.parse_args()
-    todo = ["nedc_sp", "shev", "phev", "conv"] if args.study == "all" else [args.study]
+    todo = ["nedc_sp", "shev", "phev", "mountain", "conv"] if args.study == "all" else [args.study]
     for s in todo:
         if s == "nedc_sp":
             hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC", {"DP": 405, "λ*": 403, "PI": 405}, args.dp)
@@ -264,6 +305,8 @@ def main():
                       {"BL": 577, "DP": 436, "λ*": 435, "PI": 441, "BL+R+MO": 486}, args.dp,
                       extra=[("ECMS, only BL+R+MO, λ* fixed", {"bl_r_mo_only": True}, "BL+R+MO")])
             phev_table_4_4(args.dp)
+        elif s == "mountain":
+            mountain_study(args.dp)
         elif s == "conv":
             conv_study(args.horizons)
 

@@ -40,6 +40,7 @@
         <Item name="UDDS" value="4" description="UDDS / FTP-72, 1369 s, 11.99 km"/>
         <Item name="HWFET" value="5" description="HWFET, 765 s, 16.51 km"/>
         <Item name="file" value="6" description="The CSV file named by cycle_file"/>
+        <Item name="mountain_trip" value="8" description="The mountain trip of thesis 5.3: the first 585 s of the NEDC at +3 degrees, then 513 s at 32 km/h at -3 degrees, 1098 s"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>

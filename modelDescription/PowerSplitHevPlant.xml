@@ -51,6 +51,7 @@
         <Item name="HWFET" value="5" description="HWFET, 765 s, 16.51 km"/>
         <Item name="file" value="6" description="The CSV file named by cycle_file"/>
         <Item name="external" value="7" description="Speed, acceleration, slope and gear from the inputs v_ext, a_ext, alpha_ext, gear_ext"/>
+        <Item name="mountain_trip" value="8" description="The mountain trip of thesis 5.3: the first 585 s of the NEDC at +3 degrees, then 513 s at 32 km/h at -3 degrees, 1098 s"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>

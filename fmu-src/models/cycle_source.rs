@@ -1,6 +1,7 @@
 //! The `cycle` enumeration shared by every FMU that plays a driving cycle
 //! (`CycleKind` in the model descriptions: 1 NEDC, 2 WLTC class 3b,
-//! 3 FTP-75, 4 UDDS, 5 HWFET, 6 file), and where its data comes from.
+//! 3 FTP-75, 4 UDDS, 5 HWFET, 6 file, 8 the mountain trip of thesis 5.3;
+//! the plants' 7 is `external`), and where its data comes from.
 
 use fmi2_export::{Context, ModelError};
 use powernet::cycle::{BuiltinCycle, Cycle};
@@ -19,6 +20,7 @@ pub fn builtin(kind: i32) -> Option<BuiltinCycle> {
         3 => Some(BuiltinCycle::Ftp75),
         4 => Some(BuiltinCycle::Udds),
         5 => Some(BuiltinCycle::Hwfet),
+        8 => Some(BuiltinCycle::MountainTrip),
         _ => None,
     }
 }

@@ -130,14 +130,15 @@ def test_nedc_values_do_not_depend_on_step_size(nedc_runs):
 
 
 # CycleKind items other than NEDC and file: (name, end time [s], length [km])
-BUILTIN = [("WLTC_3b", 1800.0, 23.27), ("FTP_75", 1874.0, 17.77), ("UDDS", 1369.0, 11.99), ("HWFET", 765.0, 16.51)]
+BUILTIN = [("WLTC_3b", 1800.0, 23.27), ("FTP_75", 1874.0, 17.77), ("UDDS", 1369.0, 11.99), ("HWFET", 765.0, 16.51),
+           ("mountain_trip", 1098.0, 7.51)]
 
 
 @pytest.mark.parametrize("name,t_end,km", BUILTIN, ids=[b[0] for b in BUILTIN])
 def test_builtin_cycle(drive_cycle_fmu, drive_cycle_md, name, t_end, km, stray_log):
     cycle_var = next(v for v in drive_cycle_md.modelVariables if v.name == "cycle")
     items = {item.name: int(item.value) for item in cycle_var.declaredType.items}
-    assert items == {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "file": 6}
+    assert items == {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "file": 6, "mountain_trip": 8}
     r = simulate(drive_cycle_fmu, t_end, 1.0, {"cycle": items[name]})
     final = r[-1]
     assert np.all(r["t_end"] == t_end)

@@ -41,3 +41,17 @@ def test_the_conventional_study_orders_the_strategies(fmu_dir):
         fig = list(csv.DictReader(f))
     n1, n20 = (float(r["psm_fuel_g"]) for r in fig)
     assert fuel["PSM MPC (QP over the cycle)"] <= n20 <= n1 <= fuel["BL"] + 1e-6
+
+
+def test_the_e_horizon_beats_the_fixed_reference_on_the_mountain_trip(fmu_dir):
+    """Table 5.1: with the e-horizon's SOE_ref the PI strategy uses less
+    fuel than with SOE_ref fixed, and the DP is the lowest (SPEC §4)."""
+    subprocess.run([sys.executable, str(ROOT / "examples" / "study.py"), "mountain", "--dp", "200"],
+                   check=True, capture_output=True, text=True, cwd=ROOT)
+    with open(ROOT / "target" / "study" / "table_5.1.csv") as f:
+        rows = {r["strategy"]: r for r in csv.DictReader(f)}
+    fuel = {k: float(r["fuel_g"]) for k, r in rows.items()}
+    bl, dp = fuel["BL (baseline)"], fuel["DP (200 W grid)"]
+    fixed, eh = fuel["PI, SOE_ref = 75 % (corrected)"], fuel["PI + e-horizon (corrected)"]
+    assert dp < eh < fixed < bl, fuel
+    assert abs(float(rows["PI + e-horizon (corrected)"]["soe_end"]) - 0.75) < 0.02

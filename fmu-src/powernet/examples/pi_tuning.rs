@@ -252,6 +252,7 @@ fn short(c: BuiltinCycle) -> &'static str {
         BuiltinCycle::Ftp75 => "FTP75",
         BuiltinCycle::Udds => "UDDS",
         BuiltinCycle::Hwfet => "HWFET",
+        BuiltinCycle::MountainTrip => "MOUNT",
     }
 }
 

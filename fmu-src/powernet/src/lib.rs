@@ -11,6 +11,7 @@ pub mod battery;
 pub mod cycle;
 pub mod dp;
 pub mod drivetrain;
+pub mod ehorizon;
 pub mod engine;
 pub mod ledger;
 pub mod machine;

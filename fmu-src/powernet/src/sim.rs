@@ -39,12 +39,18 @@ pub struct RunResult {
 
 /// Runs `controller` on `plant` over `cycle` with step `h` [s] and a fixed
 /// `soe_ref`.
-pub fn run(
+pub fn run(plant: Plant, controller: Controller, cycle: &Cycle, h: f64, soe_ref: f64) -> RunResult {
+    run_with_reference(plant, controller, cycle, h, &|_| soe_ref)
+}
+
+/// [`run`] with `SOE_ref` a function of time [s] (e.g. the e-horizon's
+/// [`crate::ehorizon::Reference`]), read at the start of each step.
+pub fn run_with_reference(
     mut plant: Plant,
     mut controller: Controller,
     cycle: &Cycle,
     h: f64,
-    soe_ref: f64,
+    soe_ref_at: &dyn Fn(f64) -> f64,
 ) -> RunResult {
     plant.auto_gear = !cycle.has_gear_schedule();
     plant.flexible_loads = controller.pdm_extra > 0.0;
@@ -63,6 +69,7 @@ pub fn run(
         let t1 = if k + 1 == n { cycle.t_end() } else { t0 + h };
         cycle.segments_into(t0, t1, &mut segments);
         let preview = plant.preview(&segments);
+        let soe_ref = soe_ref_at(t0);
         let m = Measurement {
             t: t0,
             v: cycle.sample(t0).v,

@@ -16,11 +16,20 @@
 //! or MPC with each horizon `N` (periods), run through the plant; `--pdm W`
 //! adds a flexible load of average `W` above `P_L,min` (PDM), else PSM.
 //!
+//! `powernet ehorizon --class CLASS [--cycle CYCLE] [--step H] [--bounds
+//! T0,T1,…|--split N] [--out FILE]`: the e-horizon of chapter 5: per road
+//! segment the fuel curve (5.6) from a λ sweep, the energy schedule
+//! (5.7)–(5.11) and the `SOE_ref` trajectory (5.13); `--out` writes its
+//! knots as CSV (`time_s,SOE_ref`, linear in between) for a controller's
+//! `SOE_ref` input. Default segments: the thesis' six for the mountain trip
+//! (three of 195 s uphill, three of 171 s downhill), else `--split 6`.
+//!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
 //! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
 
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::dp::{self, DpOptions};
+use powernet::ehorizon;
 use powernet::plant::Plant;
 use powernet::qp::{self, QpOptions};
 use powernet::sim;
@@ -31,6 +40,7 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
+    eprintln!("       powernet ehorizon --class series_hev|parallel_hev|power_split_hev [--cycle mountain] [--step 1.0] [--bounds T0,T1,…|--split 6] [--out FILE]");
     eprintln!("       powernet qp [--cycle NEDC] [--step 1.0] [--horizon N[,N…]] [--pdm W]");
     eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 1000] [--start-penalty 0] [--threads N] [--schedule-out FILE]");
     ExitCode::from(2)
@@ -39,7 +49,7 @@ fn usage() -> ExitCode {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let command = args.first().cloned().unwrap_or_default();
-    if !matches!(command.as_str(), "lambda-star" | "dp" | "qp") {
+    if !matches!(command.as_str(), "lambda-star" | "dp" | "qp" | "ehorizon") {
         return usage();
     }
     let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
@@ -48,6 +58,9 @@ fn main() -> ExitCode {
     let mut schedule_out: Option<PathBuf> = None;
     let mut horizons: Vec<Option<usize>> = vec![None];
     let mut pdm = 0.0;
+    let mut bounds: Option<Vec<f64>> = None;
+    let mut split = 6usize;
+    let mut out: Option<PathBuf> = None;
     let mut it = args[1..].iter();
     while let Some(a) = it.next() {
         let v = it.next();
@@ -83,6 +96,15 @@ fn main() -> ExitCode {
                     Err(_) => return usage(),
                 }
             }
+            ("--bounds", Some(x)) => match x.split(',').map(str::parse).collect() {
+                Ok(x) => bounds = Some(x),
+                Err(_) => return usage(),
+            },
+            ("--split", Some(x)) => match x.parse() {
+                Ok(n) if n > 0 => split = n,
+                _ => return usage(),
+            },
+            ("--out", Some(x)) => out = Some(PathBuf::from(x)),
             ("--pdm", Some(x)) => match x.parse() {
                 Ok(x) => pdm = x,
                 Err(_) => return usage(),
@@ -117,6 +139,19 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if command == "ehorizon" {
+        let bounds = bounds.unwrap_or_else(|| {
+            if BuiltinCycle::from_name(&cycle) == Some(BuiltinCycle::MountainTrip) {
+                vec![0.0, 195.0, 390.0, 585.0, 756.0, 927.0, 1098.0]
+            } else {
+                let (a, b) = (cyc.t_start(), cyc.t_end());
+                (0..=split)
+                    .map(|k| a + (b - a) * k as f64 / split as f64)
+                    .collect()
+            }
+        });
+        return ehorizon_table(&vehicle, &data, &cyc, h, &bounds, out.as_deref());
+    }
     if command == "qp" {
         return qp_table(&vehicle, &data, &cyc, h, pdm, &horizons);
     }
@@ -298,6 +333,80 @@ fn qp_table(
                 eprintln!("powernet: {e}");
                 return ExitCode::FAILURE;
             }
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// λ of the e-horizon's sweeps [g/J]: 0, and 4e-5 to 1.6e-4 in steps of
+/// 2e-6 (the range where the S-HEV's engine switches between off and
+/// charging).
+fn sweep_lambdas() -> Vec<f64> {
+    std::iter::once(0.0)
+        .chain((0..=60).map(|k| 4.0e-5 + k as f64 * 2.0e-6))
+        .collect()
+}
+
+/// The e-horizon's fits, schedule and reference, printed (and written).
+fn ehorizon_table(
+    vehicle: &Vehicle,
+    data: &Path,
+    cyc: &Cycle,
+    h: f64,
+    bounds: &[f64],
+    out: Option<&Path>,
+) -> ExitCode {
+    let (fits, de, reference) =
+        match ehorizon::plan_trip(vehicle, data, cyc, bounds, h, &sweep_lambdas()) {
+            Ok(x) => x,
+            Err(e) => {
+                eprintln!("powernet: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+    println!(
+        "{} on {} (h = {h} s), SOE(0) = {}",
+        vehicle.name,
+        cyc.name(),
+        vehicle.soe_0
+    );
+    println!(
+        "{:>3} {:>7} {:>7} {:>11} {:>10} {:>8} {:>18} {:>10} {:>8}",
+        "r",
+        "t0 [s]",
+        "t1 [s]",
+        "γ2 [g/MJ²]",
+        "γ1 [g/MJ]",
+        "γ0 [g]",
+        "ΔE range [MJ]",
+        "ΔE* [MJ]",
+        "SOE_ref"
+    );
+    for (r, (f, d)) in fits.iter().zip(&de).enumerate() {
+        println!(
+            "{:>3} {:>7} {:>7} {:>11.3} {:>10.2} {:>8.1} {:>8.3} … {:>7.3} {:>10.3} {:>7.2}%",
+            r + 1,
+            f.t0,
+            f.t1,
+            f.gamma[0] * 1e12,
+            f.gamma[1] * 1e6,
+            f.gamma[2],
+            f.de_min * 1e-6,
+            f.de_max * 1e-6,
+            d * 1e-6,
+            reference.knots[r + 1].1 * 100.0
+        );
+    }
+    let fuel: f64 = fits.iter().zip(&de).map(|(f, d)| f.fuel(*d)).sum();
+    println!("expected fuel of the schedule: {fuel:.1} g");
+    if let Some(path) = out {
+        let mut s = String::from("time_s,SOE_ref\n");
+        for (t, x) in &reference.knots {
+            s += &format!("{t},{x:?}\n");
+        }
+        if let Err(e) = std::fs::write(path, s) {
+            eprintln!("powernet: {}: {e}", path.display());
+            return ExitCode::FAILURE;
         }
     }
     ExitCode::SUCCESS

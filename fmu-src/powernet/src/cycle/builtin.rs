@@ -23,16 +23,30 @@ pub enum BuiltinCycle {
     Udds,
     /// Highway Fuel Economy Test.
     Hwfet,
+    /// The mountain trip of thesis 5.3: the first 585 s of the NEDC uphill
+    /// at +3°, then 513 s at 32 km/h downhill at −3° (module doc of
+    /// [`mountain_trip`]).
+    MountainTrip,
 }
+
+/// End of the uphill part of the mountain trip [s] (thesis 5.3).
+pub const MOUNTAIN_UPHILL_END: f64 = 585.0;
+/// End of the mountain trip [s]: 513 s downhill.
+pub const MOUNTAIN_END: f64 = 1098.0;
+/// Road slope of the mountain trip's parts [rad] (±3°).
+pub const MOUNTAIN_SLOPE: f64 = 3.0 * std::f64::consts::PI / 180.0;
+/// Speed of the downhill part [m/s] (32 km/h).
+pub const MOUNTAIN_DOWNHILL_SPEED: f64 = 32.0 / 3.6;
 
 impl BuiltinCycle {
     /// All built-in cycles.
-    pub const ALL: [BuiltinCycle; 5] = [
+    pub const ALL: [BuiltinCycle; 6] = [
         BuiltinCycle::Nedc,
         BuiltinCycle::Wltc3b,
         BuiltinCycle::Ftp75,
         BuiltinCycle::Udds,
         BuiltinCycle::Hwfet,
+        BuiltinCycle::MountainTrip,
     ];
 
     /// Display name: "NEDC", "WLTC class 3b", "FTP-75", "UDDS", "HWFET".
@@ -43,13 +57,14 @@ impl BuiltinCycle {
             BuiltinCycle::Ftp75 => "FTP-75",
             BuiltinCycle::Udds => "UDDS",
             BuiltinCycle::Hwfet => "HWFET",
+            BuiltinCycle::MountainTrip => "Mountain trip",
         }
     }
 
     /// The data files the cycle reads (to copy into an FMU's `resources/`).
     pub fn file_names(self) -> &'static [&'static str] {
         match self {
-            BuiltinCycle::Nedc => &[NEDC_BREAKPOINTS, NEDC_JRC],
+            BuiltinCycle::Nedc | BuiltinCycle::MountainTrip => &[NEDC_BREAKPOINTS, NEDC_JRC],
             BuiltinCycle::Wltc3b => &["wltc_3b.csv"],
             BuiltinCycle::Ftp75 => &["ftp75.csv"],
             BuiltinCycle::Udds => &["udds.csv"],
@@ -72,6 +87,7 @@ impl BuiltinCycle {
             "ftp75" => Some(BuiltinCycle::Ftp75),
             "udds" | "ftp72" => Some(BuiltinCycle::Udds),
             "hwfet" | "hwfe" => Some(BuiltinCycle::Hwfet),
+            "mountaintrip" | "mountain" => Some(BuiltinCycle::MountainTrip),
             _ => None,
         }
     }
@@ -87,6 +103,7 @@ impl fmt::Display for BuiltinCycle {
 pub(super) fn load(which: BuiltinCycle, data_dir: &Path) -> Result<Cycle, CycleError> {
     let cycle = match which {
         BuiltinCycle::Nedc => nedc(data_dir)?,
+        BuiltinCycle::MountainTrip => mountain_trip(data_dir)?,
         _ => {
             let file = which.file_names()[0];
             Cycle::from_csv_file(&data_dir.join(file))?
@@ -114,6 +131,43 @@ fn nedc(dir: &Path) -> Result<Cycle, CycleError> {
     }
     let gears = parsed.into_cycle(&source)?;
     with_gear_schedule(&speed, &gears)
+}
+
+/// The mountain trip of thesis 5.3 (Fig. 5.4), six road segments of which
+/// three uphill and three downhill: the NEDC's first 585 s (three ECE-15
+/// urban cycles, with their gears) at a slope of +3°, then, from standstill,
+/// 10 s of even acceleration to 32 km/h (gears 1, 2, 3 at 0, 4 and 8 s),
+/// 32 km/h until 10 s before the end and an even stop at 1098 s, at −3°.
+/// The thesis gives the downhill speed as "almost constant 32 km/h" over
+/// 513 s; the 10 s ramps are this crate's choice.
+fn mountain_trip(dir: &Path) -> Result<Cycle, CycleError> {
+    let nedc = nedc(dir)?;
+    let (mut t, mut v, mut alpha, mut gear) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (k, &tk) in nedc.times().iter().enumerate() {
+        if tk >= MOUNTAIN_UPHILL_END {
+            break;
+        }
+        t.push(tk);
+        v.push(nedc.speeds()[k]);
+        alpha.push(MOUNTAIN_SLOPE);
+        gear.push(nedc.sample(tk).gear);
+    }
+    let u = MOUNTAIN_DOWNHILL_SPEED;
+    let t0 = MOUNTAIN_UPHILL_END;
+    for (dt, speed, g) in [
+        (0.0, 0.0, 1),
+        (4.0, 0.4 * u, 2),
+        (8.0, 0.8 * u, 3),
+        (10.0, u, 3),
+        (MOUNTAIN_END - 10.0 - t0, u, 3),
+        (MOUNTAIN_END - t0, 0.0, 0),
+    ] {
+        t.push(t0 + dt);
+        v.push(speed);
+        alpha.push(-MOUNTAIN_SLOPE);
+        gear.push(g);
+    }
+    Cycle::from_points("Mountain trip", t, v, alpha, gear)
 }
 
 /// `speed` with the gear schedule of `gears`, on the union of both time grids

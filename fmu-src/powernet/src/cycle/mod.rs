@@ -78,7 +78,9 @@ mod tests;
 use std::fmt;
 use std::path::Path;
 
-pub use builtin::BuiltinCycle;
+pub use builtin::{
+    BuiltinCycle, MOUNTAIN_DOWNHILL_SPEED, MOUNTAIN_END, MOUNTAIN_SLOPE, MOUNTAIN_UPHILL_END,
+};
 
 /// One driving cycle: a table of points, speed linear between points.
 ///

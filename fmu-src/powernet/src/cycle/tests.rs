@@ -181,7 +181,17 @@ fn ftp75_is_udds_then_its_first_505_s() {
 #[test]
 fn builtin_metadata() {
     let names: Vec<&str> = BuiltinCycle::ALL.iter().map(|c| c.name()).collect();
-    assert_eq!(names, ["NEDC", "WLTC class 3b", "FTP-75", "UDDS", "HWFET"]);
+    assert_eq!(
+        names,
+        [
+            "NEDC",
+            "WLTC class 3b",
+            "FTP-75",
+            "UDDS",
+            "HWFET",
+            "Mountain trip"
+        ]
+    );
     assert_eq!(
         BuiltinCycle::Nedc.file_names(),
         ["nedc_breakpoints.csv", "nedc_jrc_1hz.csv"]
@@ -569,4 +579,35 @@ fn error_display() {
     assert_eq!(e.to_string(), "a.csv: bad");
     let boxed: Box<dyn std::error::Error> = Box::new(e);
     assert_eq!(boxed.to_string(), "a.csv: bad");
+}
+
+#[test]
+fn the_mountain_trip_is_the_nedc_uphill_then_32_kmh_downhill() {
+    use super::{MOUNTAIN_DOWNHILL_SPEED, MOUNTAIN_END, MOUNTAIN_SLOPE, MOUNTAIN_UPHILL_END};
+    let m = Cycle::builtin(BuiltinCycle::MountainTrip, &data_dir()).unwrap();
+    let nedc = Cycle::builtin(BuiltinCycle::Nedc, &data_dir()).unwrap();
+    assert_eq!(m.t_end(), MOUNTAIN_END);
+    assert_eq!(
+        BuiltinCycle::from_name("mountain"),
+        Some(BuiltinCycle::MountainTrip)
+    );
+    for k in 0..585 {
+        let (a, b) = (m.sample(k as f64), nedc.sample(k as f64));
+        assert_eq!((a.v, a.gear), (b.v, b.gear), "t = {k} s");
+        assert_eq!(a.alpha, MOUNTAIN_SLOPE);
+    }
+    assert_eq!(m.sample(MOUNTAIN_UPHILL_END).v, 0.0);
+    for t in [600.0, 800.0, 1000.0, 1087.0] {
+        let s = m.sample(t);
+        assert_eq!(
+            (s.v, s.alpha),
+            (MOUNTAIN_DOWNHILL_SPEED, -MOUNTAIN_SLOPE),
+            "t = {t} s"
+        );
+    }
+    assert_eq!(m.sample(MOUNTAIN_END).v, 0.0);
+    let down = m.total_distance() - m.sample(MOUNTAIN_UPHILL_END).distance;
+    // 503 s at 32 km/h and two 10 s ramps at half of it: 4.56 km.
+    let want = MOUNTAIN_DOWNHILL_SPEED * (493.0 + 10.0);
+    assert!((down - want).abs() < 1e-6, "{down} vs {want}");
 }
