@@ -31,7 +31,7 @@ from cosim import ROOT, lambda_star, quiet_callbacks, run_system  # noqa: E402
 
 OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
-RECORD = ["v", "SOE", "lambda_used", "m_fuel"]
+RECORD = ["v", "SOE", "lambda_used", "m_fuel", "tau_m", "w_m", "engine_running"]
 T_CITY = 780.0
 CLI_CYCLE = {"NEDC": "NEDC", "mountain_trip": "mountain"}
 
@@ -151,6 +151,42 @@ def hev_study(vehicle, name, thesis, dp_w, extra=()):
     return rows, traces
 
 
+def plot_operating_points(vehicle, name, trace):
+    """Engine operating points of a run over the efficiency map with the
+    e-line (thesis Fig. 4.4); the map from `powernet map`."""
+    d = OUT / f"map_{CLASS[vehicle]}"
+    subprocess.run([str(powernet()), "map", "--class", CLASS[vehicle], "--out", str(d)], check=True,
+                   capture_output=True)
+    with open(d / "engine_map.csv") as f:
+        grid = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    with open(d / "eline.csv") as f:
+        eline = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    pts = [r for r in grid if r["tau_nm"] <= r["tau_max_nm"] + 1e-9 and r["tau_nm"] > 0]
+    rpm = 30 / 3.141592653589793
+    fig, ax = plt.subplots(figsize=(8, 5))
+    cs = ax.tricontour([r["omega_rad_s"] * rpm for r in pts], [r["tau_nm"] for r in pts],
+                       [100 * r["efficiency"] for r in pts], levels=[10, 15, 20, 25, 28, 30, 32, 34, 35, 36],
+                       cmap="viridis", linewidths=0.8)
+    ax.clabel(cs, fmt="%g %%", fontsize=7)
+    speeds = sorted({r["omega_rad_s"] for r in grid})
+    tmax = {r["omega_rad_s"]: r["tau_max_nm"] for r in grid}
+    ax.plot([w * rpm for w in speeds], [tmax[w] for w in speeds], "k-", label="maximum torque")
+    ax.plot([r["omega_rad_s"] * rpm for r in eline], [r["tau_nm"] for r in eline], "r-", lw=1.5, label="e-line")
+    on = [i for i, x in enumerate(trace["engine_running"]) if x]
+    ax.plot([trace["w_m"][i] * rpm for i in on], [trace["tau_m"][i] for i in on], "b.", ms=3,
+            label="operating points")
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel("engine torque [N·m]")
+    ax.legend(loc="lower right")
+    ax.grid(True)
+    fig.suptitle(name)
+    fig.tight_layout()
+    path = OUT / "fig_4.4.png"
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    print(f"plot: {path.relative_to(ROOT)}")
+
+
 def city_extra(trace, total):
     """Fuel [g] and distance [km] of the city (0–780 s) and extra-urban parts
     (the trace holds each step's start; `total` is the run's fuel)."""
@@ -224,9 +260,13 @@ def conv_study(horizons):
         w.writerows(out)
     print(f"({(OUT / 'table_6.2.csv').relative_to(ROOT)})")
     # Fig. 6.5: MPC horizons.
-    print(f"\nFig. 6.5: MPC with horizon N_p (PSM and PDM), N_p = {horizons}", file=sys.stderr, flush=True)
-    psm = qp_cli("--horizon", horizons)
-    pdm_h = qp_cli("--horizon", horizons, "--pdm", "250")
+    psm, pdm_h = [], []
+    hs = horizons.split(",")
+    for k, n in enumerate(hs):
+        print(f"\r  Fig. 6.5, MPC: horizon {k + 1}/{len(hs)} (N_p = {n})   ", end="", file=sys.stderr, flush=True)
+        psm += qp_cli("--horizon", n)
+        pdm_h += qp_cli("--horizon", n, "--pdm", "250")
+    print(file=sys.stderr)
     print("\nFig. 6.5: fuel saving of MPC against the prediction horizon")
     print(f"{'N_p':>6} {'PSM [g]':>9} {'saving':>7} {'PDM [g]':>9} {'saving':>7}")
     with open(OUT / "fig_6.5.csv", "w", newline="") as f:
@@ -297,7 +337,10 @@ def main():
     todo = ["nedc_sp", "shev", "phev", "mountain", "conv"] if args.study == "all" else [args.study]
     for s in todo:
         if s == "nedc_sp":
-            hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC", {"DP": 405, "λ*": 403, "PI": 405}, args.dp)
+            _, traces = hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC",
+                                  {"DP": 405, "λ*": 403, "PI": 405}, args.dp)
+            plot_operating_points("PowerSplitHev", "Fig. 4.4: S/P-HEV engine operating points, ECMS with λ*",
+                                  traces["λ*"])
         elif s == "shev":
             hev_study("SeriesHev", "Table 4.2: S-HEV on the NEDC", {"BL": 582, "DP": 476, "λ*": 472, "PI": 474}, args.dp)
         elif s == "phev":

@@ -24,6 +24,12 @@
 //! `SOE_ref` input. Default segments: the thesis' six for the mountain trip
 //! (three of 195 s uphill, three of 171 s downhill), else `--split 6`.
 //!
+//! `powernet map --class CLASS --out DIR`: the class's engine map (scaled to
+//! its power) as `DIR/engine_map.csv` (`omega_rad_s, tau_nm, tau_max_nm,
+//! fuel_g_s, efficiency` on the map's grid) and its e-line as
+//! `DIR/eline.csv` (`p_m_w, omega_rad_s, tau_nm, fuel_g_s`, every 500 W),
+//! for plots of operating points (thesis Fig. 4.4).
+//!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
 //! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
 
@@ -41,6 +47,7 @@ use std::process::ExitCode;
 fn usage() -> ExitCode {
     eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
     eprintln!("       powernet ehorizon --class series_hev|parallel_hev|power_split_hev [--cycle mountain] [--step 1.0] [--bounds T0,T1,…|--split 6] [--out FILE]");
+    eprintln!("       powernet map --class CLASS --out DIR");
     eprintln!("       powernet qp [--cycle NEDC] [--step 1.0] [--horizon N[,N…]] [--pdm W]");
     eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 1000] [--start-penalty 0] [--threads N] [--schedule-out FILE]");
     ExitCode::from(2)
@@ -49,7 +56,10 @@ fn usage() -> ExitCode {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let command = args.first().cloned().unwrap_or_default();
-    if !matches!(command.as_str(), "lambda-star" | "dp" | "qp" | "ehorizon") {
+    if !matches!(
+        command.as_str(),
+        "lambda-star" | "dp" | "qp" | "ehorizon" | "map"
+    ) {
         return usage();
     }
     let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
@@ -139,6 +149,10 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if command == "map" {
+        let Some(dir) = out else { return usage() };
+        return write_map(&vehicle, &data, &dir);
+    }
     if command == "ehorizon" {
         let bounds = bounds.unwrap_or_else(|| {
             if BuiltinCycle::from_name(&cycle) == Some(BuiltinCycle::MountainTrip) {
@@ -409,5 +423,37 @@ fn ehorizon_table(
             return ExitCode::FAILURE;
         }
     }
+    ExitCode::SUCCESS
+}
+
+/// The engine map and e-line of `vehicle` as CSV files in `dir`.
+fn write_map(vehicle: &Vehicle, data: &Path, dir: &Path) -> ExitCode {
+    use powernet::engine::{efficiency, ELine};
+    let plant = Plant::new(vehicle.clone(), data).expect("validated vehicle");
+    let map = plant.engine();
+    let mut grid = String::from("omega_rad_s,tau_nm,tau_max_nm,fuel_g_s,efficiency\n");
+    for (i, &w) in map.speeds().iter().enumerate() {
+        for (j, &tau) in map.torques().iter().enumerate() {
+            if let Some(f) = map.grid_fuel_rate(i, j) {
+                let eta = efficiency(w * tau, f);
+                grid += &format!("{w},{tau},{},{f},{eta}\n", map.tau_max(w));
+            }
+        }
+    }
+    let eline = ELine::new(map, 500.0);
+    let mut e = String::from("p_m_w,omega_rad_s,tau_nm,fuel_g_s\n");
+    for &p in eline.powers() {
+        let (tau, w) = eline.operating_point(p);
+        e += &format!("{p},{w},{tau},{}\n", eline.fuel_rate(p));
+    }
+    let write = |name: &str, text: &str| std::fs::write(dir.join(name), text);
+    if let Err(err) = std::fs::create_dir_all(dir)
+        .and_then(|_| write("engine_map.csv", &grid))
+        .and_then(|_| write("eline.csv", &e))
+    {
+        eprintln!("powernet: {}: {err}", dir.display());
+        return ExitCode::FAILURE;
+    }
+    println!("{}: engine_map.csv, eline.csv", dir.display());
     ExitCode::SUCCESS
 }
