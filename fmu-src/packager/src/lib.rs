@@ -12,6 +12,8 @@
 
 mod docs;
 
+pub mod ssp;
+
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -220,8 +222,12 @@ pub fn build_and_package(opts: &Options) -> Result<Vec<PathBuf>, String> {
         }
     }
     let so = build_cdylib(opts)?;
-    all.iter()
+    let mut out: Vec<PathBuf> = all
+        .iter()
         .filter(|s| opts.only.is_empty() || opts.only.iter().any(|o| o == s.model_identifier()))
         .map(|s| write_fmu(s, &so, opts))
-        .collect()
+        .collect::<Result<_, _>>()?;
+    // The systems of the classes whose FMUs are there.
+    out.extend(ssp::write_all(&opts.out_dir)?);
+    Ok(out)
 }

@@ -1,0 +1,53 @@
+//! An FMI 2.0 co-simulation master (no model code linked in): it unpacks
+//! any co-simulation `.fmu`, reads its `modelDescription.xml`, loads
+//! `binaries/linux64/<modelIdentifier>.so`, wires a system of FMUs from an
+//! SSP's `SystemStructure.ssd` by variable name, checks it before the first
+//! step (missing variables, causality, type and unit mismatches, a binary
+//! that does not load, a refused GUID), and steps it without a one-step
+//! delay ([`system`]). The CLI `fmu-master` runs a system and writes a CSV.
+
+pub mod fmu;
+pub mod ssd;
+pub mod system;
+
+use std::fmt;
+
+/// An error of the master, with the component, connection or variable it
+/// concerns in its text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MasterError(pub String);
+
+impl MasterError {
+    pub fn new(msg: impl Into<String>) -> MasterError {
+        MasterError(msg.into())
+    }
+}
+
+impl fmt::Display for MasterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for MasterError {}
+
+/// Runs the SSP at `path` (unpacked under the system's temporary folder).
+pub fn run_ssp(
+    path: &std::path::Path,
+    opts: &system::RunOptions,
+) -> Result<system::Results, MasterError> {
+    let dir = std::env::temp_dir().join(format!(
+        "fmu-master-ssp-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ));
+    let result = (|| {
+        let ssp = ssd::Ssp::open(path, &dir)?;
+        let (fmus, _) = system::open(&ssp.system, &ssp.root)?;
+        system::run(&ssp.system, &fmus, opts)
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    result
+}
