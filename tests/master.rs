@@ -213,3 +213,65 @@ fn an_fmu_error_mid_cycle_stops_the_run_and_keeps_the_results() {
     assert!(res.rows.last().unwrap()[1] > 300.0);
     let _ = write_ssp; // (the writer is covered by the packaged SSPs)
 }
+
+#[test]
+fn the_swap_matrix_runs_pairs_by_the_contract() {
+    use fmu_master::study::{self, SwapCase};
+    let d = fmu_dir();
+    let case = |strategy: (&str, i32)| SwapCase {
+        controller: d.join("SeriesHevEm.fmu"),
+        plant: d.join("SeriesHevPlant.fmu"),
+        cycle: ("NEDC".into(), 1, 1180.0),
+        strategy: (strategy.0.into(), strategy.1),
+    };
+    let cases = [case(("baseline", 1)), case(("ecms_pi", 3))];
+    let out = study::parallel(&cases, 2, "test", &|c| {
+        study::outcome(&study::swap_system(c), Path::new("/"), 1.0)
+    });
+    assert!(out.iter().all(|o| o.error.is_none()), "{out:?}");
+    // The series HEV's baseline (docs/plant.md) and its PI run (docs/controller.md).
+    assert!((out[0].m_fuel - 582.1).abs() < 0.05, "{}", out[0].m_fuel);
+    assert!((out[0].soe_end - 0.75).abs() < 1e-9);
+    assert!((out[1].m_fuel - 496.2).abs() < 0.05, "{}", out[1].m_fuel);
+    let corr = out[1].m_fuel_corrected.unwrap();
+    assert!(
+        corr > out[1].m_fuel,
+        "SOE ends low: the correction adds fuel ({corr})"
+    );
+    assert_eq!(out[1].clamps, Some(0.0));
+    // A plant that is not an FMU: the cell reports the error, the others run.
+    let mut bad = case(("baseline", 1));
+    bad.plant = d.join("missing.fmu");
+    let o = study::outcome(&study::swap_system(&bad), Path::new("/"), 1.0);
+    assert!(o.error.unwrap().contains("cannot open"));
+}
+
+#[test]
+fn a_sweep_covers_every_combination() {
+    use fmu_master::fmu::Value;
+    use fmu_master::study;
+    let dir = scratch("sweep");
+    let ssp = unpacked("SeriesHev", &dir);
+    let params = vec![
+        (
+            "controller.tau_pi".to_string(),
+            vec![Value::Real(60.0), Value::Real(85.0)],
+        ),
+        (
+            "plant.cycle".to_string(),
+            vec![Value::Integer(1), Value::Integer(5)],
+        ),
+    ];
+    let points = study::combinations(&params);
+    assert_eq!(points.len(), 4);
+    let systems: Vec<_> = points
+        .iter()
+        .map(|p| study::with_parameters(&ssp.system, p).unwrap())
+        .collect();
+    let out = study::parallel(&systems, 2, "test", &|s| study::outcome(s, &ssp.root, 1.0));
+    assert!(out.iter().all(|o| o.error.is_none()), "{out:?}");
+    // The HWFET (cycle 5, 765 s) is run for the system's 1180 s: the plant
+    // holds the cycle's end; it differs from the NEDC.
+    assert!((out[0].m_fuel - out[1].m_fuel).abs() > 1.0);
+    assert!(study::with_parameters(&ssp.system, &[("nobody.x".into(), Value::Real(1.0))]).is_err());
+}

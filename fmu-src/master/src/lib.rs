@@ -6,8 +6,10 @@
 //! that does not load, a refused GUID), and steps it without a one-step
 //! delay ([`system`]). The CLI `fmu-master` runs a system and writes a CSV.
 
+pub mod contract;
 pub mod fmu;
 pub mod ssd;
+pub mod study;
 pub mod system;
 
 use std::fmt;
