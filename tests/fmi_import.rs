@@ -168,3 +168,78 @@ fn fmu_state_round_trip_continues_exactly() {
     b.set_fmu_state(&restored).ok().expect("set state");
     assert_eq!(run(&mut b), uninterrupted);
 }
+
+/// Every FMU, built once (for the system test below).
+fn all_fmus() -> &'static PathBuf {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let opts = fmu_packager::Options::new(fmu_packager::default_workspace());
+        let paths = fmu_packager::build_and_package(&opts).expect("package the FMUs");
+        paths[0].parent().unwrap().to_owned()
+    })
+}
+
+/// The S/P-HEV system through the `fmi` crate's importer, in the no-delay
+/// order, gives the fuel of the in-process run (and so of fmu-master and
+/// the fmpy master, docs/master.md).
+#[test]
+fn the_power_split_system_through_the_fmi_crate() {
+    use powernet_fmus::md::{power_split_hev_em as em, power_split_hev_plant as pl};
+    let dir = all_fmus();
+    let pi = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevPlant.fmu")).unwrap();
+    let ci = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevEm.fmu")).unwrap();
+    let mut p = initialized(&pi, "plant");
+    let mut c = initialized(&ci, "controller");
+    let reals = [
+        (pl::vr::v, em::vr::v),
+        (pl::vr::a, em::vr::a),
+        (pl::vr::P_d, em::vr::P_d),
+        (pl::vr::w_d, em::vr::w_d),
+        (pl::vr::P_L, em::vr::P_L),
+        (pl::vr::SOE, em::vr::SOE),
+    ];
+    let setpoints = [
+        (em::vr::P_em1, pl::vr::P_em1),
+        (em::vr::P_em2, pl::vr::P_em2),
+        (em::vr::P_L_set, pl::vr::P_L_set),
+    ];
+    for k in 0..1180 {
+        for (from, to) in reals {
+            let x = real(&mut p, from);
+            c.set_real(&[to], &[x]).unwrap();
+        }
+        let mut g = [0];
+        p.get_integer(&[pl::vr::gear], &mut g).unwrap();
+        c.set_integer(&[em::vr::gear], &g).unwrap();
+        for (from, to) in setpoints {
+            let x = real(&mut c, from);
+            p.set_real(&[to], &[x]).unwrap();
+        }
+        let mut on = [0];
+        c.get_boolean(&[em::vr::engine_on], &mut on).unwrap();
+        p.set_boolean(&[pl::vr::engine_on], &on).unwrap();
+        p.do_step(k as f64, 1.0, true).unwrap();
+        c.do_step(k as f64, 1.0, true).unwrap();
+    }
+    let fuel = real(&mut p, pl::vr::m_fuel);
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu-src/powernet/data");
+    let v =
+        powernet::vehicle::Vehicle::builtin(powernet::vehicle::VehicleClass::PowerSplitHev, &data)
+            .unwrap();
+    let nedc =
+        powernet::cycle::Cycle::builtin(powernet::cycle::BuiltinCycle::Nedc, &data.join("cycles"))
+            .unwrap();
+    let r = powernet::sim::run(
+        powernet::plant::Plant::new(v.clone(), &data).unwrap(),
+        powernet::strategy::Controller::new(v, &data, powernet::strategy::StrategyKind::EcmsPi)
+            .unwrap(),
+        &nedc,
+        1.0,
+        0.75,
+    );
+    assert!(
+        (fuel - r.m_fuel).abs() <= 1e-9 * r.m_fuel,
+        "{fuel} vs {}",
+        r.m_fuel
+    );
+}
