@@ -4,7 +4,7 @@
 //! last values and the wall time go to stderr.
 //!
 //! `fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC,…]
-//! [--strategies baseline,ecms,ecms_pi] [--step H] [--threads N]`: every
+//! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step H] [--threads N]`: every
 //! controller on every plant (wired by the signal contract, docs/master.md)
 //! on every cycle and strategy, on all cores; prints the comparison table.
 //!
@@ -21,7 +21,7 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!("usage: fmu-master run SYSTEM.ssp [--step 1.0] [--stop T] [--record plant.m_fuel,plant.SOE] [--out FILE.csv]");
-    eprintln!("       fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC] [--strategies baseline,ecms,ecms_pi] [--step 1.0] [--threads N]");
+    eprintln!("       fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC] [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step 1.0] [--threads N]");
     eprintln!("       fmu-master sweep SYSTEM.ssp --param component.variable=v1,v2,… [--param …] [--step 1.0] [--threads N] [--out FILE.csv]");
     ExitCode::from(2)
 }
@@ -138,6 +138,7 @@ fn swap(args: &[String]) -> ExitCode {
         "ecms".to_owned(),
         "ecms_pi".to_owned(),
     ];
+    let mut schedule: Option<PathBuf> = None;
     let (mut step, mut n_threads) = (1.0, threads());
     let mut it = args.iter();
     let list = |x: &String| x.split(',').map(str::to_owned).collect::<Vec<_>>();
@@ -147,6 +148,7 @@ fn swap(args: &[String]) -> ExitCode {
             ("--plants", Some(x)) => plants = list(x),
             ("--cycles", Some(x)) => cycles = list(x),
             ("--strategies", Some(x)) => strategies = list(x),
+            ("--schedule", Some(x)) => schedule = Some(PathBuf::from(x)),
             ("--step", Some(x)) => match x.parse() {
                 Ok(x) => step = x,
                 Err(_) => return usage(),
@@ -170,9 +172,13 @@ fn swap(args: &[String]) -> ExitCode {
         };
         for st in &strategies {
             let Some(&(sname, sval)) = study::STRATEGIES.iter().find(|s| s.0 == st) else {
-                eprintln!("fmu-master: unknown strategy `{st}` (one of baseline, ecms, ecms_pi)");
+                eprintln!("fmu-master: unknown strategy `{st}` (one of baseline, ecms, ecms_pi, schedule)");
                 return ExitCode::from(2);
             };
+            if sname == "schedule" && schedule.is_none() {
+                eprintln!("fmu-master: strategy schedule needs --schedule FILE.csv");
+                return ExitCode::from(2);
+            }
             for p in &plants {
                 for c in &controllers {
                     cases.push(SwapCase {
@@ -180,6 +186,7 @@ fn swap(args: &[String]) -> ExitCode {
                         plant: PathBuf::from(p),
                         cycle: (name.to_owned(), kind, t),
                         strategy: (sname.to_owned(), sval),
+                        schedule_file: (sname == "schedule").then(|| schedule.clone()).flatten(),
                     });
                 }
             }

@@ -25,7 +25,12 @@ pub const CYCLES: [(&str, i32, f64); 6] = [
 ];
 
 /// The strategies of the controllers' `strategy` parameter.
-pub const STRATEGIES: [(&str, i32); 3] = [("baseline", 1), ("ecms", 2), ("ecms_pi", 3)];
+pub const STRATEGIES: [(&str, i32); 4] = [
+    ("baseline", 1),
+    ("ecms", 2),
+    ("ecms_pi", 3),
+    ("schedule", 4),
+];
 
 /// What one run gives.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -157,6 +162,9 @@ pub struct SwapCase {
     pub cycle: (String, i32, f64),
     /// (name, value) of the controller's `strategy`.
     pub strategy: (String, i32),
+    /// The setpoint CSV of `strategy = schedule` (e.g. `powernet dp
+    /// --schedule-out`).
+    pub schedule_file: Option<PathBuf>,
 }
 
 /// The system of a swap case: the pair by the contract, absolute sources.
@@ -167,7 +175,14 @@ pub fn swap_system(c: &SwapCase) -> SystemDescription {
         &abs(&c.plant).display().to_string(),
         &abs(&c.controller).display().to_string(),
         vec![("cycle".into(), Value::Integer(c.cycle.1))],
-        vec![("strategy".into(), Value::Integer(c.strategy.1))],
+        std::iter::once(("strategy".into(), Value::Integer(c.strategy.1)))
+            .chain(c.schedule_file.iter().map(|f| {
+                (
+                    "schedule_file".into(),
+                    Value::String(abs(f).display().to_string()),
+                )
+            }))
+            .collect(),
         c.cycle.2,
     )
 }
