@@ -276,3 +276,33 @@ fn a_sweep_covers_every_combination() {
     assert!((out[0].m_fuel - out[1].m_fuel).abs() > 1.0);
     assert!(study::with_parameters(&ssp.system, &[("nobody.x".into(), Value::Real(1.0))]).is_err());
 }
+
+#[test]
+fn instances_stepped_from_several_threads_give_the_sequential_results() {
+    use fmu_master::study;
+    let dir = scratch("threads");
+    let ssp = unpacked("PowerSplitHev", &dir);
+    let o = opts(&[
+        "plant.m_fuel",
+        "plant.SOE",
+        "controller.P_em1",
+        "controller.P_em2",
+    ]);
+    let (fmus, _) = system::open(&ssp.system, &ssp.root).unwrap();
+    let alone = system::run(&ssp.system, &fmus, &o).unwrap();
+    // Four systems at once on four threads, each with its own instances.
+    let jobs = [0, 1, 2, 3];
+    let runs = study::parallel(&jobs, 4, "test", &|_| {
+        let (fmus, _) = system::open(&ssp.system, &ssp.root).unwrap();
+        system::run(&ssp.system, &fmus, &o).unwrap().rows
+    });
+    for rows in runs {
+        assert_eq!(rows.len(), alone.rows.len());
+        for (a, b) in rows.iter().zip(&alone.rows) {
+            assert!(
+                a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{a:?} vs {b:?}"
+            );
+        }
+    }
+}

@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh Debian machine, and
 # nothing that is already there:
-#   * libclang (the `fmi` crate's bindings are generated with bindgen);
+#   * libclang (the `fmi` crate's bindings are generated with bindgen) and
+#     valgrind (tests/memcheck.sh);
 #   * a Python venv in .venv with the pinned packages of
 #     tests/python/requirements.txt (fmpy, pytest, numpy).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'install ok installed'; then
-    echo "setup: installing libclang-dev" >&2
+MISSING=""
+for pkg in libclang-dev valgrind; do
+    if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
+        MISSING="$MISSING $pkg"
+    fi
+done
+if [ -n "$MISSING" ]; then
+    echo "setup: installing$MISSING" >&2
     SUDO=""
     if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
     $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq libclang-dev >/dev/null
+    # shellcheck disable=SC2086
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $MISSING >/dev/null
 fi
 
 if [ ! -x .venv/bin/python ]; then
