@@ -21,6 +21,7 @@ use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
 use powernet::schedule::Schedule;
 use powernet::strategy::{Controller, Decision, Measurement, PiTuning, StrategyKind};
 use powernet::vehicle::Vehicle;
+use powernet::Clampf;
 
 const LOGGED_EVENTS: u32 = 5;
 
@@ -152,7 +153,7 @@ impl ControllerCore {
             w_d: fix(m.w_d, 0.0).max(0.0),
             gear: m.gear.max(0),
             p_l: fix(m.p_l, c.vehicle().loads.p_l),
-            soe: fix(m.soe, 0.5).clamp(0.0, 1.0),
+            soe: fix(m.soe, 0.5).clampf(0.0, 1.0),
         };
         Some(c.decide_baseline(&safe, h))
     }

@@ -29,6 +29,7 @@ use powernet::drivetrain::Segment;
 use powernet::ledger::Ledger;
 use powernet::plant::{clamp, Plant, Setpoints, StepReport};
 use powernet::vehicle::Vehicle;
+use powernet::Clampf;
 use std::sync::Arc;
 
 /// `CycleKind` value of the external mode.
@@ -186,7 +187,10 @@ impl PlantCore {
             w_d: preview.omega_d,
             gear: preview.gear,
             p_l: if inputs.flexible_loads && inputs.setpoints.p_l.is_finite() {
-                inputs.setpoints.p_l.clamp(v.loads.p_l_min, v.loads.p_l_max)
+                inputs
+                    .setpoints
+                    .p_l
+                    .clampf(v.loads.p_l_min, v.loads.p_l_max)
             } else {
                 v.loads.p_l
             },

@@ -90,6 +90,7 @@ type FnSetup = unsafe extern "C" fn(Component, i32, f64, f64, i32, f64) -> Statu
 type FnMode = unsafe extern "C" fn(Component) -> Status;
 type FnDoStep = unsafe extern "C" fn(Component, f64, f64, i32) -> Status;
 type FnFree = unsafe extern "C" fn(Component);
+type FnReset = unsafe extern "C" fn(Component) -> Status;
 type FnGetReal = unsafe extern "C" fn(Component, *const u32, usize, *mut f64) -> Status;
 type FnSetReal = unsafe extern "C" fn(Component, *const u32, usize, *const f64) -> Status;
 type FnGetInt = unsafe extern "C" fn(Component, *const u32, usize, *mut i32) -> Status;
@@ -106,6 +107,7 @@ struct Api {
     terminate: FnMode,
     do_step: FnDoStep,
     free_instance: FnFree,
+    reset: FnReset,
     get_real: FnGetReal,
     set_real: FnSetReal,
     get_integer: FnGetInt,
@@ -196,6 +198,7 @@ impl Fmu {
                 free_instance: std::mem::transmute::<*const c_void, FnFree>(sym(
                     "fmi2FreeInstance",
                 )?),
+                reset: std::mem::transmute::<*const c_void, FnReset>(sym("fmi2Reset")?),
                 get_real: std::mem::transmute::<*const c_void, FnGetReal>(sym("fmi2GetReal")?),
                 set_real: std::mem::transmute::<*const c_void, FnSetReal>(sym("fmi2SetReal")?),
                 get_integer: std::mem::transmute::<*const c_void, FnGetInt>(sym("fmi2GetInteger")?),
@@ -477,6 +480,68 @@ impl Instance<'_> {
                 }
             }
         }
+    }
+
+    /// The fmi2 calls with their raw status, for tests that call them in
+    /// any order and with any arguments: `fmi2Reset`.
+    pub fn raw_reset(&self) -> i32 {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.api.reset)(self.comp) }
+    }
+
+    /// `fmi2DoStep` with its raw status.
+    pub fn raw_do_step(&self, t: f64, h: f64) -> i32 {
+        // SAFETY: a live instance.
+        unsafe { (self.fmu.api.do_step)(self.comp, t, h, 1) }
+    }
+
+    /// `fmi2EnterInitializationMode`, `fmi2ExitInitializationMode`,
+    /// `fmi2Terminate` (0, 1, 2) with their raw status.
+    pub fn raw_mode(&self, which: u8) -> i32 {
+        // SAFETY: a live instance.
+        unsafe {
+            match which {
+                0 => (self.fmu.api.enter_initialization_mode)(self.comp),
+                1 => (self.fmu.api.exit_initialization_mode)(self.comp),
+                _ => (self.fmu.api.terminate)(self.comp),
+            }
+        }
+    }
+
+    /// `fmi2SetupExperiment` with its raw status.
+    pub fn raw_setup(&self, start: f64, stop: Option<f64>) -> i32 {
+        // SAFETY: a live instance.
+        unsafe {
+            (self.fmu.api.setup_experiment)(
+                self.comp,
+                0,
+                0.0,
+                start,
+                i32::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    /// `fmi2GetReal` / `fmi2SetReal` on any value references (also unknown
+    /// ones, also none with a null array) with their raw status.
+    pub fn raw_get_real(&self, vrs: &[u32], null: bool) -> (i32, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        let (pv, po) = if null {
+            (std::ptr::null(), std::ptr::null_mut())
+        } else {
+            (vrs.as_ptr(), out.as_mut_ptr())
+        };
+        let n = if null { 0 } else { vrs.len() };
+        // SAFETY: arrays of n elements, or null with n = 0.
+        let st = unsafe { (self.fmu.api.get_real)(self.comp, pv, n, po) };
+        (st, out)
+    }
+
+    pub fn raw_set_real(&self, vrs: &[u32], values: &[f64]) -> i32 {
+        let n = vrs.len().min(values.len());
+        // SAFETY: arrays of n elements.
+        unsafe { (self.fmu.api.set_real)(self.comp, vrs.as_ptr(), n, values.as_ptr()) }
     }
 
     pub fn terminate(&self) -> Result<(), MasterError> {

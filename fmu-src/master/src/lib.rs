@@ -6,6 +6,9 @@
 //! that does not load, a refused GUID), and steps it without a one-step
 //! delay ([`system`]). The CLI `fmu-master` runs a system and writes a CSV.
 
+/// The model-description types the master reads (re-exported for its users).
+pub use model_description::schema;
+
 pub mod contract;
 pub mod fmu;
 pub mod ssd;

@@ -25,6 +25,7 @@ use crate::plant::{Plant, Setpoints};
 use crate::schedule::Schedule;
 use crate::strategy::power_split::PowerSplitModel;
 use crate::vehicle::VehicleClass;
+use crate::Clampf;
 use std::time::Instant;
 
 /// Cost of each joule `E_s(T)` ends below `E_s(0)` [g/J]: far above any
@@ -442,7 +443,7 @@ fn interpolate(j: &[f64], e_lo: f64, de: f64, e: f64) -> f64 {
     if !(x >= -1e-9 && x <= last + 1e-9) {
         return f64::INFINITY;
     }
-    let x = x.clamp(0.0, last);
+    let x = x.clampf(0.0, last);
     let i = (x.floor() as usize).min(j.len().saturating_sub(2));
     let w = x - i as f64;
     if j.len() == 1 {

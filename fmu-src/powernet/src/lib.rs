@@ -35,3 +35,40 @@ pub(crate) fn nan0(x: f64) -> f64 {
         x
     }
 }
+
+/// `clamp` that never panics: for ordered bounds it is `f64::clamp`; bounds
+/// in the wrong order are swapped, and a NaN bound is ignored. Physics fed
+/// nonsense (a parameter at 1e300, a NaN that slipped through) then gives a
+/// defined value instead of a panic inside an FMU.
+pub trait Clampf {
+    fn clampf(self, lo: f64, hi: f64) -> f64;
+}
+
+impl Clampf for f64 {
+    fn clampf(self, lo: f64, hi: f64) -> f64 {
+        if lo <= hi {
+            self.clamp(lo, hi)
+        } else if lo > hi {
+            self.clamp(hi, lo)
+        } else {
+            self.max(lo).min(hi)
+        }
+    }
+}
+
+#[cfg(test)]
+mod clampf_tests {
+    use super::Clampf;
+
+    #[test]
+    fn clampf_is_clamp_for_ordered_bounds_and_never_panics() {
+        for x in [-5.0, 0.0, 0.5, 1.0, 7.0, f64::INFINITY] {
+            assert_eq!(x.clampf(0.0, 1.0), x.clamp(0.0, 1.0));
+        }
+        assert!(f64::NAN.clampf(0.0, 1.0).is_nan());
+        assert_eq!(5.0.clampf(1.0, 0.0), 1.0, "swapped bounds");
+        assert_eq!(5.0.clampf(f64::NAN, 2.0), 2.0, "a NaN bound is ignored");
+        assert_eq!(5.0.clampf(f64::NAN, f64::NAN), 5.0);
+        assert_eq!((-5.0).clampf(0.0, f64::NAN), 0.0);
+    }
+}

@@ -64,6 +64,7 @@
 //! as a measured map would be; [`Alternator::quadratic_fit`] gives the
 //! speed-dependent quadratic (6.17) of the thesis' QP strategy.
 
+use crate::Clampf;
 use std::fmt;
 
 use crate::nan0;
@@ -430,7 +431,7 @@ impl fmt::Display for Alternator {
 #[inline]
 fn cell(x: f64, n: usize) -> (usize, f64) {
     let last = (n - 2) as f64;
-    let i = x.floor().clamp(0.0, last);
+    let i = x.floor().clampf(0.0, last);
     (i as usize, x - i)
 }
 
@@ -499,7 +500,7 @@ impl Alternator {
     /// Row cell of an engine speed: clamped to `[0, ω_max]`, NaN → 0.
     #[inline]
     fn row(&self, omega_engine: f64) -> (usize, f64) {
-        let w = nan0(omega_engine).clamp(0.0, self.omega_engine_max());
+        let w = nan0(omega_engine).clampf(0.0, self.omega_engine_max());
         let (i, s) = cell(w / self.d_omega, MAP_SPEEDS);
         (i, s.min(1.0))
     }

@@ -51,6 +51,7 @@ use crate::drivetrain::{Segment, StepDemand};
 use crate::engine::{ELine, EngineMap, H_F};
 use crate::ledger::{Ledger, StepFlows};
 use crate::vehicle::{Vehicle, VehicleClass};
+use crate::Clampf;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -198,7 +199,7 @@ fn clamp_to(x: f64, lo: f64, hi: f64, flag: u32, clamped: &mut u32) -> f64 {
         *clamped |= flag;
         hi
     } else {
-        x.clamp(lo, hi.max(lo))
+        x.clampf(lo, hi.max(lo))
     }
 }
 
@@ -215,8 +216,10 @@ fn limit(
     bat_hi: f64,
     clamped: &mut u32,
 ) -> f64 {
-    let x = target.clamp(phys_lo, phys_hi);
-    let y = x.clamp(bat_lo.min(bat_hi), bat_hi).clamp(phys_lo, phys_hi);
+    let x = target.clampf(phys_lo, phys_hi);
+    let y = x
+        .clampf(bat_lo.min(bat_hi), bat_hi)
+        .clampf(phys_lo, phys_hi);
     if (y - x).abs() > SMALL {
         *clamped |= clamp::BATTERY;
     }
@@ -231,7 +234,7 @@ fn shed_load(supply: f64, p_l: f64, p_b_lo: f64) -> (f64, f64, f64) {
     if supply - p_l >= p_b_lo - SMALL {
         return (p_l, supply - p_l, 0.0);
     }
-    let delivered = (supply - p_b_lo).clamp(0.0, p_l);
+    let delivered = (supply - p_b_lo).clampf(0.0, p_l);
     let p_b = if delivered > 0.0 { p_b_lo } else { supply };
     (delivered, p_b, p_l - delivered)
 }
@@ -529,8 +532,8 @@ impl Plant {
         );
         let mut p_e = largest_feasible(0.0, p_e_max, |p_e| alt.p_g(p_e, omega) - p_g_req);
         // The battery takes P_b = P_e − P_L within its bounds.
-        let lo = (c.p_l + c.p_b_lo).clamp(0.0, p_e_max);
-        let hi = (c.p_l + c.p_b_hi).clamp(lo, p_e_max.max(lo));
+        let lo = (c.p_l + c.p_b_lo).clampf(0.0, p_e_max);
+        let hi = (c.p_l + c.p_b_hi).clampf(lo, p_e_max.max(lo));
         p_e = clamp_to(p_e, lo, hi, clamp::BATTERY, &mut o.clamped);
         let p_g_want = alt.p_g(p_e, omega);
         let p_g = self.crank(d, c.p_pt, p_g_want, &mut o);
@@ -733,7 +736,7 @@ impl Plant {
                 };
                 if omega_m < map.omega_idle() || omega_m > map.omega_max() {
                     *flags |= clamp::P_EM1;
-                    omega_m = omega_m.clamp(map.omega_idle(), map.omega_max());
+                    omega_m = omega_m.clampf(map.omega_idle(), map.omega_max());
                 }
                 let (lo, hi) = (map.tau_drag(omega_m), map.tau_max(omega_m));
                 if tau_m > hi {

@@ -35,6 +35,7 @@ use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints};
 use crate::vehicle::VehicleClass;
+use crate::Clampf;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
@@ -370,11 +371,11 @@ pub fn run(mut plant: Plant, cycle: &Cycle, h: f64, opts: &QpOptions) -> Result<
             Some(x) => {
                 let (dl, pa) = (x[1] * 1e3, x[2] * 1e3);
                 let p_l = if pdm {
-                    (p_l_bar + dl).clamp(loads.p_l_min, loads.p_l_max)
+                    (p_l_bar + dl).clampf(loads.p_l_min, loads.p_l_max)
                 } else {
                     loads.p_l
                 };
-                let p_e = (pa + p_l).clamp(0.0, pd.p_e_max);
+                let p_e = (pa + p_l).clampf(0.0, pd.p_e_max);
                 Setpoints {
                     engine_on: true,
                     p_em1: alt.p_g(p_e, pd.omega),

@@ -2,6 +2,7 @@
 //! piece-wise affine fit (3.15)–(3.17).
 
 use super::{lerp, EngineMap};
+use crate::Clampf;
 
 /// Step of the e-line table used when [`ELine::new`] gets an invalid step \[W\].
 const DEFAULT_DP: f64 = 100.0;
@@ -107,7 +108,7 @@ impl ELine {
         let p = if p_m.is_nan() {
             0.0
         } else {
-            p_m.clamp(0.0, p_max)
+            p_m.clampf(0.0, p_max)
         };
         let last = self.p.len() - 2;
         let mut k = ((p / self.dp) as usize).min(last);
@@ -138,7 +139,7 @@ impl ELine {
     pub fn operating_point(&self, p_m: f64) -> (f64, f64) {
         let (k, t, p) = self.segment(p_m);
         let (w0, w1) = (self.omega[k], self.omega[k + 1]);
-        let w = lerp(w0, w1, t).clamp(w0.min(w1), w0.max(w1));
+        let w = lerp(w0, w1, t).clampf(w0.min(w1), w0.max(w1));
         if p <= self.map.tau_max(w) * w * (1.0 + FEASIBLE_TOL) {
             (p / w, w)
         } else {

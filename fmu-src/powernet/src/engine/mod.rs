@@ -97,6 +97,7 @@ mod load;
 #[cfg(test)]
 mod tests;
 
+use crate::Clampf;
 use std::fmt;
 use std::path::Path;
 
@@ -477,7 +478,7 @@ impl EngineMap {
         if omega.is_nan() {
             self.omega_idle
         } else {
-            omega.clamp(self.omega_idle, self.omega_max)
+            omega.clampf(self.omega_idle, self.omega_max)
         }
     }
 

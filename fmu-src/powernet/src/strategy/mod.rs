@@ -37,6 +37,7 @@ use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints, StepReport};
 use crate::schedule::Schedule;
 use crate::vehicle::{Vehicle, VehicleClass};
+use crate::Clampf;
 use std::path::Path;
 
 /// Operating mode of a step (thesis 3.1.2, 3.2.2, ch. 6).
@@ -326,7 +327,7 @@ impl Controller {
                 let e = self.soe_target(soe_ref, m.v) - m.soe;
                 let p = &self.pi;
                 (p.lambda_0 + p.k * e + p.k / p.tau * self.integral)
-                    .clamp(p.lambda_min, p.lambda_max)
+                    .clampf(p.lambda_min, p.lambda_max)
             }
         }
     }
@@ -353,7 +354,7 @@ impl Controller {
         let k_i = p.k / p.tau;
         if k_i > 0.0 && p.integral_max.is_finite() {
             let bound = p.integral_max.max(0.0) / k_i;
-            self.integral = self.integral.clamp(-bound, bound);
+            self.integral = self.integral.clampf(-bound, bound);
         }
     }
 
@@ -582,7 +583,7 @@ impl Controller {
                 // what the loads take.
                 let regen_bl = 0.0;
                 let p_e2 = mg2.p_e_of_p_em(if p_pt >= 0.0 { -p_pt } else { regen_bl });
-                let p_bl = ((p_l - p_e2) / gen.eta_g).clamp(0.0, gen.p_max.min(eline.p_max()));
+                let p_bl = ((p_l - p_e2) / gen.eta_g).clampf(0.0, gen.p_max.min(eline.p_max()));
                 out.push(on(p_bl, regen_bl));
                 if !restricted {
                     let p_max = gen.p_max.min(eline.p_max());
@@ -598,7 +599,7 @@ impl Controller {
             }
             VehicleClass::ParallelHev => {
                 let isg = v.machine1.as_ref().expect("validated");
-                let p_bl = isg.p_em_of_p_e(p_l).clamp(isg.p_em_min, isg.p_em_max);
+                let p_bl = isg.p_em_of_p_e(p_l).clampf(isg.p_em_min, isg.p_em_max);
                 out.push(on(p_bl, 0.0));
                 if !restricted {
                     let w = self.crank_speed(d);
@@ -654,8 +655,8 @@ impl Controller {
                             p_pt,
                             w_r,
                             p_l,
-                            0.0_f64.clamp(lo, hi),
-                            0.0_f64.clamp(lo, hi),
+                            0.0_f64.clampf(lo, hi),
+                            0.0_f64.clampf(lo, hi),
                             0.0,
                         )
                         .or_else(|| model.minimize(p_pt, w_r, p_l, lo, hi, 0.0));

@@ -89,6 +89,7 @@
 use crate::battery::Battery;
 use crate::engine::EngineMap;
 use crate::machine::ElectricMachine;
+use crate::Clampf;
 
 /// The plant's tolerance on powers \[W\] (`plant::SMALL`).
 const SMALL: f64 = 1e-9;
@@ -394,8 +395,8 @@ impl PowerSplitModel<'_> {
         {
             return None;
         }
-        let p1 = p_em1.clamp(mg1.p_em_min, mg1.p_em_max);
-        let p2 = p_em2.clamp(mg2.p_em_min, mg2.p_em_max);
+        let p1 = p_em1.clampf(mg1.p_em_min, mg1.p_em_max);
+        let p2 = p_em2.clampf(mg2.p_em_min, mg2.p_em_max);
         let tau_s = (p_pt + p2) / omega_r / z;
         let tau_m = (z + 1.0) * tau_s;
         let omega_m = if tau_s.abs() > SMALL {
@@ -724,7 +725,7 @@ impl Search<'_, '_> {
             tmax: map.tau_max(omega),
         };
         if self.tab.fast {
-            let w = omega.clamp(map.omega_idle(), map.omega_max());
+            let w = omega.clampf(map.omega_idle(), map.omega_max());
             let (i, u) = locate(map.speeds(), w);
             let nt = self.tab.nt;
             let (r0, r1) = (
@@ -1122,8 +1123,8 @@ impl Search<'_, '_> {
         let eval = |tau: f64, omega: f64| {
             let p1 = if tau == 0.0 { 0.0 } else { tau * (omega - c.k) };
             let p2 = c.k * tau - c.p_pt;
-            let p1 = p1.clamp(m.mg1.p_em_min, m.mg1.p_em_max);
-            let p2 = p2.clamp(m.mg2.p_em_min, m.mg2.p_em_max);
+            let p1 = p1.clampf(m.mg1.p_em_min, m.mg1.p_em_max);
+            let p2 = p2.clampf(m.mg2.p_em_min, m.mg2.p_em_max);
             m.evaluate(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, p1, p2)
         };
         if let Some(r) = eval(best.tau, best.omega) {
@@ -1132,11 +1133,11 @@ impl Search<'_, '_> {
         // Round-off put the point just outside a limit: move it inside.
         for delta in [1e-8, 1e-6, 1e-4] {
             let d = delta * map.omega_max();
-            let omega = best.omega.clamp(map.omega_idle() + d, map.omega_max() - d);
+            let omega = best.omega.clampf(map.omega_idle() + d, map.omega_max() - d);
             let (td, tmax) = (map.tau_drag(omega), map.tau_max(omega));
             let tau = best
                 .tau
-                .clamp(td + delta * (1.0 + td.abs()), tmax - delta * (1.0 + tmax));
+                .clampf(td + delta * (1.0 + td.abs()), tmax - delta * (1.0 + tmax));
             if let Some(r) = eval(tau, omega) {
                 return r;
             }

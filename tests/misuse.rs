@@ -1,0 +1,184 @@
+//! FMI misuse on every packaged FMU through its C functions (the project's
+//! master loads the binaries): random sequences of fmi2 calls, in any state
+//! and with any arguments (unknown value references, null arrays, zero,
+//! negative and NaN steps, NaN/±inf/huge values, fmi2Reset mid-run). The
+//! process must survive, and every return must be a defined status; the
+//! sequence the standard allows must succeed on each FMU.
+
+use fmu_master::fmu::Fmu;
+use powernet::testing::Rng;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+const FMUS: [&str; 9] = [
+    "DriveCycle",
+    "ConventionalPlant",
+    "SeriesHevPlant",
+    "ParallelHevPlant",
+    "PowerSplitHevPlant",
+    "ConventionalEm",
+    "SeriesHevEm",
+    "ParallelHevEm",
+    "PowerSplitHevEm",
+];
+
+fn fmu_dir() -> &'static PathBuf {
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let opts = fmu_packager::Options::new(fmu_packager::default_workspace());
+        let paths = fmu_packager::build_and_package(&opts).expect("package the FMUs");
+        paths[0].parent().unwrap().to_owned()
+    })
+}
+
+fn open(name: &str) -> Fmu {
+    Fmu::open(&fmu_dir().join(format!("{name}.fmu"))).unwrap()
+}
+
+/// fmi2OK … fmi2Fatal (fmi2Pending is only for asynchronous steps).
+fn defined(st: i32) -> bool {
+    (0..=4).contains(&st)
+}
+
+#[test]
+fn random_call_sequences_never_crash_and_return_defined_statuses() {
+    let mut rng = Rng(0x5eed_cafe_f00d_0001);
+    let mut calls = 0usize;
+    for name in FMUS {
+        let fmu = open(name);
+        let vrs: Vec<u32> = fmu
+            .md
+            .model_variables
+            .variables
+            .iter()
+            .filter(|v| matches!(v.kind, fmu_master::schema::VariableKind::Real(_)))
+            .map(|v| v.value_reference)
+            .collect();
+        for seq in 0..40 {
+            let inst = fmu.instantiate(&format!("{name}-{seq}"), None).unwrap();
+            let mut t = 0.0;
+            let mut log: Vec<String> = Vec::new();
+            for _ in 0..(5 + (rng.next() * 35.0) as usize) {
+                let pick = |rng: &mut Rng, xs: &[f64]| {
+                    xs[(rng.next() * xs.len() as f64) as usize % xs.len()]
+                };
+                let what = (rng.next() * 8.0) as u32;
+                let st = match what {
+                    0 => inst.raw_setup(
+                        pick(&mut rng, &[0.0, -1.0, f64::NAN]),
+                        [None, Some(10.0), Some(-5.0)][(rng.next() * 3.0) as usize % 3],
+                    ),
+                    1 => inst.raw_mode(0),
+                    2 => inst.raw_mode(1),
+                    3 => inst.raw_mode(2),
+                    4 => {
+                        let h = pick(
+                            &mut rng,
+                            &[1.0, 0.5, 0.0, -1.0, f64::NAN, 1e6, f64::INFINITY],
+                        );
+                        let t0 = pick(&mut rng, &[t, t, t - 1.0, f64::NAN, 1e9]);
+                        let st = inst.raw_do_step(t0, h);
+                        if st == 0 {
+                            t = t0 + h;
+                        }
+                        st
+                    }
+                    5 => {
+                        let mut v: Vec<u32> = (0..(rng.next() * 4.0) as usize)
+                            .map(|_| vrs[(rng.next() * vrs.len() as f64) as usize % vrs.len()])
+                            .collect();
+                        if rng.next() < 0.3 {
+                            v.push([9999, u32::MAX][(rng.next() * 2.0) as usize % 2]);
+                        }
+                        let (st, out) = inst.raw_get_real(&v, rng.next() < 0.2);
+                        assert!(st != 0 || out.len() == v.len());
+                        st
+                    }
+                    6 => {
+                        let v: Vec<u32> = (0..1 + (rng.next() * 3.0) as usize)
+                            .map(|_| {
+                                if rng.next() < 0.1 {
+                                    4242
+                                } else {
+                                    vrs[(rng.next() * vrs.len() as f64) as usize % vrs.len()]
+                                }
+                            })
+                            .collect();
+                        let x: Vec<f64> = v
+                            .iter()
+                            .map(|_| {
+                                pick(
+                                    &mut rng,
+                                    &[
+                                        f64::NAN,
+                                        f64::INFINITY,
+                                        f64::NEG_INFINITY,
+                                        1e300,
+                                        -1e300,
+                                        0.0,
+                                        1.0,
+                                        250.0,
+                                    ],
+                                )
+                            })
+                            .collect();
+                        log.push(format!("set {v:?} = {x:?}"));
+                        inst.raw_set_real(&v, &x)
+                    }
+                    _ => {
+                        t = 0.0;
+                        inst.raw_reset()
+                    }
+                };
+                log.push(format!("call {what} -> {st}"));
+                assert!(defined(st), "{name}: status {st}");
+                // fmi2Fatal comes only from a panic the export layer caught.
+                assert!(
+                    st != 4,
+                    "{name}: fmi2Fatal after\n{}\n{:?}",
+                    log.join("\n"),
+                    inst.log().last()
+                );
+                calls += 1;
+            }
+        }
+    }
+    assert!(calls > 5000, "{calls} calls");
+}
+
+#[test]
+fn the_sequence_the_standard_allows_succeeds_on_every_fmu() {
+    for name in FMUS {
+        let fmu = open(name);
+        let outputs: Vec<u32> = fmu
+            .md
+            .model_variables
+            .variables
+            .iter()
+            .filter(|v| {
+                v.causality == "output"
+                    && matches!(v.kind, fmu_master::schema::VariableKind::Real(_))
+            })
+            .map(|v| v.value_reference)
+            .collect();
+        let inst = fmu.instantiate(name, None).unwrap();
+        for round in 0..2 {
+            assert!(
+                inst.raw_setup(0.0, Some(100.0)) <= 1,
+                "{name}: setup, round {round}"
+            );
+            assert!(inst.raw_mode(0) <= 1, "{name}: enter");
+            assert!(inst.raw_mode(1) <= 1, "{name}: exit");
+            for k in 0..10 {
+                assert!(inst.raw_do_step(k as f64, 1.0) <= 1, "{name}: step {k}");
+                let (st, out) = inst.raw_get_real(&outputs, false);
+                assert!(
+                    st <= 1 && out.iter().all(|x| x.is_finite()),
+                    "{name}: outputs {out:?}"
+                );
+            }
+            assert!(inst.raw_mode(2) <= 1, "{name}: terminate");
+            assert!(inst.raw_reset() <= 1, "{name}: reset");
+        }
+    }
+}
