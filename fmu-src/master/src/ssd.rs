@@ -39,10 +39,17 @@ pub struct SystemDescription {
     pub stop_time: Option<f64>,
 }
 
+/// The attribute `key` (by local name), unescaped.
 fn attr(e: &BytesStart, key: &str) -> Option<String> {
     e.attributes().flatten().find_map(|a| {
         let k = a.key.local_name();
-        (k.as_ref() == key.as_bytes()).then(|| String::from_utf8_lossy(&a.value).into_owned())
+        if k.as_ref() != key.as_bytes() {
+            return None;
+        }
+        Some(match a.unescape_value() {
+            Ok(v) => v.into_owned(),
+            Err(_) => String::from_utf8_lossy(&a.value).into_owned(),
+        })
     })
 }
 
