@@ -86,31 +86,31 @@
     </ScalarVariable>
     <!-- 4 --><ScalarVariable name="k_pi" valueReference="2" causality="parameter" variability="fixed"
       description="PI gain k = K_P (3.55), (A.6); default: critical damping (A.10) k = 8 c E_cap / tau with c = 1e-9 g s/J2 and tau = tau_pi (the thesis S-HEV tuning is k = 2.4e-5 g/J at E_cap = 4 MJ, tau = 85 s)">
-      <Real unit="g/J" min="0" start="0.0005333333333333334"/>
+      <Real unit="g/J" min="0" max="1" start="0.0005333333333333334"/>
     </ScalarVariable>
     <!-- 5 --><ScalarVariable name="tau_pi" valueReference="3" causality="parameter" variability="fixed"
       description="PI time constant tau, K_I = k/tau (A.6); closed-loop bandwidth 2/tau (A.11); thesis: 85 s">
-      <Real unit="s" min="1e-06" start="60.0"/>
+      <Real unit="s" min="1e-06" max="1e9" start="60.0"/>
     </ScalarVariable>
     <!-- 6 --><ScalarVariable name="lambda_min" valueReference="4" causality="parameter" variability="fixed"
       description="Lower limit of the PI estimate (anti-windup)">
-      <Real unit="g/J" min="0" start="0.0"/>
+      <Real unit="g/J" min="0" max="0.01" start="0.0"/>
     </ScalarVariable>
     <!-- 7 --><ScalarVariable name="lambda_max" valueReference="5" causality="parameter" variability="fixed"
       description="Upper limit of the PI estimate (anti-windup)">
-      <Real unit="g/J" min="0" start="0.001"/>
+      <Real unit="g/J" min="0" max="0.01" start="0.001"/>
     </ScalarVariable>
     <!-- 8 --><ScalarVariable name="mu_wear" valueReference="6" causality="parameter" variability="tunable"
       description="Battery-wear weight mu of the cost term mu |P_s| / 2 (3.117)-(3.118); 0 turns it off">
-      <Real unit="g/J" min="0" start="0.0"/>
+      <Real unit="g/J" min="0" max="1" start="0.0"/>
     </ScalarVariable>
     <!-- 9 --><ScalarVariable name="start_penalty" valueReference="7" causality="parameter" variability="tunable"
       description="Fuel charged for each engine start in the decision (the thesis recommendation of 4.3.2 against frequent stop/start); 0 turns it off">
-      <Real unit="g" min="0" start="0.0"/>
+      <Real unit="g" min="0" max="1000" start="0.0"/>
     </ScalarVariable>
     <!-- 10 --><ScalarVariable name="pdm_extra_load" valueReference="8" causality="parameter" variability="fixed"
       description="Power demand management (conventional vehicle, (6.43)-(6.47)): the average power a flexible load must take above P_L_min; the controller then sets P_L_set in [P_L_min(t), P_L_max] (the plant needs flexible_loads = true). 0: PSM only. Ignored by the HEVs">
-      <Real unit="W" min="0" start="0.0"/>
+      <Real unit="W" min="0" max="1e5" start="0.0"/>
     </ScalarVariable>
     <!-- 11 --><ScalarVariable name="bl_r_mo_only" valueReference="0" causality="parameter" variability="fixed"
       description="Restrict the engine-on modes to baseline, keeping R and MO (the thesis variant of Table 4.3)">
@@ -298,7 +298,7 @@
     </ScalarVariable>
     <!-- 57 --><ScalarVariable name="pi_integral_max" valueReference="50" causality="parameter" variability="fixed"
       description="Bound of the PI integral term |K_I int(e) dt| (anti-windup band); default 0.1 lambda_0; a huge value (1e300) turns it off">
-      <Real unit="g/J" min="0" start="7e-06"/>
+      <Real unit="g/J" min="0" max="1e300" start="7e-06"/>
     </ScalarVariable>
     <!-- 58 --><ScalarVariable name="pi_kinetic" valueReference="51" causality="parameter" variability="fixed"
       description="Weight w_kin of the recoverable kinetic energy in the PI target SOE_ref - w_kin dSOE_rec(v), dSOE_rec being what a stop from speed v would recover; 0 is the thesis fixed target">

@@ -182,3 +182,86 @@ fn the_sequence_the_standard_allows_succeeds_on_every_fmu() {
         }
     }
 }
+
+/// Every Real parameter and input of every FMU fed NaN, ±inf and ±1e300:
+/// refused with a message (at fmi2SetReal or at initialization), or run for
+/// 120 s with every Real output finite, the plants' ledger closed, and the
+/// controllers counting unusable inputs.
+#[test]
+fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
+    use fmu_master::fmu::Value;
+    use fmu_master::schema::VariableKind;
+    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+    let mut refused = 0;
+    let mut survived = 0;
+    for name in FMUS {
+        let fmu = open(name);
+        let vars = &fmu.md.model_variables.variables;
+        let outputs: Vec<u32> = vars
+            .iter()
+            .filter(|v| v.causality == "output" && matches!(v.kind, VariableKind::Real(_)))
+            .map(|v| v.value_reference)
+            .collect();
+        let residual = fmu.variable("ledger.residual").map(|(_, v)| v.clone());
+        let bad_count = fmu.variable("bad_input_count").map(|(_, v)| v.clone());
+        for var in vars.iter().filter(|v| {
+            matches!(v.kind, VariableKind::Real(_))
+                && (v.causality == "parameter" || v.causality == "input")
+        }) {
+            for &x in &bad {
+                let inst = fmu.instantiate(name, None).unwrap();
+                inst.setup_experiment(0.0, None).unwrap();
+                let what = format!("{name}.{} = {x:e}", var.name);
+                if inst.set(var, &Value::Real(x)).is_err()
+                    || inst.enter_initialization_mode().is_err()
+                    || inst.exit_initialization_mode().is_err()
+                {
+                    let log = inst.log();
+                    assert!(
+                        log.iter().any(|r| r.status >= 3 && !r.message.is_empty()),
+                        "{what}: refused without a message"
+                    );
+                    refused += 1;
+                    continue;
+                }
+                for k in 0..120 {
+                    if var.causality == "input" {
+                        let _ = inst.set(var, &Value::Real(x));
+                    }
+                    assert!(
+                        inst.raw_do_step(k as f64, 1.0) <= 1,
+                        "{what}: step {k}: {:?}",
+                        inst.log().last()
+                    );
+                }
+                let (st, out) = inst.raw_get_real(&outputs, false);
+                assert!(st <= 1, "{what}");
+                for (vr, y) in outputs.iter().zip(&out) {
+                    let n = &vars
+                        .iter()
+                        .find(|v| v.value_reference == *vr && v.causality == "output")
+                        .unwrap()
+                        .name;
+                    assert!(y.is_finite(), "{what}: output {n} = {y}");
+                }
+                if let Some(r) = &residual {
+                    let res = inst.get(r).unwrap().as_f64();
+                    assert!(res < 1e-6, "{what}: ledger residual {res}");
+                }
+                if let (Some(c), "input") = (&bad_count, var.causality.as_str()) {
+                    let usable = x.is_finite()
+                        && !(var.name == "SOE" || var.name == "SOE_ref")
+                        && (x >= 0.0 || !matches!(var.name.as_str(), "v" | "w_d"));
+                    if !usable {
+                        assert!(inst.get(c).unwrap().as_f64() > 0.0, "{what}: not counted");
+                    }
+                }
+                survived += 1;
+            }
+        }
+    }
+    assert!(
+        refused > 100 && survived > 100,
+        "refused {refused}, survived {survived}"
+    );
+}

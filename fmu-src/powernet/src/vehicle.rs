@@ -9,6 +9,9 @@ use crate::planetary::Planetary;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// Largest magnitude a vehicle parameter may have in its SI unit.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
 /// The four vehicle classes of the thesis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -136,8 +139,41 @@ impl Vehicle {
         toml::to_string_pretty(self).unwrap_or_default()
     }
 
+    /// Every number of the definition is finite and at most
+    /// [`MAX_MAGNITUDE`] in size (in its SI unit): beyond that no vehicle
+    /// quantity is physical, and products of two such numbers would
+    /// overflow. Names the first field that is not.
+    fn all_numbers_bounded(&self) -> Result<(), String> {
+        fn walk(path: &str, v: &toml::Value) -> Result<(), String> {
+            match v {
+                toml::Value::Float(x) if !x.is_finite() || x.abs() > MAX_MAGNITUDE => Err(format!(
+                    "{path} = {x} is not a physical value (finite, at most {MAX_MAGNITUDE:e} in size)"
+                )),
+                toml::Value::Integer(i) if (*i as f64).abs() > MAX_MAGNITUDE => {
+                    Err(format!("{path} = {i} is not a physical value"))
+                }
+                toml::Value::Array(a) => a
+                    .iter()
+                    .enumerate()
+                    .try_for_each(|(k, x)| walk(&format!("{path}[{k}]"), x)),
+                toml::Value::Table(t) => t.iter().try_for_each(|(k, x)| {
+                    walk(&if path.is_empty() { k.clone() } else { format!("{path}.{k}") }, x)
+                }),
+                _ => Ok(()),
+            }
+        }
+        // Non-finite floats do not serialise to TOML: check those first.
+        let text =
+            toml::to_string(self).map_err(|_| "a parameter is not a finite number".to_owned())?;
+        let v: toml::Value = text
+            .parse()
+            .map_err(|e| format!("vehicle definition: {e}"))?;
+        walk("", &v)
+    }
+
     /// Rejects parameters that make no physical sense, naming the field.
     pub fn validate(&self) -> Result<(), String> {
+        self.all_numbers_bounded()?;
         self.drivetrain.validate()?;
         self.battery.validate()?;
         if self.engine.map != "saturn_1_9" {
