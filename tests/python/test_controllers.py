@@ -114,10 +114,11 @@ def test_unusable_inputs_get_baseline_setpoints_and_are_counted(fmu_dir):
         inst.free()
 
 
-def test_fmu_state_of_the_system_round_trip(fmu_dir):
+@pytest.mark.parametrize("vehicle", VEHICLES)
+def test_fmu_state_of_the_system_round_trip(fmu_dir, vehicle):
     """Plant and controller (PI) saved at t = 600 s, serialized, restored into
-    new instances: the rest of the NEDC is identical."""
-    plant_path, ctl_path = fmu(fmu_dir, "SeriesHevPlant"), fmu(fmu_dir, "SeriesHevEm")
+    new instances: the rest of the NEDC is identical, bit for bit."""
+    plant_path, ctl_path = fmu(fmu_dir, f"{vehicle}Plant"), fmu(fmu_dir, f"{vehicle}Em")
     pmd, cmd = read_model_description(str(plant_path)), read_model_description(str(ctl_path))
     pdir, cdir = extract(str(plant_path)), extract(str(ctl_path))
 
