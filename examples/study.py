@@ -37,8 +37,12 @@ CLI_CYCLE = {"NEDC": "NEDC", "mountain_trip": "mountain"}
 
 
 def progress(label):
+    """A progress line on a terminal (a count at the end otherwise)."""
+    tty = sys.stderr.isatty()
+
     def show(n):
-        print(f"\r  {label}: {n} runs", end="", file=sys.stderr, flush=True)
+        if tty:
+            print(f"\r  {label}: {n} runs", end="", file=sys.stderr, flush=True)
 
     return show
 
@@ -69,7 +73,7 @@ def dp_run(vehicle, dp_w, cycle="NEDC"):
 def star_run(vehicle, **start):
     """λ* and the trace of its run at the upper end of the bracket."""
     star = lambda_star(vehicle, callbacks=quiet_callbacks(), progress=progress("λ* bisection"), **start)
-    print(file=sys.stderr)
+    print(f"  λ* bisection: {star['runs']} runs" if not sys.stderr.isatty() else "", file=sys.stderr)
     lam = star["bracket"][1] if star["bracket"] else star["lambda"]
     r, tr = run_system(vehicle, "ecms", controller_start={"lambda": lam, **start},
                        callbacks=quiet_callbacks(), record=RECORD)
@@ -263,7 +267,8 @@ def conv_study(horizons):
     psm, pdm_h = [], []
     hs = horizons.split(",")
     for k, n in enumerate(hs):
-        print(f"\r  Fig. 6.5, MPC: horizon {k + 1}/{len(hs)} (N_p = {n})   ", end="", file=sys.stderr, flush=True)
+        end = "" if sys.stderr.isatty() else "\n"
+        print(f"\r  Fig. 6.5, MPC: horizon {k + 1}/{len(hs)} (N_p = {n})   ", end=end, file=sys.stderr, flush=True)
         psm += qp_cli("--horizon", n)
         pdm_h += qp_cli("--horizon", n, "--pdm", "250")
     print(file=sys.stderr)
