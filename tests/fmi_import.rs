@@ -2,6 +2,8 @@
 //! FMI 2.0 importer (a host this project did not write): the NEDC, calls in
 //! the wrong order, an FMU-state round trip, and the messages the FMU logs.
 
+mod common;
+
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use fmi::traits::FmiStatus;
@@ -169,23 +171,13 @@ fn fmu_state_round_trip_continues_exactly() {
     assert_eq!(run(&mut b), uninterrupted);
 }
 
-/// Every FMU, built once (for the system test below).
-fn all_fmus() -> &'static PathBuf {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let opts = fmu_packager::Options::new(fmu_packager::default_workspace());
-        let paths = fmu_packager::build_and_package(&opts).expect("package the FMUs");
-        paths[0].parent().unwrap().to_owned()
-    })
-}
-
 /// The S/P-HEV system through the `fmi` crate's importer, in the no-delay
 /// order, gives the fuel of the in-process run (and so of fmu-master and
 /// the fmpy master, docs/master.md).
 #[test]
 fn the_power_split_system_through_the_fmi_crate() {
     use powernet_fmus::md::{power_split_hev_em as em, power_split_hev_plant as pl};
-    let dir = all_fmus();
+    let dir = common::fmu_dir();
     let pi = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevPlant.fmu")).unwrap();
     let ci = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevEm.fmu")).unwrap();
     let mut p = initialized(&pi, "plant");

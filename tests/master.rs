@@ -2,6 +2,8 @@
 //! agreement with the in-process run, the errors it finds before the first
 //! step, and a run that an FMU stops with fmi2Error.
 
+mod common;
+
 use fmu_master::ssd::{write_ssp, Ssp, SystemDescription};
 use fmu_master::system::{self, RunOptions};
 use powernet::cycle::{BuiltinCycle, Cycle};
@@ -10,17 +12,6 @@ use powernet::strategy::{Controller, StrategyKind};
 use powernet::vehicle::{Vehicle, VehicleClass};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
-
-/// Builds every FMU and the SSPs once; returns target/fmu.
-fn fmu_dir() -> &'static PathBuf {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let opts = fmu_packager::Options::new(fmu_packager::default_workspace());
-        let paths = fmu_packager::build_and_package(&opts).expect("package the FMUs");
-        paths[0].parent().unwrap().to_owned()
-    })
-}
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("master-test-{}-{name}", std::process::id()));
@@ -39,13 +30,13 @@ fn opts(record: &[&str]) -> RunOptions {
 
 /// The system of `class` from its SSP, unpacked into `dir`.
 fn unpacked(class: &str, dir: &Path) -> Ssp {
-    Ssp::open(&fmu_dir().join(format!("{class}.ssp")), dir).unwrap()
+    Ssp::open(&common::fmu_dir().join(format!("{class}.ssp")), dir).unwrap()
 }
 
 #[test]
 fn the_power_split_system_gives_the_in_process_fuel() {
     let res = fmu_master::run_ssp(
-        &fmu_dir().join("PowerSplitHev.ssp"),
+        &common::fmu_dir().join("PowerSplitHev.ssp"),
         &opts(&["plant.m_fuel", "plant.SOE", "controller.mode"]),
     )
     .unwrap();
@@ -76,7 +67,7 @@ fn the_power_split_system_gives_the_in_process_fuel() {
 fn every_class_runs_from_its_ssp() {
     for class in ["Conventional", "SeriesHev", "ParallelHev"] {
         let res = fmu_master::run_ssp(
-            &fmu_dir().join(format!("{class}.ssp")),
+            &common::fmu_dir().join(format!("{class}.ssp")),
             &opts(&["plant.m_fuel"]),
         )
         .unwrap();
@@ -217,7 +208,7 @@ fn an_fmu_error_mid_cycle_stops_the_run_and_keeps_the_results() {
 #[test]
 fn the_swap_matrix_runs_pairs_by_the_contract() {
     use fmu_master::study::{self, SwapCase};
-    let d = fmu_dir();
+    let d = common::fmu_dir();
     let case = |strategy: (&str, i32)| SwapCase {
         controller: d.join("SeriesHevEm.fmu"),
         plant: d.join("SeriesHevPlant.fmu"),

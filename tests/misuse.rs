@@ -5,10 +5,10 @@
 //! process must survive, and every return must be a defined status; the
 //! sequence the standard allows must succeed on each FMU.
 
+mod common;
+
 use fmu_master::fmu::Fmu;
 use powernet::testing::Rng;
-use std::path::PathBuf;
-use std::sync::OnceLock;
 
 const FMUS: [&str; 9] = [
     "DriveCycle",
@@ -22,17 +22,20 @@ const FMUS: [&str; 9] = [
     "PowerSplitHevEm",
 ];
 
-fn fmu_dir() -> &'static PathBuf {
-    static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let opts = fmu_packager::Options::new(fmu_packager::default_workspace());
-        let paths = fmu_packager::build_and_package(&opts).expect("package the FMUs");
-        paths[0].parent().unwrap().to_owned()
-    })
+fn open(name: &str) -> Fmu {
+    Fmu::open(&common::fmu_dir().join(format!("{name}.fmu"))).unwrap()
 }
 
-fn open(name: &str) -> Fmu {
-    Fmu::open(&fmu_dir().join(format!("{name}.fmu"))).unwrap()
+/// Value references of the FMU's Real variables (of `causality`, or all).
+fn real_vrs(fmu: &Fmu, causality: Option<&str>) -> Vec<u32> {
+    fmu.md
+        .model_variables
+        .variables
+        .iter()
+        .filter(|v| causality.is_none_or(|c| v.causality == c))
+        .filter(|v| matches!(v.kind, fmu_master::schema::VariableKind::Real(_)))
+        .map(|v| v.value_reference)
+        .collect()
 }
 
 /// fmi2OK … fmi2Fatal (fmi2Pending is only for asynchronous steps).
@@ -46,14 +49,7 @@ fn random_call_sequences_never_crash_and_return_defined_statuses() {
     let mut calls = 0usize;
     for name in FMUS {
         let fmu = open(name);
-        let vrs: Vec<u32> = fmu
-            .md
-            .model_variables
-            .variables
-            .iter()
-            .filter(|v| matches!(v.kind, fmu_master::schema::VariableKind::Real(_)))
-            .map(|v| v.value_reference)
-            .collect();
+        let vrs = real_vrs(&fmu, None);
         for seq in 0..40 {
             let inst = fmu.instantiate(&format!("{name}-{seq}"), None).unwrap();
             let mut t = 0.0;
@@ -150,17 +146,7 @@ fn random_call_sequences_never_crash_and_return_defined_statuses() {
 fn the_sequence_the_standard_allows_succeeds_on_every_fmu() {
     for name in FMUS {
         let fmu = open(name);
-        let outputs: Vec<u32> = fmu
-            .md
-            .model_variables
-            .variables
-            .iter()
-            .filter(|v| {
-                v.causality == "output"
-                    && matches!(v.kind, fmu_master::schema::VariableKind::Real(_))
-            })
-            .map(|v| v.value_reference)
-            .collect();
+        let outputs = real_vrs(&fmu, Some("output"));
         let inst = fmu.instantiate(name, None).unwrap();
         for round in 0..2 {
             assert!(
@@ -197,11 +183,7 @@ fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
     for name in FMUS {
         let fmu = open(name);
         let vars = &fmu.md.model_variables.variables;
-        let outputs: Vec<u32> = vars
-            .iter()
-            .filter(|v| v.causality == "output" && matches!(v.kind, VariableKind::Real(_)))
-            .map(|v| v.value_reference)
-            .collect();
+        let outputs = real_vrs(&fmu, Some("output"));
         let residual = fmu.variable("ledger.residual").map(|(_, v)| v.clone());
         let bad_count = fmu.variable("bad_input_count").map(|(_, v)| v.clone());
         for var in vars.iter().filter(|v| {

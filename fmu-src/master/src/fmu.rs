@@ -365,36 +365,22 @@ impl Instance<'_> {
     }
 
     pub fn setup_experiment(&self, start: f64, stop: Option<f64>) -> Result<(), MasterError> {
-        // SAFETY: a live instance.
-        let st = unsafe {
-            (self.fmu.api.setup_experiment)(
-                self.comp,
-                0,
-                0.0,
-                start,
-                i32::from(stop.is_some()),
-                stop.unwrap_or(0.0),
-            )
-        };
-        self.check("fmi2SetupExperiment", st)
+        self.check("fmi2SetupExperiment", self.raw_setup(start, stop))
     }
 
     pub fn enter_initialization_mode(&self) -> Result<(), MasterError> {
-        // SAFETY: a live instance.
-        let st = unsafe { (self.fmu.api.enter_initialization_mode)(self.comp) };
-        self.check("fmi2EnterInitializationMode", st)
+        self.check("fmi2EnterInitializationMode", self.raw_mode(0))
     }
 
     pub fn exit_initialization_mode(&self) -> Result<(), MasterError> {
-        // SAFETY: a live instance.
-        let st = unsafe { (self.fmu.api.exit_initialization_mode)(self.comp) };
-        self.check("fmi2ExitInitializationMode", st)
+        self.check("fmi2ExitInitializationMode", self.raw_mode(1))
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> Result<(), MasterError> {
-        // SAFETY: a live instance.
-        let st = unsafe { (self.fmu.api.do_step)(self.comp, t, h, 1) };
-        self.check(&format!("fmi2DoStep(t = {t} s, h = {h} s)"), st)
+        self.check(
+            &format!("fmi2DoStep(t = {t} s, h = {h} s)"),
+            self.raw_do_step(t, h),
+        )
     }
 
     /// Reads variable `v`.
@@ -545,9 +531,7 @@ impl Instance<'_> {
     }
 
     pub fn terminate(&self) -> Result<(), MasterError> {
-        // SAFETY: a live instance.
-        let st = unsafe { (self.fmu.api.terminate)(self.comp) };
-        self.check("fmi2Terminate", st)
+        self.check("fmi2Terminate", self.raw_mode(2))
     }
 }
 

@@ -26,6 +26,14 @@ fn usage() -> ExitCode {
     ExitCode::from(2)
 }
 
+/// `--step H` or `--threads N` of swap and sweep; false when the value does not parse.
+fn step_or_threads(key: &str, value: &str, step: &mut f64, threads: &mut usize) -> bool {
+    match key {
+        "--step" => value.parse().map(|x| *step = x).is_ok(),
+        _ => value.parse().map(|x| *threads = x).is_ok(),
+    }
+}
+
 fn threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
@@ -149,14 +157,11 @@ fn swap(args: &[String]) -> ExitCode {
             ("--cycles", Some(x)) => cycles = list(x),
             ("--strategies", Some(x)) => strategies = list(x),
             ("--schedule", Some(x)) => schedule = Some(PathBuf::from(x)),
-            ("--step", Some(x)) => match x.parse() {
-                Ok(x) => step = x,
-                Err(_) => return usage(),
-            },
-            ("--threads", Some(x)) => match x.parse() {
-                Ok(x) => n_threads = x,
-                Err(_) => return usage(),
-            },
+            (k @ ("--step" | "--threads"), Some(x)) => {
+                if !step_or_threads(k, x, &mut step, &mut n_threads) {
+                    return usage();
+                }
+            }
             _ => return usage(),
         }
     }
@@ -248,14 +253,11 @@ fn sweep(args: &[String]) -> ExitCode {
                 }
                 None => return usage(),
             },
-            ("--step", Some(x)) => match x.parse() {
-                Ok(x) => step = x,
-                Err(_) => return usage(),
-            },
-            ("--threads", Some(x)) => match x.parse() {
-                Ok(x) => n_threads = x,
-                Err(_) => return usage(),
-            },
+            (k @ ("--step" | "--threads"), Some(x)) => {
+                if !step_or_threads(k, x, &mut step, &mut n_threads) {
+                    return usage();
+                }
+            }
             ("--out", Some(x)) => out = Some(PathBuf::from(x)),
             _ => return usage(),
         }
