@@ -4,7 +4,7 @@
 
 mod common;
 
-use fmu_master::ssd::{write_ssp, Ssp, SystemDescription};
+use fmu_master::ssd::{Ssp, SystemDescription};
 use fmu_master::system::{self, RunOptions};
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::plant::Plant;
@@ -202,7 +202,6 @@ fn an_fmu_error_mid_cycle_stops_the_run_and_keeps_the_results() {
     );
     assert_eq!(res.rows.len(), 1181, "the rows up to the error are kept");
     assert!(res.rows.last().unwrap()[1] > 300.0);
-    let _ = write_ssp; // (the writer is covered by the packaged SSPs)
 }
 
 #[test]

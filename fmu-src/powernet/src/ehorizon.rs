@@ -21,10 +21,10 @@
 
 use crate::cycle::Cycle;
 use crate::plant::Plant;
+use crate::qp::Triplets;
 use crate::sim;
 use crate::strategy::{Controller, StrategyKind};
 use crate::vehicle::Vehicle;
-use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
@@ -118,63 +118,29 @@ pub fn lower_hull(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     hull
 }
 
-/// Least-squares quadratic through `points`, with `γ₂ ≥ γ₂,min` (convex).
+/// Least-squares quadratic through `points` ([`crate::fit::quadratic`], in
+/// MJ), with `γ₂ ≥ γ₂,min` (convex): if the points bend the wrong way or do
+/// not determine a quadratic, the least-squares line with that least
+/// curvature.
 fn fit_quadratic(points: &[(f64, f64)]) -> [f64; 3] {
-    // Scale ΔE to MJ for conditioning.
-    let s = 1e-6;
-    let mut m = [[0.0; 3]; 3];
-    let mut r = [0.0; 3];
-    for &(x, y) in points {
-        let x = x * s;
-        let phi = [x * x, x, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += phi[i] * phi[j];
-            }
-            r[i] += phi[i] * y;
-        }
-    }
-    let solve3 = |m: [[f64; 3]; 3], r: [f64; 3]| -> Option<[f64; 3]> {
-        let det = |a: [[f64; 3]; 3]| {
-            a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-                - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-                + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
-        };
-        let d = det(m);
-        if d.abs() < 1e-300 {
-            return None;
-        }
-        let mut out = [0.0; 3];
-        for (k, o) in out.iter_mut().enumerate() {
-            let mut a = m;
-            for i in 0..3 {
-                a[i][k] = r[i];
-            }
-            *o = det(a) / d;
-        }
-        Some(out)
-    };
-    let g = solve3(m, r).unwrap_or([0.0, 0.0, 0.0]);
-    // Convex: if the fit bends the wrong way, a line with the least
-    // curvature the QP accepts.
+    let s = 1e-6; // ΔE in MJ
     let g2_min = 1e-6; // g/MJ²
-    let g = if g[0] >= g2_min {
-        g
-    } else {
-        let n = points.len() as f64;
-        let (sx, sy) = points
-            .iter()
-            .fold((0.0, 0.0), |a, &(x, y)| (a.0 + x * s, a.1 + y));
-        let (sxx, sxy) = points.iter().fold((0.0, 0.0), |a, &(x, y)| {
-            (a.0 + x * s * x * s, a.1 + x * s * y)
-        });
-        let den = n * sxx - sx * sx;
-        let b = if den.abs() > 1e-300 {
-            (n * sxy - sx * sy) / den
-        } else {
-            0.0
-        };
-        [g2_min, b, (sy - b * sx) / n]
+    let g = match crate::fit::quadratic(points.iter().map(|&(x, y)| (x * s, y))) {
+        Some(g) if g[0] >= g2_min => g,
+        _ => {
+            let n = points.len().max(1) as f64;
+            let (sx, sy, sxx, sxy) = points.iter().fold((0.0, 0.0, 0.0, 0.0), |a, &(x, y)| {
+                let x = x * s;
+                (a.0 + x, a.1 + y, a.2 + x * x, a.3 + x * y)
+            });
+            let den = n * sxx - sx * sx;
+            let b = if den.abs() > 1e-300 {
+                (n * sxy - sx * sy) / den
+            } else {
+                0.0
+            };
+            [g2_min, b, (sy - b * sx) / n]
+        }
     };
     [g[0] * s * s, g[1] * s, g[2]]
 }
@@ -226,44 +192,35 @@ pub fn plan(fits: &[SegmentFit], e_0: f64, e_min: f64, e_max: f64) -> Result<Vec
         return Err("no road segments".into());
     }
     let s = 1e-6; // decision variables in MJ
-    let mut colptr = vec![0usize];
-    let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
+    let mut p = Triplets::new(m, m);
     for (r, f) in fits.iter().enumerate() {
-        rowval.push(r);
-        nzval.push(2.0 * f.gamma[0] / (s * s));
-        colptr.push(rowval.len());
+        p.push(r, r, 2.0 * f.gamma[0] / (s * s));
     }
-    let p = CscMatrix::new(m, m, colptr, rowval, nzval);
     let q: Vec<f64> = fits.iter().map(|f| f.gamma[1] / s).collect();
-    // Rows: −Σx ≤ 0; x_r ≤ max; −x_r ≤ −min; Σ_{j≤r} x_j ≤ (E_max − E_0);
-    // −Σ_{j≤r} x_j ≤ E_0 − E_min.
-    let mut rows: Vec<(Vec<usize>, f64, f64)> = Vec::new(); // (columns, coefficient, rhs)
-    rows.push(((0..m).collect(), -1.0, 0.0));
+    // Rows A x ≤ b: −Σx ≤ 0 (5.9); x_r ≤ max, −x_r ≤ −min (5.10);
+    // Σ_{j≤r} x_j ≤ E_max − E_0, −Σ_{j≤r} x_j ≤ E_0 − E_min (5.11).
+    let mut a = Triplets::new(1 + 4 * m, m);
+    let mut b = vec![0.0];
+    for j in 0..m {
+        a.push(0, j, -1.0);
+    }
     for (r, f) in fits.iter().enumerate() {
-        rows.push((vec![r], 1.0, f.de_max * s));
-        rows.push((vec![r], -1.0, -f.de_min * s));
-        rows.push(((0..=r).collect(), 1.0, (e_max - e_0) * s));
-        rows.push(((0..=r).collect(), -1.0, (e_0 - e_min) * s));
-    }
-    let n_rows = rows.len();
-    let mut cols: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
-    let mut b = Vec::with_capacity(n_rows);
-    for (i, (cs, a, rhs)) in rows.into_iter().enumerate() {
-        for c in cs {
-            cols[c].push((i, a));
+        let row = 1 + 4 * r;
+        a.push(row, r, 1.0);
+        a.push(row + 1, r, -1.0);
+        for j in 0..=r {
+            a.push(row + 2, j, 1.0);
+            a.push(row + 3, j, -1.0);
         }
-        b.push(rhs);
+        b.extend([
+            f.de_max * s,
+            -f.de_min * s,
+            (e_max - e_0) * s,
+            (e_0 - e_min) * s,
+        ]);
     }
-    let mut colptr = vec![0usize];
-    let (mut rowval, mut nzval) = (Vec::new(), Vec::new());
-    for c in cols {
-        for (i, a) in c {
-            rowval.push(i);
-            nzval.push(a);
-        }
-        colptr.push(rowval.len());
-    }
-    let a = CscMatrix::new(n_rows, m, colptr, rowval, nzval);
+    let n_rows = b.len();
+    let (p, a) = (p.csc(), a.csc());
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .build()
@@ -391,6 +348,10 @@ mod tests {
         }
         let line = fit_quadratic(&[(0.0, 0.0), (1e6, 100.0)]);
         assert!(line[0] > 0.0 && line[0] < 1e-17 && (line[1] - 1e-4).abs() < 1e-9);
+        // Two of three points 2 J apart do not determine a curvature: a line,
+        // not a quadratic with a large negative offset.
+        let near = fit_quadratic(&[(0.239e6, 0.0), (0.239e6 + 2.0, 0.0), (1e6, 78.4)]);
+        assert!(near[0] < 1e-17 && near[2] > -30.0, "{near:?}");
     }
 
     #[test]

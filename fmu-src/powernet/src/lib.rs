@@ -13,6 +13,7 @@ pub mod dp;
 pub mod drivetrain;
 pub mod ehorizon;
 pub mod engine;
+pub mod fit;
 pub mod ledger;
 pub mod machine;
 pub mod planetary;

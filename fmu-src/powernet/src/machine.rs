@@ -558,38 +558,14 @@ impl Alternator {
             return [0.0, 0.0, y0];
         }
         // Fit in x = P_e/P_e,max ∈ [0, 1] (well conditioned), then rescale.
-        let mut s = [0.0; 5]; // Σ x^k
-        let mut r = [0.0; 3]; // Σ x^k y
-        for n in 0..FIT_POINTS {
+        let points = (0..FIT_POINTS).map(|n| {
             let x = n as f64 / (FIT_POINTS - 1) as f64;
-            let y = self.p_g(x * p_max, omega_engine);
-            let mut xk = 1.0;
-            for (k, sk) in s.iter_mut().enumerate() {
-                *sk += xk;
-                if k < 3 {
-                    r[k] += xk * y;
-                }
-                xk *= x;
-            }
+            (x, self.p_g(x * p_max, omega_engine))
+        });
+        match crate::fit::quadratic(points) {
+            Some([a, b, c]) => [a / (p_max * p_max), b / p_max, c],
+            None => [0.0, 0.0, y0],
         }
-        // Normal equations [[s4 s3 s2], [s3 s2 s1], [s2 s1 s0]]·[a b c] = [r2 r1 r0].
-        let m = [[s[4], s[3], s[2]], [s[3], s[2], s[1]], [s[2], s[1], s[0]]];
-        let rhs = [r[2], r[1], r[0]];
-        let det3 = |m: &[[f64; 3]; 3]| {
-            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-        };
-        let d = det3(&m);
-        let mut abc = [0.0; 3];
-        for (col, out) in abc.iter_mut().enumerate() {
-            let mut mc = m;
-            for row in 0..3 {
-                mc[row][col] = rhs[row];
-            }
-            *out = det3(&mc) / d;
-        }
-        [abc[0] / (p_max * p_max), abc[1] / p_max, abc[2]]
     }
 
     /// Validates the parameters (the table is always built from valid ones).

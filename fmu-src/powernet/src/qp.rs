@@ -99,15 +99,16 @@ struct Period {
     p_e_max: f64,
 }
 
-/// Sparse matrix in triplets, summed into CSC (upper triangle only for `P`).
-struct Triplets {
+/// Sparse matrix in triplets, summed into CSC (upper triangle only for `P`);
+/// the QPs of this module and of [`crate::ehorizon`] are built with it.
+pub(crate) struct Triplets {
     m: usize,
     n: usize,
     t: Vec<(usize, usize, f64)>,
 }
 
 impl Triplets {
-    fn new(m: usize, n: usize) -> Triplets {
+    pub(crate) fn new(m: usize, n: usize) -> Triplets {
         Triplets {
             m,
             n,
@@ -115,13 +116,13 @@ impl Triplets {
         }
     }
 
-    fn push(&mut self, i: usize, j: usize, v: f64) {
+    pub(crate) fn push(&mut self, i: usize, j: usize, v: f64) {
         if v != 0.0 {
             self.t.push((i, j, v));
         }
     }
 
-    fn csc(mut self) -> CscMatrix<f64> {
+    pub(crate) fn csc(mut self) -> CscMatrix<f64> {
         self.t.sort_by_key(|&(i, j, _)| (j, i));
         let mut colptr = vec![0usize; self.n + 1];
         let mut rowval = Vec::with_capacity(self.t.len());
