@@ -26,6 +26,27 @@ pub(crate) mod table;
 pub mod testing;
 pub mod vehicle;
 
+/// The largest `x` in `[lo, hi]` with `g(x) ≤ 0` for increasing `g`
+/// (`lo` when none), by bisection.
+pub(crate) fn largest_feasible(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
+    if g(hi) <= 0.0 {
+        return hi;
+    }
+    if g(lo) > 0.0 {
+        return lo;
+    }
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..80 {
+        let m = 0.5 * (a + b);
+        if g(m) <= 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
+}
+
 /// NaN counts as 0: the rule of the component modules for NaN arguments
 /// (a defined result instead of a panic or a NaN that spreads).
 #[inline]

@@ -526,6 +526,50 @@ impl Alternator {
         lo + (hi - lo) * s
     }
 
+    /// The inverse of [`Alternator::p_g`] at engine speed `omega_engine`
+    /// \[rad/s\]: the largest electric output `P_e ∈ [0, p_e_hi]` \[W\] whose
+    /// input `P_g(P_e | ω)` is at most `p_g` \[W\] (6.2); `0` when even
+    /// `P_g(0 | ω)` exceeds `p_g`, `p_e_hi` when `P_g(p_e_hi | ω) ≤ p_g`. At a
+    /// fixed speed the map is piecewise linear in `P_e` (linear between its
+    /// columns), so the crossing is solved in its column; `p_g` and `p_e_hi`
+    /// NaN count as 0. The result is within a rounding error of the crossing
+    /// (`P_g` of it exceeds `p_g` by at most 10⁻⁹ W, else the crossing is
+    /// bisected). No allocation.
+    pub fn p_e_of_p_g(&self, p_g: f64, omega_engine: f64, p_e_hi: f64) -> f64 {
+        let (p_g, hi) = (nan0(p_g), nan0(p_e_hi).max(0.0));
+        if self.p_g(hi, omega_engine) <= p_g {
+            return hi;
+        }
+        if self.p_g(0.0, omega_engine) > p_g {
+            return 0.0;
+        }
+        let (i, s) = self.row(omega_engine);
+        let col = |j: usize| {
+            let (a, b) = (
+                self.p_g[i * MAP_POWERS + j],
+                self.p_g[(i + 1) * MAP_POWERS + j],
+            );
+            a + (b - a) * s
+        };
+        // The first column above p_g (one exists below hi or the table
+        // continues linearly in its last cell).
+        let mut j = 0;
+        while j + 2 < MAP_POWERS && col(j + 1) <= p_g {
+            j += 1;
+        }
+        let (c0, c1) = (col(j), col(j + 1));
+        let x = if c1 > c0 {
+            (j as f64 + (p_g - c0) / (c1 - c0)) * self.d_p
+        } else {
+            j as f64 * self.d_p
+        };
+        let x = x.clampf(0.0, hi);
+        if self.p_g(x, omega_engine) <= p_g + 1e-9 {
+            return x;
+        }
+        crate::largest_feasible(0.0, hi, |m| self.p_g(m, omega_engine) - p_g)
+    }
+
     /// Maximum electric output `P_e,max` \[W\] at engine speed `omega_engine`
     /// \[rad/s\]: linear in the table; 0 below cut-in. Speed handling as in
     /// [`Alternator::p_g`].
@@ -741,6 +785,43 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn alternator_inverse_is_the_largest_output_within_the_input() {
+        // Against bisection of the map on random speeds, inputs and caps.
+        let a = Alternator::mondeo_like();
+        let mut rng = crate::testing::Rng(0xA17E);
+        for _ in 0..5000 {
+            let w = rng.range(0.0, 1.1 * a.omega_engine_max());
+            let p_e_max = a.p_e_max(w);
+            let hi = if rng.next() < 0.5 {
+                p_e_max
+            } else {
+                rng.range(0.0, p_e_max)
+            };
+            let p_g = rng.range(0.5 * a.p_g(0.0, w), 1.2 * a.p_g(p_e_max, w) + 1.0);
+            let x = a.p_e_of_p_g(p_g, w, hi);
+            let reference = crate::largest_feasible(0.0, hi, |m| a.p_g(m, w) - p_g);
+            assert!((0.0..=hi).contains(&x), "{x} outside [0, {hi}]");
+            assert!(
+                (x - reference).abs() <= 1e-9 * (1.0 + hi),
+                "{x} vs {reference}"
+            );
+            if p_g >= a.p_g(0.0, w) {
+                assert!(a.p_g(x, w) <= p_g + 1e-9);
+            } else {
+                assert_eq!(x, 0.0);
+            }
+        }
+        let w = 200.0;
+        assert_eq!(a.p_e_of_p_g(0.0, w, a.p_e_max(w)), 0.0);
+        assert_eq!(a.p_e_of_p_g(1e9, w, 1000.0), 1000.0);
+        assert_eq!(a.p_e_of_p_g(f64::NAN, w, 1000.0), 0.0);
+        assert_eq!(a.p_e_of_p_g(1e9, w, f64::NAN), 0.0);
+        // A table point is found exactly.
+        let p = a.p_g(a.d_p * 7.0, w);
+        assert!((a.p_e_of_p_g(p, w, a.p_e_max(w)) - 7.0 * a.d_p).abs() <= 1e-9);
     }
 
     #[test]

@@ -239,27 +239,6 @@ fn shed_load(supply: f64, p_l: f64, p_b_lo: f64) -> (f64, f64, f64) {
     (delivered, p_b, p_l - delivered)
 }
 
-/// The largest `x` in `[lo, hi]` with `g(x) ≤ 0` for increasing `g`
-/// (`lo` when none), by bisection.
-fn largest_feasible(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 {
-    if g(hi) <= 0.0 {
-        return hi;
-    }
-    if g(lo) > 0.0 {
-        return lo;
-    }
-    let (mut a, mut b) = (lo, hi);
-    for _ in 0..80 {
-        let m = 0.5 * (a + b);
-        if g(m) <= 0.0 {
-            a = m;
-        } else {
-            b = m;
-        }
-    }
-    a
-}
-
 impl Plant {
     /// A plant for `vehicle`, with the engine map from `<data_dir>/engine/`.
     pub fn new(vehicle: Vehicle, data_dir: &Path) -> Result<Plant, String> {
@@ -530,7 +509,7 @@ impl Plant {
             clamp::P_EM1,
             &mut o.clamped,
         );
-        let mut p_e = largest_feasible(0.0, p_e_max, |p_e| alt.p_g(p_e, omega) - p_g_req);
+        let mut p_e = alt.p_e_of_p_g(p_g_req, omega, p_e_max);
         // The battery takes P_b = P_e − P_L within its bounds.
         let lo = (c.p_l + c.p_b_lo).clampf(0.0, p_e_max);
         let hi = (c.p_l + c.p_b_hi).clampf(lo, p_e_max.max(lo));
@@ -538,7 +517,7 @@ impl Plant {
         let p_g_want = alt.p_g(p_e, omega);
         let p_g = self.crank(d, c.p_pt, p_g_want, &mut o);
         if p_g < p_g_want - SMALL {
-            p_e = largest_feasible(0.0, p_e, |x| alt.p_g(x, omega) - p_g);
+            p_e = alt.p_e_of_p_g(p_g, omega, p_e);
         }
         // Alternator at its limit and the battery empty: loads go short.
         let (p_l, p_b, short) = shed_load(p_e, c.p_l, c.p_b_lo);
@@ -772,10 +751,10 @@ impl Plant {
                 };
                 let x = if p_b < c.p_b_lo {
                     // smallest x ≥ set with P_b ≥ lo: g decreasing in x when MG2 generates more
-                    let xs = largest_feasible(-mg2.p_em_max, -p_em2_set, |y| g(-y));
+                    let xs = crate::largest_feasible(-mg2.p_em_max, -p_em2_set, |y| g(-y));
                     -xs
                 } else {
-                    largest_feasible(mg2.p_em_min, p_em2_set, |y| -g(y))
+                    crate::largest_feasible(mg2.p_em_min, p_em2_set, |y| -g(y))
                 };
                 let mut f2 = 0;
                 q = point(x, &mut f2);

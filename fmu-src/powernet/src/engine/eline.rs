@@ -140,7 +140,8 @@ impl ELine {
         let (k, t, p) = self.segment(p_m);
         let (w0, w1) = (self.omega[k], self.omega[k + 1]);
         let w = lerp(w0, w1, t).clampf(w0.min(w1), w0.max(w1));
-        if p <= self.map.tau_max(w) * w * (1.0 + FEASIBLE_TOL) {
+        // A table point is feasible by construction (`best_speed`).
+        if t == 0.0 || p <= self.map.tau_max(w) * w * (1.0 + FEASIBLE_TOL) {
             (p / w, w)
         } else {
             let w = self.omega[k + 1];

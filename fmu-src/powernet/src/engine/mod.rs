@@ -576,6 +576,13 @@ impl EngineMap {
         (i < self.speeds.len() && j < nt).then(|| self.fuel[i * nt + j])
     }
 
+    /// The fuel rates of the grid, row-major by speed [g/s]:
+    /// `fuel_grid()[i · torques().len() + j]` is
+    /// [`EngineMap::grid_fuel_rate`]`(i, j)`.
+    pub fn fuel_grid(&self) -> &[f64] {
+        &self.fuel
+    }
+
     /// Speeds and torques of the max-torque curve ([rad/s], [N·m]).
     pub fn max_torque_curve(&self) -> (&[f64], &[f64]) {
         (&self.tmax_speeds, &self.tmax)

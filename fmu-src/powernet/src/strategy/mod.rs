@@ -648,25 +648,20 @@ impl Controller {
                 };
                 let (lo, hi) = self.model.battery_bounds(d.h);
                 let w_r = m.w_d;
-                if w_r > 0.0 {
+                if w_r > 0.0 && !restricted {
+                    // The least cost over all of Q: no worse than the
+                    // baseline's point, which lies in Q.
+                    if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
+                        out.push(on(c.p_em1, c.p_em2));
+                    }
+                } else if w_r > 0.0 {
                     // Zero battery power where feasible, else the least battery use.
+                    let zero = 0.0_f64.clampf(lo, hi);
                     let bl = model
-                        .minimize(
-                            p_pt,
-                            w_r,
-                            p_l,
-                            0.0_f64.clampf(lo, hi),
-                            0.0_f64.clampf(lo, hi),
-                            0.0,
-                        )
+                        .minimize(p_pt, w_r, p_l, zero, zero, 0.0)
                         .or_else(|| model.minimize(p_pt, w_r, p_l, lo, hi, 0.0));
                     if let Some(c) = bl {
                         out.push(on(c.p_em1, c.p_em2));
-                    }
-                    if !restricted {
-                        if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
-                            out.push(on(c.p_em1, c.p_em2));
-                        }
                     }
                 }
                 if out.is_empty() {

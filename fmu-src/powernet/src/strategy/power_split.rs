@@ -44,34 +44,39 @@
 //!    enumerated (≈ 10–25 evaluations, no allocation). For a battery with
 //!    quadratic losses (`β > 0`, not the thesis' S/P-HEV) the stationary
 //!    point of `f − λ P_s` on each linear stretch is added.
-//! 2. **Scan in `ω`** over the speeds the machine limits allow: a uniform
-//!    grid of 24 speeds plus the *vertex speeds* of the problem, where the
+//! 2. **Scan in `ω`** over the speeds the machine limits allow: the ends
+//!    of that range and the *vertex speeds* of the problem, where the
 //!    structure of the `τ`-solution changes or the feasible set starts or
 //!    ends: the map's speed grid and the max-torque curve's speeds, `ω_idle`,
 //!    `ω_max`, `ω = K` (`P_em1 = 0` for every `τ`), and the intersections of
-//!    the lines `τ = const` (MG2 limits, `P_em2 = 0`, the map's torque grid)
-//!    with the curves `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`,
-//!    `τ_max(ω)`, `τ_drag(ω)`, and of these curves with each other
-//!    (`P_em1` limit ∩ battery level in closed form, `P_em1` limit or
-//!    battery level ∩ `τ_max` by the quadratics per segment of the
-//!    max-torque curve, ∩ `τ_drag` by bisection). Inside a cell of that
-//!    arrangement `J` is bilinear (no interior minimum), so the minimum lies
-//!    on a cell boundary: at a vertex (scanned exactly), or inside a curved
-//!    boundary (machine limit, battery level, torque curve), which step 3
-//!    finds. Scanning the vertices also finds every piece of `Q`, however
-//!    small, that the uniform speeds miss.
-//! 3. **Refinement** of `J*(ω) = min_τ J`: golden-section search between
-//!    the neighbours of the three best local minima of the scan; then a
-//!    local scan of 15 speeds over ±10 rad/s around the best speed (a basin
-//!    of `J*` between two scan points that are both above its bottom shows
-//!    up there) and golden-section search at its two best local minima; all
-//!    down to 2·10⁻⁴ rad/s.
+//!    the curves `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`,
+//!    `τ_max(ω)`, `τ_drag(ω)` with each other (`P_em1` limit ∩ battery
+//!    level in closed form, `P_em1` limit or battery level ∩ `τ_max` by the
+//!    quadratics per segment of the max-torque curve, ∩ `τ_drag` by
+//!    bisection between 24 uniform speeds). The vertices on the lines
+//!    `τ = const` (MG2 limits, `P_em2 = 0`, the map's torque grid) — their
+//!    intersections with those curves — are evaluated at their own `τ`
+//!    (step 1 restricted to `τ ± 10⁻⁶(1 + |τ|)`, a few candidates). Inside a
+//!    cell of that arrangement `J` is bilinear (no interior minimum), so the
+//!    minimum lies on a cell boundary: at a vertex (evaluated exactly), or
+//!    inside a curved boundary (machine limit, battery level, torque
+//!    curve), which step 3 finds. Evaluating the vertices also finds every
+//!    piece of `Q`, however small.
+//! 3. **Refinement** of `J*(ω) = min_τ J`: Brent's method (parabolic steps
+//!    where `J*` is smooth, golden sections elsewhere) between the
+//!    neighbours of the three best local minima of the scan, down to
+//!    2·10⁻⁴ rad/s.
 //!
 //! The parameters were chosen against the same search made far denser (400
-//! uniform speeds, 12 refined minima, a wider local scan, a 20 times finer
-//! tolerance): on 3186 feasible random points the default is at most
-//! 7·10⁻⁷ (relative) worse; against the 10 W grid of
-//! [`PowerSplitModel::minimize_grid`] it is never worse (tests).
+//! uniform speeds, 12 refined minima, a local scan of 41 speeds over
+//! ±10 rad/s around the best speed with 4 more refined minima, every line
+//! vertex a full scan speed, a 20 times finer tolerance): on 1211 feasible
+//! random points the default is at most 6·10⁻⁷ (relative) worse, as was a
+//! search with 24 more uniform speeds and a local scan, which took 1.6
+//! times as long; a 50 times coarser tolerance is up to 10⁻⁵ worse, and two
+//! refined minima instead of three are worse than the 10 W grid of
+//! [`PowerSplitModel::minimize_grid`] by 2·10⁻⁴ on one of 2000 points,
+//! against which the default is never worse (tests).
 //!
 //! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
 //! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
@@ -81,7 +86,8 @@
 //! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them, so
 //! the plant applies the setpoint unclamped.
 //!
-//! Cost: ≈ 130 evaluations of step 1 (≈ 0.13 µs each) and no allocation;
+//! Cost: ≈ 60 evaluations of step 1 over all `τ` (≈ 0.15 µs each; 41 of
+//! them in step 3) and ≈ 18 restricted ones, no allocation;
 //! `benches/power_split_min.rs` times a call against the 10 W grid
 //! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
 //! grid … for P_em1 and P_em2").
@@ -97,9 +103,9 @@ const SMALL: f64 = 1e-9;
 const P_EM1_UNLOADED: f64 = 1e-6;
 /// Relative inward margin on the engine's speed and torque limits.
 const ENGINE_MARGIN: f64 = 1e-9;
-/// Fuel maps up to these sizes use the fast evaluation (copied table).
+/// Fuel maps with up to this many torques use the fast evaluation (one
+/// interpolated row per speed).
 const MAX_TORQUES: usize = 32;
-const MAX_TAB: usize = 640;
 /// Capacity of the speed scan.
 const MAX_SPEEDS: usize = 512;
 /// Most local minima that may be refined.
@@ -147,6 +153,9 @@ pub struct PsCandidate {
 struct Params {
     /// Uniform speeds of the scan.
     n_uniform: usize,
+    /// Uniform speeds at which the drag-torque curve's crossings are
+    /// bracketed (cheap: no minimisation in `τ`).
+    n_drag: usize,
     /// Local minima of the scan that are refined.
     n_refine: usize,
     /// Points and half width \[rad/s\] of the local scan around the best
@@ -154,29 +163,36 @@ struct Params {
     n_local: usize,
     local_half_width: f64,
     n_refine_local: usize,
-    /// Width at which the golden-section search stops \[rad/s\].
+    /// Bracket width at which Brent's method stops \[rad/s\].
     tol: f64,
+    /// Whether the vertices on lines `τ = const` are evaluated near their
+    /// `τ` only (else they join the scan).
+    line_points: bool,
 }
 
 impl Params {
     const DEFAULT: Params = Params {
-        n_uniform: 24,
+        n_uniform: 2,
+        n_drag: 24,
         n_refine: 3,
-        n_local: 15,
+        n_local: 0,
         local_half_width: 10.0,
         n_refine_local: 2,
         tol: 2e-4,
+        line_points: true,
     };
 
     /// A far denser search, the reference of the tests.
     #[cfg(test)]
     const DENSE: Params = Params {
         n_uniform: 400,
+        n_drag: 400,
         n_refine: 12,
         n_local: 41,
         local_half_width: 10.0,
         n_refine_local: 4,
         tol: 1e-5,
+        line_points: false,
     };
 }
 
@@ -305,50 +321,24 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> [Option<f64>; 2] {
     }
     [Some(q / a), Some(c / q)]
 }
-/// The fuel table, copied once per call for direct indexing:
-/// `f[i·nt + j] = f(τ_j, ω_i)`.
-struct Tab {
-    f: [f64; MAX_TAB],
-    nt: usize,
-    /// Whether the map fits (else [`EngineMap::fuel_rate`] is used).
-    fast: bool,
-}
-
-impl Tab {
-    fn new(map: &EngineMap) -> Tab {
-        let (ns, nt) = (map.speeds().len(), map.torques().len());
-        let mut tab = Tab {
-            f: [0.0; MAX_TAB],
-            nt,
-            fast: ns >= 2 && (2..=MAX_TORQUES).contains(&nt) && ns * nt <= MAX_TAB,
-        };
-        if tab.fast {
-            for i in 0..ns {
-                for j in 0..nt {
-                    match map.grid_fuel_rate(i, j) {
-                        Some(x) => tab.f[i * nt + j] = x,
-                        None => tab.fast = false,
-                    }
-                }
-            }
-        }
-        tab
-    }
-}
-
 /// The fuel map at one speed: `f(τ)` on the torque grid, `τ_drag`, `τ_max`.
 struct Row {
     omega: f64,
-    /// Fuel rates at the torque grid (when the table is `fast`).
+    /// Fuel rates at the torque grid (when the search is `fast`).
     f: [f64; MAX_TORQUES],
     td: f64,
     tmax: f64,
 }
 
-/// Speeds to scan, without allocation.
+/// Speeds to scan, and vertices `(ω, τ)` of lines `τ = const` to
+/// evaluate, without allocation.
 struct Speeds {
     w: [f64; MAX_SPEEDS],
     n: usize,
+    pts: [(f64, f64); MAX_SPEEDS],
+    n_pts: usize,
+    /// Whether line vertices go to `pts` (else to `w`).
+    line_points: bool,
     lo: f64,
     hi: f64,
 }
@@ -358,6 +348,16 @@ impl Speeds {
         if w.is_finite() && w >= self.lo && w <= self.hi && self.n < MAX_SPEEDS {
             self.w[self.n] = w;
             self.n += 1;
+        }
+    }
+
+    /// A vertex of the line `τ = tau` at speed `w`.
+    fn push_vertex(&mut self, w: f64, tau: f64) {
+        if !self.line_points {
+            self.push(w);
+        } else if w.is_finite() && w >= self.lo && w <= self.hi && self.n_pts < MAX_SPEEDS {
+            self.pts[self.n_pts] = (w, tau);
+            self.n_pts += 1;
         }
     }
 }
@@ -450,10 +450,13 @@ impl PowerSplitModel<'_> {
 
     /// [`Self::minimize`] with the search's parameters `p`.
     fn minimize_with(&self, c: &Ctx, p: &Params) -> Option<PsCandidate> {
+        let bat = self.battery;
         let search = Search {
             m: self,
             c: *c,
-            tab: Tab::new(self.map),
+            fast: (2..=MAX_TORQUES).contains(&self.map.torques().len())
+                && self.map.speeds().len() >= 2,
+            inv_eta_minus: (bat.beta == 0.0).then(|| 1.0 / bat.eta_minus),
             tol: p.tol,
         };
         let best = search.run(p);
@@ -626,23 +629,29 @@ impl PowerSplitModel<'_> {
 struct Search<'s, 'a> {
     m: &'s PowerSplitModel<'a>,
     c: Ctx,
-    tab: Tab,
-    /// Width at which the golden-section search stops \[rad/s\].
+    /// Whether the map's rows fit a [`Row`].
+    fast: bool,
+    /// `1/η⁻` of a battery without quadratic losses (`β = 0`).
+    inv_eta_minus: Option<f64>,
+    /// Bracket width at which Brent's method stops \[rad/s\].
     tol: f64,
 }
 
 impl Search<'_, '_> {
     /// Steps 2 and 3 of the method: the best point found.
     fn run(&self, pa: &Params) -> Pt {
-        let (n_uniform, n_refine) = (pa.n_uniform, pa.n_refine);
+        let n_refine = pa.n_refine;
         let c = &self.c;
         let mut s = Speeds {
             w: [0.0; MAX_SPEEDS],
             n: 0,
+            pts: [(0.0, 0.0); MAX_SPEEDS],
+            n_pts: 0,
+            line_points: pa.line_points,
             lo: c.wlo,
             hi: c.whi,
         };
-        self.scan_speeds(n_uniform, &mut s);
+        self.scan_speeds(pa, &mut s);
         let ws = &mut s.w[..s.n];
         ws.sort_unstable_by(f64::total_cmp);
         let n = ws.len();
@@ -659,6 +668,14 @@ impl Search<'_, '_> {
                 best = p;
             }
         }
+        // The vertices on lines: J near `τ` at their speed.
+        for &(w, tau) in &s.pts[..s.n_pts] {
+            let d = 1e-6 * (1.0 + tau.abs());
+            let p = self.best_in(w, tau - d, tau + d);
+            if better_pt(&p, &best) {
+                best = p;
+            }
+        }
         if !best.cost.is_finite() {
             return best;
         }
@@ -669,7 +686,7 @@ impl Search<'_, '_> {
                 break;
             };
             picked[slot] = i;
-            let p = self.golden(ws[i.saturating_sub(1)], ws[i], ws[(i + 1).min(n - 1)]);
+            let p = self.brent(ws[i.saturating_sub(1)], ws[i], ws[(i + 1).min(n - 1)]);
             if better_pt(&p, &best) {
                 best = p;
             }
@@ -698,7 +715,7 @@ impl Search<'_, '_> {
                     break;
                 };
                 picked[slot] = i;
-                let p = self.golden(lw[i.saturating_sub(1)], lw[i], lw[(i + 1).min(n_local - 1)]);
+                let p = self.brent(lw[i.saturating_sub(1)], lw[i], lw[(i + 1).min(n_local - 1)]);
                 if better_pt(&p, &best) {
                     best = p;
                 }
@@ -724,13 +741,14 @@ impl Search<'_, '_> {
             td: map.tau_drag(omega),
             tmax: map.tau_max(omega),
         };
-        if self.tab.fast {
+        if self.fast {
             let w = omega.clampf(map.omega_idle(), map.omega_max());
             let (i, u) = locate(map.speeds(), w);
-            let nt = self.tab.nt;
+            let nt = map.torques().len();
+            let grid = map.fuel_grid();
             let (r0, r1) = (
-                &self.tab.f[i * nt..(i + 1) * nt],
-                &self.tab.f[(i + 1) * nt..(i + 2) * nt],
+                &grid[i * nt..(i + 1) * nt],
+                &grid[(i + 1) * nt..(i + 2) * nt],
             );
             for ((f, a), b) in row.f.iter_mut().zip(r0).zip(r1) {
                 *f = (1.0 - u) * a + u * b;
@@ -742,7 +760,7 @@ impl Search<'_, '_> {
     /// `f(τ, ω)` as [`EngineMap::fuel_rate`], for `τ ≤ τ_max(ω)`.
     #[inline]
     fn fuel(&self, row: &Row, tau: f64) -> f64 {
-        if !self.tab.fast {
+        if !self.fast {
             return self.m.map.fuel_rate(tau, row.omega);
         }
         if tau >= 0.0 {
@@ -756,7 +774,8 @@ impl Search<'_, '_> {
     }
 
     /// The speeds of the scan: uniform grid and vertex speeds.
-    fn scan_speeds(&self, n_uniform: usize, s: &mut Speeds) {
+    fn scan_speeds(&self, pa: &Params, s: &mut Speeds) {
+        let n_uniform = pa.n_uniform;
         let c = &self.c;
         let (mg1, mg2, map) = (self.m.mg1, self.m.mg2, self.m.map);
         let k = c.k;
@@ -823,7 +842,8 @@ impl Search<'_, '_> {
         }
         // Curves ∩ the drag-torque curve (where the engine may be dragged):
         // sign changes on the uniform speeds, then bisection.
-        if c.tlo < 0.0 && n_uniform >= 2 {
+        if c.tlo < 0.0 && pa.n_drag >= 2 {
+            let n_drag = pa.n_drag;
             // P_em1 and P_b on the curve (as best_at bounds it) minus the
             // limits and levels.
             let g = |w: f64| -> [f64; 5] {
@@ -850,10 +870,10 @@ impl Search<'_, '_> {
                     _ => self.p_b(w - k, tau),
                 }
             };
-            let step = (c.whi - c.wlo) / (n_uniform - 1) as f64;
+            let step = (c.whi - c.wlo) / (n_drag - 1) as f64;
             let mut prev = g(c.wlo);
-            for i in 1..n_uniform {
-                let w = if i + 1 == n_uniform {
+            for i in 1..n_drag {
+                let w = if i + 1 == n_drag {
                     c.whi
                 } else {
                     c.wlo + step * i as f64
@@ -892,13 +912,14 @@ impl Search<'_, '_> {
                 mg1.p_em_of_p_e(c.p_l - e2),
             ];
             for p1 in p1s {
-                s.push(k + p1 / tau);
+                s.push_vertex(k + p1 / tau, tau);
             }
             if tau > 0.0 {
                 for seg in 0..tw.len().saturating_sub(1) {
                     let (t0, t1) = (tt[seg], tt[seg + 1]);
                     if (t0 - tau) * (t1 - tau) < 0.0 {
-                        s.push(tw[seg] + (tau - t0) / (t1 - t0) * (tw[seg + 1] - tw[seg]));
+                        let w = tw[seg] + (tau - t0) / (t1 - t0) * (tw[seg + 1] - tw[seg]);
+                        s.push_vertex(w, tau);
                     }
                 }
             } else {
@@ -913,7 +934,7 @@ impl Search<'_, '_> {
                             b = m;
                         }
                     }
-                    s.push(b);
+                    s.push_vertex(b, tau);
                 }
             }
         };
@@ -927,6 +948,11 @@ impl Search<'_, '_> {
 
     /// The exact minimum over `τ` at speed `omega` (step 1 of the method).
     fn best_at(&self, omega: f64) -> Pt {
+        self.best_in(omega, f64::NEG_INFINITY, f64::INFINITY)
+    }
+
+    /// The exact minimum over `τ ∈ [t_lo, t_hi]` at speed `omega`.
+    fn best_in(&self, omega: f64, t_lo: f64, t_hi: f64) -> Pt {
         let c = &self.c;
         let mut best = Pt::NONE;
         let row = self.row(omega);
@@ -940,8 +966,12 @@ impl Search<'_, '_> {
             a = a.max(mg1.p_em_max / cw);
             b = b.min(mg1.p_em_min / cw);
         }
-        a = a.max(row.td + ENGINE_MARGIN * (1.0 + row.td.abs()));
-        b = b.min(row.tmax - ENGINE_MARGIN * (1.0 + row.tmax.abs()));
+        a = a
+            .max(row.td + ENGINE_MARGIN * (1.0 + row.td.abs()))
+            .max(t_lo);
+        b = b
+            .min(row.tmax - ENGINE_MARGIN * (1.0 + row.tmax.abs()))
+            .min(t_hi);
         if a > b {
             if a - b <= 1e-12 * (1.0 + a.abs()) {
                 let m = 0.5 * (a + b);
@@ -972,21 +1002,35 @@ impl Search<'_, '_> {
     }
 
     /// `J` at `τ` (fuel rate `fuel`) on the row; kept in `best` if better.
+    /// `P_b` is that of `τ` (on a piece, `P_b` is linear in `τ`).
     #[inline]
-    fn try_tau(&self, row: &Row, cw: f64, tau: f64, fuel: f64, best: &mut Pt) {
+    fn try_tau(&self, row: &Row, cw: f64, tau: f64, fuel: f64, p_b: f64, best: &mut Pt) {
         let c = &self.c;
-        let p1 = cw * tau;
-        let p2 = c.k * tau - c.p_pt;
-        let p_b = self.m.mg1.p_e_of_p_em(p1) + self.m.mg2.p_e_of_p_em(p2) - c.p_l;
+        let cost = fuel - c.lambda * self.p_s(p_b);
+        // Clearly worse (the first test of `better`): nothing more to do.
+        if cost > best.cost + TIE * cost.abs().max(best.cost.abs()) + TIE_ABS {
+            return;
+        }
         let p = Pt {
-            cost: fuel - c.lambda * self.m.battery.p_s_of_p_b(p_b),
+            cost,
             tau,
             omega: row.omega,
             p_b,
-            act: p1.abs() + p2.abs(),
+            act: (cw * tau).abs() + (c.k * tau - c.p_pt).abs(),
         };
         if better_pt(&p, best) {
             *best = p;
+        }
+    }
+
+    /// `P_s(P_b)` as [`Battery::p_s_of_p_b`] (up to rounding for a battery
+    /// without quadratic losses, which takes the reciprocal efficiency).
+    #[inline]
+    fn p_s(&self, p_b: f64) -> f64 {
+        match self.inv_eta_minus {
+            Some(r) if p_b < 0.0 => p_b * r,
+            Some(_) => self.m.battery.eta_plus * p_b,
+            None => self.m.battery.p_s_of_p_b(p_b),
         }
     }
 
@@ -1043,20 +1087,35 @@ impl Search<'_, '_> {
                     if let Some(ps) = ps {
                         let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
                         if x > ta && x < tau {
-                            self.try_tau(row, cw, x, self.fuel(row, x), best);
+                            let pb = pb_s + alpha * (x - s);
+                            self.try_tau(row, cw, x, self.fuel(row, x), pb, best);
                         }
                     }
                 }
             }
             prev = (tau, fuel);
-            self.try_tau(row, cw, tau, fuel, best);
+            self.try_tau(row, cw, tau, fuel, pb_s + alpha * (tau - s), best);
         };
-        emit(u, self.fuel(row, u), best);
+        // Fuel at increasing τ: the torque cell is found by walking on.
+        let torques = self.m.map.torques();
+        let mut cell = 0;
+        let mut fuel_at = |tau: f64| {
+            if self.fast && tau >= 0.0 {
+                while cell + 2 < torques.len() && torques[cell + 1] <= tau {
+                    cell += 1;
+                }
+                let (a, b) = (torques[cell], torques[cell + 1]);
+                let w = (tau - a) / (b - a);
+                (1.0 - w) * row.f[cell] + w * row.f[cell + 1]
+            } else {
+                self.fuel(row, tau)
+            }
+        };
+        emit(u, fuel_at(u), best);
         // P_b = 0 (the kink of P_s) and the map's torque grid inside.
         let x0 = if alpha != 0.0 { s - pb_s / alpha } else { u };
         let mut zero_due = x0 > u && x0 < v;
         if v > 0.0 {
-            let torques = self.m.map.torques();
             let j0 = torques.partition_point(|&x| x <= u);
             for (j, &tj) in torques.iter().enumerate().skip(j0) {
                 if tj >= v {
@@ -1064,11 +1123,11 @@ impl Search<'_, '_> {
                 }
                 if zero_due && x0 <= tj {
                     if x0 < tj {
-                        emit(x0, self.fuel(row, x0), best);
+                        emit(x0, fuel_at(x0), best);
                     }
                     zero_due = false;
                 }
-                let f = if self.tab.fast {
+                let f = if self.fast {
                     row.f[j]
                 } else {
                     self.fuel(row, tj)
@@ -1077,40 +1136,86 @@ impl Search<'_, '_> {
             }
         }
         if zero_due {
-            emit(x0, self.fuel(row, x0), best);
+            emit(x0, fuel_at(x0), best);
         }
         if v > u {
-            emit(v, self.fuel(row, v), best);
+            emit(v, fuel_at(v), best);
         }
     }
 
-    /// Golden-section search of `J*(ω) = min_τ J` over `[a, b]` from the
-    /// point `x` (with `J*(x)` no worse than at `a` and `b`).
-    fn golden(&self, mut a: f64, mut x: f64, mut b: f64) -> Pt {
+    /// Brent's minimisation of `J*(ω) = min_τ J` over `[a, b]` from the
+    /// point `x` (with `J*(x)` no worse than at `a` and `b`): parabolic
+    /// steps through the three best points where `J*` is smooth, golden
+    /// sections elsewhere (Brent 1973, ch. 5), until the bracket is about
+    /// `tol` wide.
+    fn brent(&self, mut a: f64, x: f64, mut b: f64) -> Pt {
         const C: f64 = 0.381_966_011_250_105_1; // 2 − φ
-        let mut px = self.best_at(x);
+        let tol1 = 0.25 * self.tol;
+        let tol2 = 2.0 * tol1;
+        let px = self.best_at(x);
         let mut best = px;
-        while b - a > self.tol {
-            let u = if b - x > x - a {
-                x + C * (b - x)
+        let (mut x, mut w, mut v) = (x, x, x);
+        let (mut fx, mut fw, mut fv) = (px.cost, px.cost, px.cost);
+        let (mut d, mut e) = (0.0_f64, 0.0_f64);
+        for _ in 0..200 {
+            let xm = 0.5 * (a + b);
+            if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+                break;
+            }
+            let mut parabolic = false;
+            if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
+                let r = (x - w) * (fx - fv);
+                let mut q = (x - v) * (fx - fw);
+                let mut p = (x - v) * q - (x - w) * r;
+                q = 2.0 * (q - r);
+                if q > 0.0 {
+                    p = -p;
+                } else {
+                    q = -q;
+                }
+                let e_old = e;
+                e = d;
+                if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                    d = p / q;
+                    let u = x + d;
+                    if u - a < tol2 || b - u < tol2 {
+                        d = tol1.copysign(xm - x);
+                    }
+                    parabolic = d.is_finite();
+                }
+            }
+            if !parabolic {
+                e = if x >= xm { a - x } else { b - x };
+                d = C * e;
+            }
+            let u = if d.abs() >= tol1 {
+                x + d
             } else {
-                x - C * (x - a)
+                x + tol1.copysign(d)
             };
             let pu = self.best_at(u);
             if better_pt(&pu, &best) {
                 best = pu;
             }
-            if better_pt(&pu, &px) {
-                if u > x {
+            let fu = pu.cost;
+            if fu <= fx {
+                if u >= x {
                     a = x;
                 } else {
                     b = x;
                 }
-                (x, px) = (u, pu);
-            } else if u > x {
-                b = u;
+                (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
             } else {
-                a = u;
+                if u < x {
+                    a = u;
+                } else {
+                    b = u;
+                }
+                if fu <= fw || w == x {
+                    (v, fv, w, fw) = (w, fw, u, fu);
+                } else if fu <= fv || v == x || v == w {
+                    (v, fv) = (u, fu);
+                }
             }
         }
         best
@@ -1508,7 +1613,7 @@ mod tests {
     #[test]
     fn power_split_min_matches_a_dense_speed_scan() {
         // The same method with 400 uniform speeds, 12 refined minima, a
-        // wider local scan and a 50 times finer golden-section tolerance:
+        // wider local scan and a 20 times finer tolerance:
         // finds what the default search might miss between its speeds.
         let f = Fixture::new();
         let m = f.model();
