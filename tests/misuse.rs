@@ -169,15 +169,16 @@ fn the_sequence_the_standard_allows_succeeds_on_every_fmu() {
     }
 }
 
-/// Every Real parameter and input of every FMU fed NaN, ±inf and ±1e300:
-/// refused with a message (at fmi2SetReal or at initialization), or run for
-/// 120 s with every Real output finite, the plants' ledger closed, and the
-/// controllers counting unusable inputs.
+/// Every Real parameter and input of every FMU fed NaN, ±inf, ±1e300 and
+/// −1: refused with a message (at fmi2SetReal or at initialization), or run
+/// over the whole NEDC (the default cycle, 1180 s) with every Real output
+/// finite, the plants' ledger closed and their machine setpoints counted as
+/// clamped, and the controllers counting unusable inputs.
 #[test]
 fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
     use fmu_master::fmu::Value;
     use fmu_master::schema::VariableKind;
-    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300];
+    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, -1.0];
     let mut refused = 0;
     let mut survived = 0;
     for name in FMUS {
@@ -186,6 +187,8 @@ fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
         let outputs = real_vrs(&fmu, Some("output"));
         let residual = fmu.variable("ledger.residual").map(|(_, v)| v.clone());
         let bad_count = fmu.variable("bad_input_count").map(|(_, v)| v.clone());
+        let clamp_count = fmu.variable("clamp_count").map(|(_, v)| v.clone());
+        let unmet = fmu.variable("ledger.E_unmet").map(|(_, v)| v.clone());
         for var in vars.iter().filter(|v| {
             matches!(v.kind, VariableKind::Real(_))
                 && (v.causality == "parameter" || v.causality == "input")
@@ -206,7 +209,7 @@ fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
                     refused += 1;
                     continue;
                 }
-                for k in 0..120 {
+                for k in 0..1180 {
                     if var.causality == "input" {
                         let _ = inst.set(var, &Value::Real(x));
                     }
@@ -229,6 +232,16 @@ fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
                 if let Some(r) = &residual {
                     let res = inst.get(r).unwrap().as_f64();
                     assert!(res < 1e-6, "{what}: ledger residual {res}");
+                }
+                if let Some(u) = &unmet {
+                    let e = inst.get(u).unwrap().as_f64();
+                    assert!(e.is_finite() && e >= 0.0, "{what}: unmet energy {e}");
+                }
+                let machine_setpoint = matches!(var.name.as_str(), "P_em1" | "P_em2");
+                if let (Some(c), true) = (&clamp_count, machine_setpoint) {
+                    if !x.is_finite() || x.abs() >= 1e300 {
+                        assert!(inst.get(c).unwrap().as_f64() > 0.0, "{what}: not clamped");
+                    }
                 }
                 if let (Some(c), "input") = (&bad_count, var.causality.as_str()) {
                     let usable = x.is_finite()
