@@ -178,7 +178,14 @@ fn the_sequence_the_standard_allows_succeeds_on_every_fmu() {
 fn bad_values_in_every_parameter_and_input_are_refused_or_survived() {
     use fmu_master::fmu::Value;
     use fmu_master::schema::VariableKind;
-    let bad = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, -1.0];
+    let bad = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e300,
+        -1e300,
+        -1.0,
+    ];
     let mut refused = 0;
     let mut survived = 0;
     for name in FMUS {

@@ -70,13 +70,16 @@
 //! The parameters were chosen against the same search made far denser (400
 //! uniform speeds, 12 refined minima, a local scan of 41 speeds over
 //! ±10 rad/s around the best speed with 4 more refined minima, every line
-//! vertex a full scan speed, a 20 times finer tolerance): on 1211 feasible
-//! random points the default is at most 6·10⁻⁷ (relative) worse, as was a
-//! search with 24 more uniform speeds and a local scan, which took 1.6
-//! times as long; a 50 times coarser tolerance is up to 10⁻⁵ worse, and two
-//! refined minima instead of three are worse than the 10 W grid of
-//! [`PowerSplitModel::minimize_grid`] by 2·10⁻⁴ on one of 2000 points,
-//! against which the default is never worse (tests).
+//! vertex a full scan speed, a 20 times finer tolerance). On 12 691 feasible
+//! random points the default is worse than that by more than 10⁻⁷
+//! (relative) on 1.9 % of them and by at most 2.2·10⁻³; a search with 24
+//! uniform speeds, a local scan of 15 and every line vertex a scan speed,
+//! which takes 1.4 times as long, on 2.4 % and by at most 8.3·10⁻⁴ — the
+//! rare misses are basins of `J*` that no scan speed falls in, whatever the
+//! number of uniform speeds. Two refined minima instead of three are worse
+//! than the 10 W grid of [`PowerSplitModel::minimize_grid`] by 2·10⁻⁴ on one
+//! of the 2000 points of the acceptance test, on which the default is never
+//! worse (tests).
 //!
 //! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
 //! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
