@@ -129,7 +129,7 @@ def main():
     print(f"{args.vehicle} {args.strategy} on the {args.cycle}: fuel {r['m_fuel']:.1f} g, SOE end {r['SOE'] * 100:.2f} %, "
           f"corrected {r['m_fuel_corrected']:.1f} g (mean lambda {r['lambda_mean']:.3e} g/J), "
           f"controller expected {r['m_fuel_expected']:.1f} g, unmet {r['ledger.E_unmet']:.0f} J, "
-          f"{r['wall_s'] / (T_END[args.cycle] / args.step) * 1e6:.0f} us/step")
+          f"{r['wall_s'] / (T_END[args.cycle] / args.step) * 1e6:.1f} us/step")
 
 
 if __name__ == "__main__":

@@ -79,7 +79,8 @@ fn master(ssp: &Ssp, cycle: i32, stop: f64, h: f64, reps: usize) -> (f64, f64) {
     (best, fuel)
 }
 
-/// FASTSim 3's µs per step (best of 5 walks) and step count of its Prius on its UDDS.
+/// FASTSim 3's µs per step (best of 5 walks) and step count of its Prius on
+/// its UDDS.
 fn fastsim() -> Option<(f64, usize)> {
     let venv = root().join(".venv-fastsim");
     let py = venv.join("bin/python");
@@ -119,28 +120,22 @@ print(best / (n - 1) * 1e6, n)
     Some((f.next()?.parse().ok()?, f.next()?.parse().ok()?))
 }
 
-/// fmpy's µs per step of the S/P-HEV system (examples/cosim.py), best of 3.
+/// fmpy's µs per step of the S/P-HEV system on the NEDC (examples/cosim.py).
 fn fmpy_us() -> Option<f64> {
     let py = root().join(".venv/bin/python");
-    let mut best = f64::INFINITY;
-    for _ in 0..3 {
-        let out = Command::new(&py)
-            .arg(root().join("examples/cosim.py"))
-            .args(["PowerSplitHev", "--strategy", "ecms_pi"])
-            .output()
-            .ok()?;
-        let text = String::from_utf8_lossy(&out.stdout);
-        let us: f64 = text
-            .split(", ")
-            .last()?
-            .trim()
-            .strip_suffix("us/step")?
-            .trim()
-            .parse()
-            .ok()?;
-        best = best.min(us);
-    }
-    Some(best)
+    let out = Command::new(&py)
+        .arg(root().join("examples/cosim.py"))
+        .args(["PowerSplitHev", "--strategy", "ecms_pi"])
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.split(", ")
+        .last()?
+        .trim()
+        .strip_suffix("us/step")?
+        .trim()
+        .parse()
+        .ok()
 }
 
 fn main() {
@@ -176,9 +171,19 @@ fn main() {
         "{:<36} {:>14.2} {:>14.2}",
         "NEDC, h = 0.01 s", h001, fuel001
     );
-    let (udds, fuel_udds) = master(&ssp, 4, 1369.0, 1.0, 5);
+    // Ours and FASTSim's in turns, best of each: a slow spell of the
+    // machine does not fall on one side only.
+    let (mut udds, mut fuel_udds) = (f64::INFINITY, 0.0);
+    let mut peer: Option<(f64, usize)> = None;
+    for _ in 0..3 {
+        let (u, f) = master(&ssp, 4, 1369.0, 1.0, 2);
+        (udds, fuel_udds) = (udds.min(u), f);
+        if let Some((fs, n)) = fastsim() {
+            peer = Some((peer.map_or(fs, |(b, _)| b.min(fs)), n));
+        }
+    }
     println!("{:<36} {:>14.2} {:>14.2}", "UDDS, h = 1 s", udds, fuel_udds);
-    match fastsim() {
+    match peer {
         Some((fs, n)) => {
             println!(
                 "{:<36} {:>14.2} {:>14}",
@@ -194,13 +199,21 @@ fn main() {
         }
         None => println!("FASTSim: not available (pip install fastsim==3.1.0 failed)"),
     }
-    match fmpy_us() {
+    // fmpy and fmu-master in turns, best of each (as for FASTSim).
+    let (mut inside, mut fmpy) = (h1, None::<f64>);
+    for _ in 0..3 {
+        inside = inside.min(master(&ssp, 1, 1180.0, 1.0, 1).0);
+        if let Some(us) = fmpy_us() {
+            fmpy = Some(fmpy.map_or(us, |b| b.min(us)));
+        }
+    }
+    match fmpy {
         Some(us) => {
             println!("{:<36} {:>14.2}", "fmpy master (cosim.py), NEDC", us);
             println!(
                 "{:<36} {:>13.1}%",
                 "share of fmpy's time in the FMUs",
-                h1 / us * 100.0
+                inside / us * 100.0
             );
         }
         None => println!("fmpy: .venv missing (bash tests/setup.sh)"),
