@@ -328,13 +328,7 @@ impl Plant {
         }
         let h = d.h;
         let mut clamped = 0;
-        let loads = &self.vehicle.loads;
-        let p_l = if self.flexible_loads {
-            let x = finite_or(sp.p_l, loads.p_l, clamp::P_L, &mut clamped);
-            clamp_to(x, loads.p_l_min, loads.p_l_max, clamp::P_L, &mut clamped)
-        } else {
-            loads.p_l
-        };
+        let p_l = self.load_power(sp.p_l, &mut clamped);
         let p_d = d.p_d;
         let p_pt = self.powertrain_share(p_d);
         let (p_b_lo, p_b_hi) = self.p_b_bounds(h);
@@ -398,6 +392,49 @@ impl Plant {
     /// state of energy (public for control models).
     pub fn battery_bounds(&self, h: f64) -> (f64, f64) {
         self.p_b_bounds(h)
+    }
+
+    /// The load power `P_L` \[W\] the plant applies for the setpoint
+    /// `p_l_set` \[W\]: the setpoint within `[P_L,min, P_L,max]` with flexible
+    /// loads (6.43), else the vehicle's `P_L`; a clamp sets `clamp::P_L` in
+    /// `clamped`.
+    pub(crate) fn load_power(&self, p_l_set: f64, clamped: &mut u32) -> f64 {
+        let loads = &self.vehicle.loads;
+        if self.flexible_loads {
+            let x = finite_or(p_l_set, loads.p_l, clamp::P_L, clamped);
+            clamp_to(x, loads.p_l_min, loads.p_l_max, clamp::P_L, clamped)
+        } else {
+            loads.p_l
+        }
+    }
+
+    /// The S-HEV's MG2 power \[W\] for the powertrain's share `p_pt` \[W\]
+    /// and the setpoint `p_em2_set` \[W\]: traction follows the demand, in
+    /// braking MG2 recovers what the setpoint asks within the share; both
+    /// within MG2's limits (a clamp sets `clamp::P_EM2` in braking).
+    pub(crate) fn series_p_em2(&self, p_pt: f64, p_em2_set: f64, clamped: &mut u32) -> f64 {
+        let mg2 = self.vehicle.machine2.as_ref().expect("validated: machine2");
+        let p_em2 = if p_pt >= 0.0 {
+            -p_pt
+        } else {
+            clamp_to(p_em2_set, 0.0, -p_pt, clamp::P_EM2, clamped)
+        };
+        if p_em2 < mg2.p_em_min || p_em2 > mg2.p_em_max {
+            if p_pt < 0.0 {
+                *clamped |= clamp::P_EM2;
+            }
+            return mg2.clamp(p_em2);
+        }
+        p_em2
+    }
+
+    /// The S-HEV's battery power `P_b = P_g(P_m) + P_e2(P_em2) − P_L` \[W\]
+    /// (3.40) for engine power `p_m`, MG2 power `p_em2` and loads `p_l` \[W\].
+    pub(crate) fn series_balance(&self, p_m: f64, p_em2: f64, p_l: f64) -> f64 {
+        let v = &self.vehicle;
+        let gen = v.generator.as_ref().expect("validated: generator");
+        let mg2 = v.machine2.as_ref().expect("validated: machine2");
+        gen.p_g(p_m) + mg2.p_e_of_p_em(p_em2) - p_l
     }
 
     /// Drive-train side speed for the step's gear [rad/s] (`None` in neutral).
@@ -556,19 +593,9 @@ impl Plant {
         };
         // MG2 follows the traction demand; in braking it recovers what the
         // setpoint asks within its share.
-        let mut p_em2 = if c.p_pt >= 0.0 {
-            -c.p_pt
-        } else {
-            clamp_to(sp.p_em2, 0.0, -c.p_pt, clamp::P_EM2, &mut o.clamped)
-        };
-        if p_em2 < mg2.p_em_min || p_em2 > mg2.p_em_max {
-            if c.p_pt < 0.0 {
-                o.clamped |= clamp::P_EM2;
-            }
-            p_em2 = mg2.clamp(p_em2);
-        }
+        let mut p_em2 = self.series_p_em2(c.p_pt, sp.p_em2, &mut o.clamped);
         let mut p_l = c.p_l;
-        let balance = |p_m: f64, p_em2: f64, p_l: f64| gen.p_g(p_m) + mg2.p_e_of_p_em(p_em2) - p_l;
+        let balance = |p_m: f64, p_em2: f64, p_l: f64| self.series_balance(p_m, p_em2, p_l);
         let mut p_b = balance(p_m, p_em2, p_l);
         if p_b < c.p_b_lo - SMALL {
             o.clamped |= clamp::BATTERY;

@@ -19,7 +19,10 @@
 //! battery losses), so the minimum over them is exact:
 //!
 //! * series HEV: every power of the tabulated e-line (the engine runs on it)
-//!   and the power of zero battery power (3.43)–(3.54);
+//!   and the power of zero battery power (3.43)–(3.54); the plant evaluates
+//!   the few that can hold the minimum (`Controller::series_powers`: the
+//!   battery's share of `J` is linear in the power between the crossings of
+//!   the battery's bounds and of zero), with the decision of all of them;
 //! * parallel HEV: the ISG powers that put the engine torque on a torque
 //!   line of the map, zero ISG power, zero battery power and the limits
 //!   (3.69)–(3.79);
@@ -257,6 +260,10 @@ pub struct Controller {
     /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
     /// variant, Table 4.3).
     pub bl_r_mo_only: bool,
+    /// Whether the S-HEV's candidate engine powers are screened
+    /// (`Controller::series_powers`) instead of all evaluated in the plant
+    /// (the same decision; `false` for the tests that show it).
+    screen_series: bool,
     /// Setpoints replayed by [`StrategyKind::Schedule`] (none: baseline).
     pub schedule: Option<Schedule>,
     /// Integral of the SOE error `∫e dt` [s].
@@ -296,6 +303,7 @@ impl Controller {
             engine_was_on: true,
             decided_on: true,
             bl_r_mo_only: false,
+            screen_series: true,
             schedule: None,
             integral: 0.0,
             rec_table,
@@ -394,15 +402,35 @@ impl Controller {
 
     fn cost(&self, r: &StepReport, lambda: f64) -> f64 {
         let f = &r.flows;
-        let start = if r.engine_on && !self.engine_was_on && r.demand.h > 0.0 {
-            self.start_penalty / r.demand.h
+        self.cost_of(
+            f.fuel_rate,
+            f.p_s,
+            f.p_unmet + f.p_unmet_load,
+            r.engine_on,
+            r.demand.h,
+            lambda,
+        )
+    }
+
+    /// The cost rate \[g/s\] of a step of length `h` \[s\] with fuel rate
+    /// `fuel_rate` \[g/s\], internal battery power `p_s` \[W\] and unmet power
+    /// `p_unmet` \[W\]: `f − λ P_s + ½ μ |P_s|` (3.118) plus the unmet power's
+    /// and an engine start's charges.
+    fn cost_of(
+        &self,
+        fuel_rate: f64,
+        p_s: f64,
+        p_unmet: f64,
+        engine_on: bool,
+        h: f64,
+        lambda: f64,
+    ) -> f64 {
+        let start = if engine_on && !self.engine_was_on && h > 0.0 {
+            self.start_penalty / h
         } else {
             0.0
         };
-        f.fuel_rate - lambda * f.p_s
-            + 0.5 * self.mu * f.p_s.abs()
-            + UNMET_COST * (f.p_unmet + f.p_unmet_load)
-            + start
+        fuel_rate - lambda * p_s + 0.5 * self.mu * p_s.abs() + UNMET_COST * p_unmet + start
     }
 
     /// The PDM load's energy above `P_L,min` and its time (for FMU state saving).
@@ -588,10 +616,21 @@ impl Controller {
                 if !restricted {
                     let p_max = gen.p_max.min(eline.p_max());
                     let n = (p_max / eline.dp()).floor() as usize;
-                    for k in 0..=n {
-                        out.push(on(k as f64 * eline.dp(), regen));
+                    let powers = (0..=n)
+                        .map(|k| (k, k as f64 * eline.dp()))
+                        .chain(std::iter::once((n + 1, p_max)));
+                    if self.screen_series {
+                        let (lo, hi) = self.model.battery_bounds(d.h);
+                        self.series_powers(
+                            powers,
+                            (p_pt, regen, p_l),
+                            (lo, hi),
+                            lambda,
+                            &mut |p| out.push(on(p, regen)),
+                        );
+                    } else {
+                        out.extend(powers.map(|(_, p)| on(p, regen)));
                     }
-                    out.push(on(p_max, regen));
                 }
                 if engine_off_allowed {
                     out.push(off(0.0, regen));
@@ -680,6 +719,81 @@ impl Controller {
         out
     }
 
+    /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
+    /// their index, and the last) that can hold the least cost, for the
+    /// step's powertrain share, MG2 regeneration setpoint and load setpoint
+    /// `(p_pt, regen, p_l)` \[W\] and battery bounds `(lo, hi)` \[W\]. At a
+    /// table power the plant's fuel rate is the table's, and its battery
+    /// power `P_b` is affine in `P` until a bound clamps it, so the cost is
+    /// the table's fuel rate plus a term linear in `P` between the powers
+    /// where the unclamped `P_b` (with and without MG2's regeneration)
+    /// crosses `lo`, 0 or `hi`. Per such stretch the least `fuel + term`
+    /// (ties to the lowest `|P_b|`) goes to the plant, with the powers on
+    /// both sides of every crossing and the first and last, where the
+    /// plant's clamps (unmet power, less regeneration or generation) take
+    /// over; the plant's costs decide among them.
+    fn series_powers(
+        &self,
+        powers: impl Iterator<Item = (usize, f64)>,
+        (p_pt, regen, p_l_set): (f64, f64, f64),
+        (lo, hi): (f64, f64),
+        lambda: f64,
+        push: &mut dyn FnMut(f64),
+    ) {
+        let eline = self.model.eline().expect("series HEV");
+        let fuels = eline.fuel_rates();
+        let bat = &self.model.vehicle().battery;
+        let mut flags = 0;
+        let p_l = self.model.load_power(p_l_set, &mut flags);
+        let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
+        // Which side of each crossing a power is on.
+        let side = |p: f64| {
+            let b = self.model.series_balance(p, p_em2, p_l);
+            let b0 = self.model.series_balance(p, 0.0, p_l);
+            [b < lo, b < 0.0, b < hi, b0 < hi]
+        };
+        let mut best: Option<(f64, f64, f64)> = None; // (cost, |P_b|, P)
+        let mut prev: Option<(f64, [bool; 4])> = None;
+        for (k, p) in powers {
+            let s = side(p);
+            let crossed = prev.is_some_and(|(_, s0)| s0 != s);
+            if crossed || prev.is_none() {
+                if let Some((_, _, bp)) = best.take() {
+                    push(bp);
+                }
+                if let Some((p0, _)) = prev {
+                    push(p0);
+                }
+                push(p);
+            }
+            let fuel = if k + 1 < fuels.len() {
+                fuels[k]
+            } else {
+                eline.fuel_rate(p)
+            };
+            let p_b = self.model.series_balance(p, p_em2, p_l).clampf(lo, hi);
+            // The start charge and MG2's unmet power are the same for all.
+            let c = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
+            let take = match best {
+                None => true,
+                Some((bc, bb, _)) => {
+                    let tol = 1e-12 * bc.abs().max(1e-9);
+                    c < bc - tol || ((c - bc).abs() <= tol && p_b.abs() < bb)
+                }
+            };
+            if take {
+                best = Some((c, p_b.abs(), p));
+            }
+            prev = Some((p, s));
+        }
+        if let Some((_, _, bp)) = best {
+            push(bp);
+        }
+        if let Some((p, _)) = prev {
+            push(p);
+        }
+    }
+
     /// Engine speed of a coupled engine in the step (idle below idle speed).
     fn crank_speed(&self, d: &StepDemand) -> f64 {
         let idle = self.model.engine().omega_idle();
@@ -722,6 +836,69 @@ mod tests {
 
     fn data() -> PathBuf {
         PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+    }
+
+    #[test]
+    fn the_series_screen_decides_as_every_power_in_the_plant() {
+        // Random steps (traction, braking, standstill; the battery near its
+        // limits; λ from 0 to well above λ*; wear and start charges; more
+        // load than the generator covers): the screened candidates give the
+        // decision of all the e-line's powers evaluated in the plant.
+        let v = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+        let mut screened = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
+        let mut full = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
+        full.screen_series = false;
+        let mut rng = crate::testing::Rng(0x5E41);
+        let mut kinds = [0; 3];
+        for i in 0..3000 {
+            let lambda = rng.range(0.0, 3e-4);
+            let mu = if rng.next() < 0.3 {
+                rng.range(0.0, 5e-5)
+            } else {
+                0.0
+            };
+            let start = if rng.next() < 0.3 {
+                rng.range(0.0, 2.0)
+            } else {
+                0.0
+            };
+            let was_on = rng.next() < 0.5;
+            for c in [&mut screened, &mut full] {
+                c.lambda = lambda;
+                c.mu = mu;
+                c.start_penalty = start;
+                c.set_engine_was_on(was_on);
+            }
+            let speed = rng.range(0.0, 40.0);
+            let soe = match i % 4 {
+                0 => rng.range(0.0, 0.02) + v.battery.soe_min,
+                1 => v.battery.soe_max - rng.range(0.0, 0.02),
+                _ => rng.range(v.battery.soe_min, v.battery.soe_max),
+            };
+            let m = Measurement {
+                t: i as f64,
+                v: speed,
+                p_d: rng.range(-60e3, 80e3),
+                w_d: speed * 30.0,
+                gear: 1,
+                p_l: rng.range(0.0, 6000.0),
+                soe,
+            };
+            let h = if rng.next() < 0.2 {
+                rng.range(0.01, 5.0)
+            } else {
+                1.0
+            };
+            let (a, b) = (screened.decide(&m, 0.75, h), full.decide(&m, 0.75, h));
+            assert_eq!(a, b, "step {i}: {m:?}, h = {h}, λ = {lambda}");
+            kinds[match a.mode {
+                Mode::MO | Mode::R => 0,
+                _ if a.p_s > 1.0 => 1,
+                _ => 2,
+            }] += 1;
+        }
+        // Engine off, charging and the rest all occur.
+        assert!(kinds.iter().all(|&n| n > 100), "{kinds:?}");
     }
 
     #[test]
