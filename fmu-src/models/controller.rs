@@ -49,7 +49,7 @@ pub struct CtlInputs {
 #[derive(Clone, Default)]
 pub struct ControllerCore {
     pub ctl: Option<Controller>,
-    /// Length of the coming step [s].
+    /// Length of the coming step \[s\].
     h_next: f64,
     bad_inputs: u32,
 }
@@ -158,7 +158,7 @@ impl ControllerCore {
         Some(c.decide_baseline(&safe, h))
     }
 
-    /// Advances over a step of `h` [s] taken with the inputs `i`.
+    /// Advances over a step of `h` \[s\] taken with the inputs `i`.
     pub fn advance(&mut self, i: &CtlInputs, h: f64) {
         self.h_next = h;
         if let Some(c) = self.ctl.as_mut() {

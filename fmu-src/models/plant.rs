@@ -45,18 +45,18 @@ pub struct PlantCore {
     /// The cycle with the parameters (`cycle`, `cycle_file`) it was loaded for.
     cycle: Option<(Arc<Cycle>, i32, String)>,
     segments: Vec<Segment>,
-    /// Length of the coming step as the measurements assume it [s].
+    /// Length of the coming step as the measurements assume it \[s\].
     h_next: f64,
     clamp_events: u32,
     unmet_events: u32,
     /// Whether the warning for running past the cycle's end was given.
     warned_end: bool,
-    /// Distance driven [m].
+    /// Distance driven \[m\].
     distance: f64,
 }
 
 /// The signals every plant FMU shares, read from and written to its
-/// generated `Vars` by [`plant_fmu!`].
+/// generated `Vars` by `plant_fmu!`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Inputs {
     pub cycle: i32,

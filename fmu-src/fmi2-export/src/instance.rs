@@ -211,10 +211,10 @@ pub struct Instance {
     args: InstantiateArgs,
     create: fn(&InstantiateArgs) -> Result<Box<dyn DynModel>, String>,
     model: Box<dyn DynModel>,
-    /// Communication point [s].
+    /// Communication point \[s\].
     time: f64,
     start_time: f64,
-    /// `stopTime` of `fmi2SetupExperiment`, when defined [s].
+    /// `stopTime` of `fmi2SetupExperiment`, when defined \[s\].
     stop_time: Option<f64>,
     inputs_dirty: bool,
     /// Strings handed out by the last `fmi2GetString`, kept alive until the next.

@@ -143,7 +143,7 @@ impl From<ModelError> for StateError {
 pub struct Context<'a> {
     /// The `resources/` folder of the unpacked FMU, when the host gave one.
     pub resources: Option<&'a std::path::Path>,
-    /// Current communication point [s].
+    /// Current communication point \[s\].
     pub time: f64,
     logger: &'a Logger,
     warned: bool,

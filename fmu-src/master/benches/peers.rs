@@ -22,7 +22,7 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Controller decision and plant step [µs] of `class` on the NEDC (ECMS with the PI estimate).
+/// Controller decision and plant step \[µs\] of `class` on the NEDC (ECMS with the PI estimate).
 fn in_process(class: VehicleClass) -> (f64, f64) {
     let data = root().join("fmu-src/powernet/data");
     let v = Vehicle::builtin(class, &data).unwrap();

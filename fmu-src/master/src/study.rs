@@ -14,7 +14,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 /// The built-in cycles of the plants' `cycle` parameter: (name, CycleKind,
-/// duration [s]).
+/// duration \[s\]).
 pub const CYCLES: [(&str, i32, f64); 6] = [
     ("NEDC", 1, 1180.0),
     ("WLTC", 2, 1800.0),
@@ -35,17 +35,17 @@ pub const STRATEGIES: [(&str, i32); 4] = [
 /// What one run gives.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Outcome {
-    /// Fuel [g] and fuel corrected to the initial SOE with the mean λ
+    /// Fuel \[g\] and fuel corrected to the initial SOE with the mean λ
     /// (`m − λ̄·ΔE_s`; `None` when the controller reports no λ).
     pub m_fuel: f64,
     pub m_fuel_corrected: Option<f64>,
     pub soe_0: f64,
     pub soe_end: f64,
     /// Setpoints the plant clamped, and traction and load energy it could not
-    /// deliver [J] (`None` where the plant does not report them).
+    /// deliver \[J\] (`None` where the plant does not report them).
     pub clamps: Option<f64>,
     pub e_unmet: Option<f64>,
-    /// Wall time [s].
+    /// Wall time \[s\].
     pub wall: f64,
     /// Why the run failed or stopped early.
     pub error: Option<String>,
@@ -158,7 +158,7 @@ pub fn parallel<T: Sync, R: Send>(
 pub struct SwapCase {
     pub controller: PathBuf,
     pub plant: PathBuf,
-    /// (name, CycleKind, duration [s]).
+    /// (name, CycleKind, duration \[s\]).
     pub cycle: (String, i32, f64),
     /// (name, value) of the controller's `strategy`.
     pub strategy: (String, i32),

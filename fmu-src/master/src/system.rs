@@ -22,9 +22,9 @@ use std::time::Instant;
 /// How to run a system.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunOptions {
-    /// Communication step `h` [s].
+    /// Communication step `h` \[s\].
     pub step: f64,
-    /// Stop time [s] (`None`: the system's default experiment). The FMUs
+    /// Stop time \[s\] (`None`: the system's default experiment). The FMUs
     /// are set up (fmi2SetupExperiment) with the system's declared stop time
     /// where it has one: an FMU that enforces it refuses steps beyond.
     pub stop: Option<f64>,
@@ -43,7 +43,7 @@ pub struct Results {
     pub error: Option<MasterError>,
     /// Remarks found while checking the system.
     pub notes: Vec<String>,
-    /// Wall time of the steps [s].
+    /// Wall time of the steps \[s\].
     pub wall: f64,
 }
 

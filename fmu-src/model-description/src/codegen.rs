@@ -1,5 +1,5 @@
 //! Rust variable tables generated from a model description, for the export
-//! layer (`fmi2_export`): per FMU a module with its [`ModelInfo`]-like
+//! layer (`fmi2_export`): per FMU a module with its `ModelInfo`-like
 //! constants, a `Vars` struct with one field per variable (named as in the
 //! XML, typed by its base type, defaulting to its start value), the
 //! value-reference dispatch, the FMU-state encoding of the variables, the
@@ -149,14 +149,14 @@ pub fn generate(md: &ModelDescription, guid: &str) -> String {
     for t in &md.type_definitions.simple_types {
         let Some(e) = &t.enumeration else { continue };
         if let Some(d) = &t.description {
-            writeln!(w, "    /// {d}").unwrap();
+            writeln!(w, "    /// {}", doc_text(d)).unwrap();
         }
         writeln!(w, "    #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]").unwrap();
         writeln!(w, "    #[repr(i32)]").unwrap();
         writeln!(w, "    pub enum {} {{", t.name).unwrap();
         for i in &e.items {
             if let Some(d) = &i.description {
-                writeln!(w, "        /// {d}").unwrap();
+                writeln!(w, "        /// {}", doc_text(d)).unwrap();
             }
             writeln!(w, "        {} = {},", i.name, i.value).unwrap();
         }
@@ -211,7 +211,7 @@ pub fn generate(md: &ModelDescription, guid: &str) -> String {
                     .unwrap_or_default(),
                 _ => String::new(),
             };
-            writeln!(w, "        /// {d}{unit}").unwrap();
+            writeln!(w, "        /// {}", doc_text(&format!("{d}{unit}"))).unwrap();
         }
         writeln!(w, "        pub {}: {ty},", field_name(&v.name)).unwrap();
     }
@@ -386,6 +386,23 @@ fn enum_values(md: &ModelDescription, type_name: &str) -> Vec<i32> {
         .and_then(|t| t.enumeration.as_ref())
         .map(|e| e.items.iter().map(|i| i.value).collect())
         .unwrap_or_default()
+}
+
+/// A description as doc-comment text: one line, with the characters that
+/// Markdown would read as links or HTML escaped (a unit `[W]` stays `[W]`).
+fn doc_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for ch in s.chars() {
+        match ch {
+            '[' | ']' | '<' | '>' | '`' | '*' => {
+                out.push('\\');
+                out.push(ch);
+            }
+            '\n' | '\r' => out.push(' '),
+            _ => out.push(ch),
+        }
+    }
+    out
 }
 
 #[cfg(test)]

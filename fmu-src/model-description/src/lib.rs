@@ -2,7 +2,7 @@
 //! `modelDescription/` is the single source of truth of each FMU's interface.
 //!
 //! * [`parse`] reads it (quick-xml + serde, [`schema`]);
-//! * [`validate`] applies the FMI 2.0 rules and the product's own (every
+//! * [`validate()`] applies the FMI 2.0 rules and the product's own (every
 //!   output listed in `ModelStructure`, parameters with start values, units
 //!   declared, …) and names the variable that breaks one;
 //! * [`guid_of`] hashes the XML text into the GUID that the binary and the

@@ -11,7 +11,7 @@ use powernet::vehicle::{Vehicle, VehicleClass};
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Peak resident set size of this process [MiB] (Linux), if known.
+/// Peak resident set size of this process \[MiB\] (Linux), if known.
 fn peak_rss_mib() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;

@@ -2,7 +2,7 @@
 //! `cargo bench -p powernet --bench power_split_min`.
 //!
 //! ~100 random operating points (traction and braking, 5..50 m/s,
-//! λ ∈ [2·10⁻⁵, 2·10⁻⁴] g/J, loose and tight battery bounds) of the thesis'
+//! λ ∈ \[2·10⁻⁵, 2·10⁻⁴\] g/J, loose and tight battery bounds) of the thesis'
 //! S/P-HEV; plain `std::time::Instant`.
 
 use powernet::engine::EngineMap;

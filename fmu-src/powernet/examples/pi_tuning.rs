@@ -17,13 +17,13 @@
 //! corrections) can be evaluated; `check` shows that this loop reproduces
 //! `sim::run` with the default `StrategyKind::EcmsPi` to the last digit.
 //!
-//! A SPEC is `key=value,…` with keys: `c` (A.10 curvature [g·s/J²]: k = 8·c·E_cap/τ),
-//! `kf` (k = kf × the thesis k), `tau` [s], `l0` (λ₀ [g/J]), `l0f` (λ₀ factor),
+//! A SPEC is `key=value,…` with keys: `c` (A.10 curvature \[g·s/J²\]: k = 8·c·E_cap/τ),
+//! `kf` (k = kf × the thesis k), `tau` \[s\], `l0` (λ₀ \[g/J\]), `l0f` (λ₀ factor),
 //! `kin` (weight of the kinetic correction), `kinr=v` (the formula weighted by
-//! ΔSOE_rec/ΔSOE_formula at v [km/h]), `kr=1` (the recoverable share of the
+//! ΔSOE_rec/ΔSOE_formula at v \[km/h\]), `kr=1` (the recoverable share of the
 //! controller instead of
 //! the plain formula), `band` (integral term clamped to ±band·λ₀),
-//! `leak` (leaky integrator time [s]), `bc` (back-calculation T_t [s]),
+//! `leak` (leaky integrator time \[s\]), `bc` (back-calculation T_t \[s\]),
 //! `eoo=1` (integrate only with the engine on), `sched=ε:v_ref[km/h]` (P gain
 //! scaled by ε + (1 − ε)·min(1, (v/v_ref)²)), `lmin`/`lmax` (λ bounds as
 //! factors of λ₀), `lmaxs` (λ_max of the series HEV as a factor of
@@ -43,9 +43,9 @@ use std::time::Instant;
 
 const SOE_REF: f64 = 0.75;
 const H: f64 = 1.0;
-/// Thesis λ₀ [g/J].
+/// Thesis λ₀ \[g/J\].
 const LAMBDA_0: f64 = 7.0e-5;
-/// Speed step of the kinetic-share table [m/s].
+/// Speed step of the kinetic-share table \[m/s\].
 const KIN_DV: f64 = 0.25;
 
 /// Anti-windup law of the integrator (integral term `I` in g/J).
@@ -76,7 +76,7 @@ struct Law {
     aw: Aw,
     /// Integrate only in steps the engine runs (App. A: the loop is closed only for S = 1).
     integrate_engine_on_only: bool,
-    /// Speed schedule of the P gain (ε, v_ref [m/s]).
+    /// Speed schedule of the P gain (ε, v_ref \[m/s\]).
     k_sched: Option<(f64, f64)>,
 }
 
@@ -109,7 +109,7 @@ impl Law {
     }
 }
 
-/// The A.10 gain `k = 8·c·E_cap/τ` [g/J].
+/// The A.10 gain `k = 8·c·E_cap/τ` \[g/J\].
 fn k_a10(c: f64, e_cap: f64, tau: f64) -> f64 {
     8.0 * c * e_cap / tau
 }
@@ -123,7 +123,7 @@ fn eta_regen(v: &Vehicle) -> f64 {
     v.regen_fraction * eta_gm * v.battery.eta_plus
 }
 
-/// Kinetic SOE share at speed `v` [m/s]: `regen_fraction·η_gm·η⁺·½mv²/E_cap`,
+/// Kinetic SOE share at speed `v` \[m/s\]: `regen_fraction·η_gm·η⁺·½mv²/E_cap`,
 /// or (`recoverable`) [`recoverable_soe`].
 fn kinetic_share(veh: &Vehicle, v: f64, recoverable: bool) -> f64 {
     if !recoverable {
@@ -133,7 +133,7 @@ fn kinetic_share(veh: &Vehicle, v: f64, recoverable: bool) -> f64 {
     recoverable_soe(veh, v)
 }
 
-/// Best BSFC of the vehicle's (scaled) engine map [g/J].
+/// Best BSFC of the vehicle's (scaled) engine map \[g/J\].
 fn bsfc_min(veh: &Vehicle, data: &Path) -> f64 {
     let plant = Plant::new(veh.clone(), data).unwrap();
     let map = plant.engine();
@@ -338,7 +338,7 @@ struct Score {
 }
 
 /// Runs `run(case)` on every case and prints the full table (`verbose`) or a
-/// one-line summary with `ΔSOE/Δfuel` per case [%].
+/// one-line summary with `ΔSOE/Δfuel` per case \[%\].
 fn evaluate(name: &str, cs: &[Case], run: &dyn Fn(&Case) -> RunResult, verbose: bool) -> Score {
     let t0 = Instant::now();
     let mut s = Score {

@@ -1,10 +1,10 @@
 //! Dynamic programming over a known cycle (thesis 3.1.4): the non-causal
 //! benchmark of the causal strategies.
 //!
-//! States: the battery energy `E_s` on a grid of `ΔE` [J] anchored at
+//! States: the battery energy `E_s` on a grid of `ΔE` \[J\] anchored at
 //! `E_s(0)` and limited to `[SOE_min, SOE_max]·E_cap`, and (with a start
 //! penalty) the engine state `S`. Inputs per step: the setpoints of the
-//! vehicle class on a power grid of `dp` [W] (the S-HEV generator power, the
+//! vehicle class on a power grid of `dp` \[W\] (the S-HEV generator power, the
 //! P-HEV ISG power, the S/P-HEV battery power with the engine point of least
 //! fuel for it (3.102)–(3.103)), each engine-off mode (MO, R, braking
 //! without regeneration) and the limits; every input is evaluated on the
@@ -28,18 +28,18 @@ use crate::vehicle::VehicleClass;
 use crate::Clampf;
 use std::time::Instant;
 
-/// Cost of each joule `E_s(T)` ends below `E_s(0)` [g/J]: far above any
+/// Cost of each joule `E_s(T)` ends below `E_s(0)` \[g/J\]: far above any
 /// incremental fuel cost (λ ≈ 7e-5 g/J).
 pub const TERMINAL_PENALTY: f64 = 1.0e-2;
 
 /// Grids and options of a DP run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DpOptions {
-    /// Input grid `dp` [W].
+    /// Input grid `dp` \[W\].
     pub dp: f64,
-    /// State grid `ΔE` [J].
+    /// State grid `ΔE` \[J\].
     pub de: f64,
-    /// Fuel charged per engine start `m_start` [g]; 0 (the thesis) leaves
+    /// Fuel charged per engine start `m_start` \[g\]; 0 (the thesis) leaves
     /// the engine state out of the state.
     pub start_penalty: f64,
     /// Worker threads (at least 1).
@@ -60,9 +60,9 @@ impl Default for DpOptions {
 /// One admissible input of a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Input {
-    /// Net battery power `P_s` [W] (2.11).
+    /// Net battery power `P_s` \[W\] (2.11).
     pub p_s: f64,
-    /// Fuel rate [g/s].
+    /// Fuel rate \[g/s\].
     pub fuel_rate: f64,
     pub setpoints: Setpoints,
     /// Whether the engine runs.
@@ -72,10 +72,10 @@ pub struct Input {
 /// The problem: per step its length and its admissible inputs.
 #[derive(Clone, Debug, Default)]
 pub struct Problem {
-    /// Step lengths `h_k` [s].
+    /// Step lengths `h_k` \[s\].
     pub h: Vec<f64>,
     pub inputs: Vec<Vec<Input>>,
-    /// Initial battery energy `E_s(0)` and its limits [J].
+    /// Initial battery energy `E_s(0)` and its limits \[J\].
     pub e_0: f64,
     pub e_min: f64,
     pub e_max: f64,
@@ -86,28 +86,28 @@ pub struct Problem {
 /// The DP's answer.
 #[derive(Clone, Debug, Default)]
 pub struct DpResult {
-    /// Fuel of the forward pass [g].
+    /// Fuel of the forward pass \[g\].
     pub m_fuel: f64,
-    /// Battery energy at the start and the end [J].
+    /// Battery energy at the start and the end \[J\].
     pub e_0: f64,
     pub e_end: f64,
     /// The input taken at each step.
     pub schedule: Vec<Input>,
-    /// Battery energy after each step [J].
+    /// Battery energy after each step \[J\].
     pub e_s: Vec<f64>,
     pub engine_starts: u32,
     /// Grid sizes: states and the mean number of inputs per step.
     pub n_states: usize,
     pub mean_inputs: f64,
-    /// Wall time of the two passes [s].
+    /// Wall time of the two passes \[s\].
     pub t_dp: f64,
     /// Bytes held by the input tables and the cost-to-go.
     pub bytes: usize,
 }
 
 impl DpResult {
-    /// The forward pass as a setpoint schedule for steps of `h` [s] from
-    /// `t_start` [s] (for a controller's `strategy = schedule`).
+    /// The forward pass as a setpoint schedule for steps of `h` \[s\] from
+    /// `t_start` \[s\] (for a controller's `strategy = schedule`).
     pub fn to_schedule(&self, t_start: f64, h: f64) -> Schedule {
         let rows = self
             .schedule
@@ -119,7 +119,7 @@ impl DpResult {
     }
 }
 
-/// The DP problem of `plant`'s vehicle on `cycle` with steps of `h` [s]:
+/// The DP problem of `plant`'s vehicle on `cycle` with steps of `h` \[s\]:
 /// the admissible inputs of every step on a grid of `opts.dp` (computed on
 /// `opts.threads` threads). Errors for the conventional vehicle (its
 /// benchmark is the QP of chapter 6).
@@ -305,7 +305,7 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
         .collect()
 }
 
-/// Solves `p` on a state grid of `opts.de` [J] (module doc).
+/// Solves `p` on a state grid of `opts.de` \[J\] (module doc).
 pub fn solve(p: &Problem, opts: &DpOptions) -> Result<DpResult, String> {
     let t0 = Instant::now();
     let n = p.h.len();
@@ -516,8 +516,8 @@ fn relax(
     }
 }
 
-/// The DP schedule replayed through `plant` on `cycle`: fuel [g] and the
-/// final battery energy [J] the plant reports.
+/// The DP schedule replayed through `plant` on `cycle`: fuel \[g\] and the
+/// final battery energy \[J\] the plant reports.
 pub fn replay(mut plant: Plant, cycle: &Cycle, h: f64, schedule: &[Input]) -> (f64, f64) {
     plant.auto_gear = !cycle.has_gear_schedule();
     let n = schedule.len();

@@ -33,12 +33,12 @@ use std::path::Path;
 /// The fuel curve of one road segment (5.6).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SegmentFit {
-    /// Start and end of the segment [s].
+    /// Start and end of the segment \[s\].
     pub t0: f64,
     pub t1: f64,
-    /// `[γ₂, γ₁, γ₀]` in [g/J², g/J, g].
+    /// `[γ₂, γ₁, γ₀]` in \[g/J², g/J, g\].
     pub gamma: [f64; 3],
-    /// Range of the battery energy exchange [J] (5.10).
+    /// Range of the battery energy exchange \[J\] (5.10).
     pub de_min: f64,
     pub de_max: f64,
     /// The `(ΔE_s [J], F [g])` points of the λ sweep.
@@ -46,7 +46,7 @@ pub struct SegmentFit {
 }
 
 impl SegmentFit {
-    /// `F^r(ΔE_s)` [g].
+    /// `F^r(ΔE_s)` \[g\].
     pub fn fuel(&self, de: f64) -> f64 {
         let [g2, g1, g0] = self.gamma;
         g2 * de * de + g1 * de + g0
@@ -146,8 +146,8 @@ fn fit_quadratic(points: &[(f64, f64)]) -> [f64; 3] {
 }
 
 /// The fuel curve of segment `[t0, t1]` of `cycle` (module doc) for
-/// `vehicle`, from ECMS runs at each of `lambdas` [g/J] with steps of `h`
-/// [s] starting at `soe_0`.
+/// `vehicle`, from ECMS runs at each of `lambdas` \[g/J\] with steps of `h`
+/// \[s\] starting at `soe_0`.
 #[allow(clippy::too_many_arguments)]
 pub fn fit_segment(
     vehicle: &Vehicle,
@@ -184,8 +184,8 @@ pub fn fit_segment(
     })
 }
 
-/// The energy schedule (5.7)–(5.11) over `fits` from `e_0` [J] within
-/// `[e_min, e_max]` [J]: `ΔE_s,r` [J] per segment.
+/// The energy schedule (5.7)–(5.11) over `fits` from `e_0` \[J\] within
+/// `[e_min, e_max]` \[J\]: `ΔE_s,r` \[J\] per segment.
 pub fn plan(fits: &[SegmentFit], e_0: f64, e_min: f64, e_max: f64) -> Result<Vec<f64>, String> {
     let m = fits.len();
     if m == 0 {
@@ -245,8 +245,8 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// (5.12)–(5.13) for the schedule `de` [J] of `fits` from `soe_0` with
-    /// a battery of `e_cap` [J].
+    /// (5.12)–(5.13) for the schedule `de` \[J\] of `fits` from `soe_0` with
+    /// a battery of `e_cap` \[J\].
     pub fn new(fits: &[SegmentFit], de: &[f64], soe_0: f64, e_cap: f64) -> Reference {
         let mut knots = vec![(fits.first().map_or(0.0, |f| f.t0), soe_0)];
         let mut soe = soe_0;

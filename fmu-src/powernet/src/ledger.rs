@@ -16,69 +16,69 @@
 //! chemical energy `E_fuel = h_f·m_fuel` and the engine loss
 //! `E_fuel − W_m` complete the picture from the tank.
 
-/// Powers of one step [W], held over the step of length `h`.
+/// Powers of one step \[W\], held over the step of length `h`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepFlows {
-    /// Engine fuel rate [g/s].
+    /// Engine fuel rate \[g/s\].
     pub fuel_rate: f64,
-    /// Engine shaft power `P_m` [W] (negative when the engine brakes).
+    /// Engine shaft power `P_m` \[W\] (negative when the engine brakes).
     pub p_m: f64,
-    /// Clutch slip loss [W] (manual gearbox below idle speed).
+    /// Clutch slip loss \[W\] (manual gearbox below idle speed).
     pub p_clutch_loss: f64,
-    /// Losses of the electric machines, generator or alternator [W].
+    /// Losses of the electric machines, generator or alternator \[W\].
     pub p_machine_loss: f64,
-    /// Battery terminal power `P_b` [W] (charging positive).
+    /// Battery terminal power `P_b` \[W\] (charging positive).
     pub p_b: f64,
-    /// Net internal battery power `P_s` [W] (2.11).
+    /// Net internal battery power `P_s` \[W\] (2.11).
     pub p_s: f64,
-    /// Electric load power delivered `P_L` [W].
+    /// Electric load power delivered `P_L` \[W\].
     pub p_l: f64,
-    /// Friction-brake power [W], ≥ 0.
+    /// Friction-brake power \[W\], ≥ 0.
     pub p_brake: f64,
-    /// Traction power the vehicle could not deliver [W], ≥ 0.
+    /// Traction power the vehicle could not deliver \[W\], ≥ 0.
     pub p_unmet: f64,
-    /// Load power that could not be supplied [W], ≥ 0.
+    /// Load power that could not be supplied \[W\], ≥ 0.
     pub p_unmet_load: f64,
 }
 
-/// Accumulated energies of a run [J] (fuel in g).
+/// Accumulated energies of a run \[J\] (fuel in g).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Ledger {
-    /// Fuel used `m_fuel` [g].
+    /// Fuel used `m_fuel` \[g\].
     pub m_fuel: f64,
-    /// Fuel chemical energy `h_f·m_fuel` [J].
+    /// Fuel chemical energy `h_f·m_fuel` \[J\].
     pub e_fuel: f64,
-    /// Engine shaft work `∫P_m dt` [J].
+    /// Engine shaft work `∫P_m dt` \[J\].
     pub w_m: f64,
-    /// Clutch slip losses [J].
+    /// Clutch slip losses \[J\].
     pub e_clutch_loss: f64,
-    /// Machine, generator and alternator losses [J].
+    /// Machine, generator and alternator losses \[J\].
     pub e_machine_loss: f64,
-    /// Battery losses `∫(P_b − P_s) dt` [J].
+    /// Battery losses `∫(P_b − P_s) dt` \[J\].
     pub e_battery_loss: f64,
-    /// Change of stored battery energy `ΔE_s = ∫P_s dt` [J] (2.11).
+    /// Change of stored battery energy `ΔE_s = ∫P_s dt` \[J\] (2.11).
     pub de_s: f64,
-    /// Electric load energy delivered [J].
+    /// Electric load energy delivered \[J\].
     pub e_loads: f64,
-    /// Wheel work for inertia `∫m·v·dv/dt dt` [J] (2.5).
+    /// Wheel work for inertia `∫m·v·dv/dt dt` \[J\] (2.5).
     pub e_inertia: f64,
-    /// Wheel work against air drag [J] (2.5).
+    /// Wheel work against air drag \[J\] (2.5).
     pub e_aero: f64,
-    /// Wheel work against rolling resistance [J] (2.5).
+    /// Wheel work against rolling resistance \[J\] (2.5).
     pub e_roll: f64,
-    /// Wheel work against the slope [J] (2.5).
+    /// Wheel work against the slope \[J\] (2.5).
     pub e_slope: f64,
-    /// Friction-brake energy [J].
+    /// Friction-brake energy \[J\].
     pub e_brake: f64,
-    /// Traction energy demanded but not delivered [J].
+    /// Traction energy demanded but not delivered \[J\].
     pub e_unmet: f64,
-    /// Load energy demanded but not supplied [J].
+    /// Load energy demanded but not supplied \[J\].
     pub e_unmet_load: f64,
 }
 
 impl Ledger {
-    /// Adds one step of length `h` [s]: flows from the plant, wheel work from
-    /// the drive train. `h_f` is the fuel's lower heating value [J/g].
+    /// Adds one step of length `h` \[s\]: flows from the plant, wheel work from
+    /// the drive train. `h_f` is the fuel's lower heating value \[J/g\].
     pub fn add(&mut self, h: f64, h_f: f64, f: &StepFlows, d: &crate::drivetrain::StepDemand) {
         let m = f.fuel_rate * h;
         self.m_fuel += m;
@@ -98,17 +98,17 @@ impl Ledger {
         self.e_unmet_load += f.p_unmet_load * h;
     }
 
-    /// Wheel work `∫P_d dt` [J].
+    /// Wheel work `∫P_d dt` \[J\].
     pub fn e_wheel(&self) -> f64 {
         self.e_inertia + self.e_aero + self.e_roll + self.e_slope
     }
 
-    /// Engine losses `E_fuel − W_m` [J].
+    /// Engine losses `E_fuel − W_m` \[J\].
     pub fn e_engine_loss(&self) -> f64 {
         self.e_fuel - self.w_m
     }
 
-    /// Where the engine work went, minus the engine work [J]: zero when the
+    /// Where the engine work went, minus the engine work \[J\]: zero when the
     /// power flow accounts for every joule.
     pub fn residual(&self) -> f64 {
         self.e_clutch_loss

@@ -6,7 +6,7 @@
 //! A step `[t, t + h]` is one quasi-static operating point.
 //!
 //! * **Demand.** The drive train's demand is the exact work of (2.5) over
-//!   the step, from the speed profile's pieces ([`DriveTrain::step`]); the
+//!   the step, from the speed profile's pieces ([`DriveTrain::step`](crate::drivetrain::DriveTrain::step)); the
 //!   step's mean demand `P_d = E_d/h` and mean speed `v̄ = distance/h` (which
 //!   gives the machine and engine speeds (2.3)) define the operating point;
 //!   the gear is the one engaged longest in the step.
@@ -44,7 +44,7 @@
 //! torque, else first gear (the thesis drives the NEDC's regulation schedule
 //! only; the rule is ours).
 
-/// Lowest engine speed the automatic gear choice shifts up to [rad/s] (1200 rpm).
+/// Lowest engine speed the automatic gear choice shifts up to \[rad/s\] (1200 rpm).
 pub const OMEGA_SHIFT: f64 = 1200.0 * std::f64::consts::PI / 30.0;
 
 use crate::drivetrain::{Segment, StepDemand};
@@ -60,12 +60,12 @@ use std::sync::Arc;
 pub struct Setpoints {
     /// Engine running `S` (3.11).
     pub engine_on: bool,
-    /// Machine 1 mechanical power [W]: alternator input `P_g` (conventional),
+    /// Machine 1 mechanical power \[W\]: alternator input `P_g` (conventional),
     /// generator input `P_mg` (S-HEV), ISG `P_em` (P-HEV), MG1 `P_em1` (S/P-HEV).
     pub p_em1: f64,
-    /// Machine 2 mechanical power [W]: MG2 `P_em` (S-HEV) or `P_em2` (S/P-HEV).
+    /// Machine 2 mechanical power \[W\]: MG2 `P_em` (S-HEV) or `P_em2` (S/P-HEV).
     pub p_em2: f64,
-    /// Flexible load power `P_L` [W] (used when the plant's loads are flexible).
+    /// Flexible load power `P_L` \[W\] (used when the plant's loads are flexible).
     pub p_l: f64,
 }
 
@@ -95,17 +95,17 @@ pub struct StepReport {
     pub flows: StepFlows,
     /// Whether the engine ran.
     pub engine_on: bool,
-    /// Engine torque `τ_m` [N·m] and speed `ω` [rad/s] (0 when off).
+    /// Engine torque `τ_m` \[N·m\] and speed `ω` \[rad/s\] (0 when off).
     pub tau_m: f64,
     pub omega_m: f64,
-    /// Applied machine powers, mechanical, generator-positive [W].
+    /// Applied machine powers, mechanical, generator-positive \[W\].
     pub p_em1: f64,
     pub p_em2: f64,
-    /// Their electric powers [W] (2.9); for the conventional vehicle `p_e1`
+    /// Their electric powers \[W\] (2.9); for the conventional vehicle `p_e1`
     /// is the alternator's output `P_e` (6.2).
     pub p_e1: f64,
     pub p_e2: f64,
-    /// Speed at the drive-train side of the machines `ω_d` [rad/s]: wheel
+    /// Speed at the drive-train side of the machines `ω_d` \[rad/s\]: wheel
     /// speed through the final drive and the engaged gear (2.3).
     pub omega_d: f64,
     /// Setpoints and limits that were clamped in this step ([`clamp`] flags).
@@ -116,11 +116,11 @@ pub struct StepReport {
 /// controller's measurement of the coming step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Preview {
-    /// Mean drive-train demand of the step `P_d` [W] (2.6).
+    /// Mean drive-train demand of the step `P_d` \[W\] (2.6).
     pub p_d: f64,
-    /// Mean speed [m/s].
+    /// Mean speed \[m/s\].
     pub v_mean: f64,
-    /// Drive-train side speed of the machines `ω_d` [rad/s] (2.3) at the
+    /// Drive-train side speed of the machines `ω_d` \[rad/s\] (2.3) at the
     /// mean speed in the step's gear (0 in neutral).
     pub omega_d: f64,
     /// The step's gear.
@@ -138,7 +138,7 @@ pub struct Plant {
     /// Whether the plant chooses the gear of a manual gearbox itself (the
     /// cycle has no gear schedule) instead of taking the segments' gears.
     pub auto_gear: bool,
-    /// Stored battery energy `E_s` [J] (2.11).
+    /// Stored battery energy `E_s` \[J\] (2.11).
     pub e_s: f64,
     pub ledger: Ledger,
     /// Number of clamped setpoints and limits so far.
@@ -157,7 +157,7 @@ struct Outcome {
     p_em2: f64,
     p_e1: f64,
     p_e2: f64,
-    /// Power the powertrain delivers to the wheels (negative: absorbs) [W].
+    /// Power the powertrain delivers to the wheels (negative: absorbs) \[W\].
     p_wheels: f64,
     p_clutch_loss: f64,
     p_machine_loss: f64,
@@ -171,12 +171,12 @@ struct Outcome {
 /// Per-step quantities every class uses.
 struct Ctx {
     /// Share of it the powertrain handles (all of a traction demand,
-    /// `regen_fraction` of a braking one) [W].
+    /// `regen_fraction` of a braking one) \[W\].
     p_pt: f64,
-    /// Battery terminal power bounds for this step [W].
+    /// Battery terminal power bounds for this step \[W\].
     p_b_lo: f64,
     p_b_hi: f64,
-    /// Load power asked for [W].
+    /// Load power asked for \[W\].
     p_l: f64,
 }
 
@@ -226,7 +226,7 @@ fn limit(
     y
 }
 
-/// Loads when the electric `supply` [W] and the battery's least power
+/// Loads when the electric `supply` \[W\] and the battery's least power
 /// `p_b_lo` cannot carry `p_l`: returns (load delivered, battery power,
 /// load short). The battery is then exactly at its bound, so an empty
 /// battery is never drawn below empty by rounding.
@@ -278,7 +278,7 @@ impl Plant {
         self.e_s / self.vehicle.battery.e_cap
     }
 
-    /// Battery terminal power bounds for a step of `h` [s]: the power limits
+    /// Battery terminal power bounds for a step of `h` \[s\]: the power limits
     /// and the SOE limits reached at the end of the step.
     fn p_b_bounds(&self, h: f64) -> (f64, f64) {
         let b = &self.vehicle.battery;
@@ -378,7 +378,7 @@ impl Plant {
         report
     }
 
-    /// The share of a demand the powertrain handles [W]: all of a traction
+    /// The share of a demand the powertrain handles \[W\]: all of a traction
     /// demand, `regen_fraction` of a braking one (3.49), (3.72), (3.105).
     pub fn powertrain_share(&self, p_d: f64) -> f64 {
         if p_d < 0.0 {
@@ -388,7 +388,7 @@ impl Plant {
         }
     }
 
-    /// Battery terminal power bounds for a step of `h` [s] from the current
+    /// Battery terminal power bounds for a step of `h` \[s\] from the current
     /// state of energy (public for control models).
     pub fn battery_bounds(&self, h: f64) -> (f64, f64) {
         self.p_b_bounds(h)
@@ -437,7 +437,7 @@ impl Plant {
         gen.p_g(p_m) + mg2.p_e_of_p_em(p_em2) - p_l
     }
 
-    /// Drive-train side speed for the step's gear [rad/s] (`None` in neutral).
+    /// Drive-train side speed for the step's gear \[rad/s\] (`None` in neutral).
     fn gear_speed(&self, d: &StepDemand) -> Option<f64> {
         let dt = &self.vehicle.drivetrain;
         let ratio = if dt.g_r.len() == 1 {
@@ -448,7 +448,7 @@ impl Plant {
         ratio.map(|r| dt.omega(d.v_mean, r))
     }
 
-    /// Drive-train side speed of the machines in a step [rad/s] (`None` in
+    /// Drive-train side speed of the machines in a step \[rad/s\] (`None` in
     /// neutral): (2.3) at the step's mean speed in its gear.
     pub fn gear_speed_of(&self, d: &StepDemand) -> Option<f64> {
         self.gear_speed(d)
@@ -832,7 +832,7 @@ impl Plant {
         o
     }
 
-    /// Fuel of the run so far [g].
+    /// Fuel of the run so far \[g\].
     pub fn m_fuel(&self) -> f64 {
         self.ledger.m_fuel
     }

@@ -48,9 +48,9 @@ pub struct QpOptions {
     /// Prediction horizon `N_p` in periods; `None`: the whole cycle at once.
     pub horizon: Option<usize>,
     /// PDM: the average power the flexible load must take above `P_L,min`
-    /// [W]; 0: PSM (the loads take `P_L`).
+    /// \[W\]; 0: PSM (the loads take `P_L`).
     pub pdm_extra: f64,
-    /// `E_s,ref` [J] of the end point (6.27); `None`: `E_s(0)`.
+    /// `E_s,ref` \[J\] of the end point (6.27); `None`: `E_s(0)`.
     pub e_ref: Option<f64>,
 }
 
@@ -67,13 +67,13 @@ impl Default for QpOptions {
 /// The result of a QP or MPC run through the plant.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct QpResult {
-    /// Fuel the plant used [g] and the fuel the (first) QP predicted [g].
+    /// Fuel the plant used \[g\] and the fuel the (first) QP predicted \[g\].
     pub m_fuel: f64,
     pub m_fuel_predicted: f64,
     /// State of energy at the start and the end (fractions).
     pub soe_0: f64,
     pub soe_end: f64,
-    /// Mean load power [W].
+    /// Mean load power \[W\].
     pub p_l_mean: f64,
     /// Setpoints applied per period.
     pub setpoints: Vec<Setpoints>,
@@ -81,7 +81,7 @@ pub struct QpResult {
     /// got the baseline setpoints).
     pub solves: usize,
     pub failures: usize,
-    /// Wall time of the solves [s].
+    /// Wall time of the solves \[s\].
     pub t_solve: f64,
 }
 
@@ -90,11 +90,11 @@ pub struct QpResult {
 struct Period {
     h: f64,
     omega: f64,
-    /// Fuel slope against alternator input [g/J] and the fuel rate at no
-    /// alternator input [g/s] (6.16): `ṁ ≈ α₀ + α₁·P_g`.
+    /// Fuel slope against alternator input \[g/J\] and the fuel rate at no
+    /// alternator input \[g/s\] (6.16): `ṁ ≈ α₀ + α₁·P_g`.
     alpha_1: f64,
     alpha_0: f64,
-    /// (6.17): [γ₂, γ₁, γ₀].
+    /// (6.17): \[γ₂, γ₁, γ₀\].
     gamma: [f64; 3],
     p_e_max: f64,
 }
@@ -145,12 +145,12 @@ impl Triplets {
     }
 }
 
-/// Fuel of 1 kJ of `P_a` where nothing else costs [g/kJ·s].
+/// Fuel of 1 kJ of `P_a` where nothing else costs \[g/kJ·s\].
 const EPIGRAPH_WEIGHT: f64 = 1e-9;
 
-/// The QP over `periods` from battery energy `e_0` [J] to `e_ref` [J];
-/// `load_credit` [J]: what the flexible load took above `P̄_L` so far.
-/// Returns `x` (kW) and the predicted fuel [g], or `None` when the solver
+/// The QP over `periods` from battery energy `e_0` \[J\] to `e_ref` \[J\];
+/// `load_credit` \[J\]: what the flexible load took above `P̄_L` so far.
+/// Returns `x` (kW) and the predicted fuel \[g\], or `None` when the solver
 /// finds no solution.
 #[allow(clippy::too_many_arguments)]
 fn solve_window(
@@ -261,7 +261,7 @@ fn solve_window(
     Some((x, solver.solution.obj_val + constant))
 }
 
-/// The periods of `cycle` with steps of `h` [s] and their reduced models,
+/// The periods of `cycle` with steps of `h` \[s\] and their reduced models,
 /// from the plant model (at its present state of energy).
 fn periods(plant: &Plant, cycle: &Cycle, h: f64) -> (Vec<Period>, Vec<StepDemand>) {
     let alt = plant.vehicle().alternator.as_ref().expect("validated");
@@ -310,7 +310,7 @@ fn periods(plant: &Plant, cycle: &Cycle, h: f64) -> (Vec<Period>, Vec<StepDemand
 }
 
 /// The QP (`horizon: None`) or MPC strategy for the conventional `plant` on
-/// `cycle` with periods of `h` [s], run through the plant (module doc).
+/// `cycle` with periods of `h` \[s\], run through the plant (module doc).
 pub fn run(mut plant: Plant, cycle: &Cycle, h: f64, opts: &QpOptions) -> Result<QpResult, String> {
     if plant.vehicle().class != VehicleClass::Conventional {
         return Err("the QP of chapter 6 is defined for the conventional vehicle".into());

@@ -22,7 +22,7 @@ use std::path::Path;
 /// A setpoint schedule.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Schedule {
-    /// Row times [s].
+    /// Row times \[s\].
     t: Vec<f64>,
     sp: Vec<Setpoints>,
     /// Whether the rows give the load power.
@@ -120,7 +120,7 @@ impl Schedule {
         })
     }
 
-    /// The setpoints at time `t` [s]; the load power is `p_l` [W] unless
+    /// The setpoints at time `t` \[s\]; the load power is `p_l` \[W\] unless
     /// the schedule sets it.
     pub fn at(&self, t: f64, p_l: f64) -> Setpoints {
         let tol = 1e-9 * t.abs().max(1.0);

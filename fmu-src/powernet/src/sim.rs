@@ -10,22 +10,22 @@ use crate::strategy::{Controller, Measurement, Mode};
 /// Results of one run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunResult {
-    /// Fuel used [g].
+    /// Fuel used \[g\].
     pub m_fuel: f64,
     /// State of energy at the start and the end (fractions).
     pub soe_0: f64,
     pub soe_end: f64,
-    /// Mean of the λ used over the run [g/J].
+    /// Mean of the λ used over the run \[g/J\].
     pub lambda_mean: f64,
     /// Fuel corrected to the initial SOE with the mean λ (SPEC §4):
-    /// `m_corr = m − λ̄·(E_s(T) − E_s(0))` [g].
+    /// `m_corr = m − λ̄·(E_s(T) − E_s(0))` \[g\].
     pub m_fuel_corrected: f64,
-    /// Traction energy not delivered [J].
+    /// Traction energy not delivered \[J\].
     pub e_unmet: f64,
-    /// The controller's expected fuel and `∫P_s dt` over the run [g, J].
+    /// The controller's expected fuel and `∫P_s dt` over the run \[g, J\].
     pub m_fuel_expected: f64,
     pub e_s_expected: f64,
-    /// `ΔE_s` the plant stored [J].
+    /// `ΔE_s` the plant stored \[J\].
     pub de_s: f64,
     /// Steps per mode, indexed by `Mode as usize - 1`.
     pub modes: [usize; 6],
@@ -33,17 +33,17 @@ pub struct RunResult {
     pub ledger_residual: f64,
     /// Times the engine started.
     pub engine_starts: usize,
-    /// Electric load energy delivered [J].
+    /// Electric load energy delivered \[J\].
     pub e_loads: f64,
 }
 
-/// Runs `controller` on `plant` over `cycle` with step `h` [s] and a fixed
+/// Runs `controller` on `plant` over `cycle` with step `h` \[s\] and a fixed
 /// `soe_ref`.
 pub fn run(plant: Plant, controller: Controller, cycle: &Cycle, h: f64, soe_ref: f64) -> RunResult {
     run_with_reference(plant, controller, cycle, h, &|_| soe_ref)
 }
 
-/// [`run`] with `SOE_ref` a function of time [s] (e.g. the e-horizon's
+/// [`run`] with `SOE_ref` a function of time \[s\] (e.g. the e-horizon's
 /// [`crate::ehorizon::Reference`]), read at the start of each step.
 pub fn run_with_reference(
     mut plant: Plant,
@@ -100,13 +100,13 @@ pub fn run_with_reference(
 /// The result of the λ* search.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LambdaStar {
-    /// λ* [g/J]: the last midpoint, or within the bracketing pair.
+    /// λ* \[g/J\]: the last midpoint, or within the bracketing pair.
     pub lambda: f64,
     /// The run at λ*.
     pub run: RunResult,
     /// Where SOE(T) jumps with λ and no λ ends within the tolerance: the
     /// bracketing pair `(λ_lo, λ_hi)` with their runs, and the fuel
-    /// interpolated linearly in ΔE_s to ΔE_s = 0 [g].
+    /// interpolated linearly in ΔE_s to ΔE_s = 0 \[g\].
     pub bracket: Option<(f64, RunResult, f64, RunResult, f64)>,
     /// Bisection steps taken.
     pub iterations: usize,
@@ -188,7 +188,7 @@ pub const MODE_NAMES: [&str; 6] = ["BL", "MO", "MA", "C", "PSM", "R"];
 
 impl RunResult {
     /// Fills in the results the plant holds at the end of a run, with the
-    /// time integral of λ [g·s/J] over the run's duration [s].
+    /// time integral of λ \[g·s/J\] over the run's duration \[s\].
     pub fn close(&mut self, plant: &Plant, lambda_integral: f64, duration: f64) {
         let l = &plant.ledger;
         self.m_fuel = l.m_fuel;

@@ -51,7 +51,7 @@ impl VehicleClass {
 pub struct EngineSpec {
     /// The base map: `saturn_1_9` (ADVISOR Saturn 1.9 L, `data/engine/`).
     pub map: String,
-    /// Maximum power the base map is scaled to in torque [W].
+    /// Maximum power the base map is scaled to in torque \[W\].
     pub p_max: f64,
 }
 
@@ -59,11 +59,11 @@ pub struct EngineSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Loads {
-    /// Load power when no setpoint says otherwise `P_L` [W] (Table 4.1: 645 W).
+    /// Load power when no setpoint says otherwise `P_L` \[W\] (Table 4.1: 645 W).
     pub p_l: f64,
-    /// Least power a flexible load may take `P_L,min` [W] (6.13).
+    /// Least power a flexible load may take `P_L,min` \[W\] (6.13).
     pub p_l_min: f64,
-    /// Most power a flexible load may take `P_L,max` [W] (6.13).
+    /// Most power a flexible load may take `P_L,max` \[W\] (6.13).
     pub p_l_max: f64,
 }
 

@@ -25,17 +25,17 @@ pub enum BuiltinCycle {
     Hwfet,
     /// The mountain trip of thesis 5.3: the first 585 s of the NEDC uphill
     /// at +3°, then 513 s at 32 km/h downhill at −3° (module doc of
-    /// [`mountain_trip`]).
+    /// `mountain_trip`).
     MountainTrip,
 }
 
-/// End of the uphill part of the mountain trip [s] (thesis 5.3).
+/// End of the uphill part of the mountain trip \[s\] (thesis 5.3).
 pub const MOUNTAIN_UPHILL_END: f64 = 585.0;
-/// End of the mountain trip [s]: 513 s downhill.
+/// End of the mountain trip \[s\]: 513 s downhill.
 pub const MOUNTAIN_END: f64 = 1098.0;
-/// Road slope of the mountain trip's parts [rad] (±3°).
+/// Road slope of the mountain trip's parts \[rad\] (±3°).
 pub const MOUNTAIN_SLOPE: f64 = 3.0 * std::f64::consts::PI / 180.0;
-/// Speed of the downhill part [m/s] (32 km/h).
+/// Speed of the downhill part \[m/s\] (32 km/h).
 pub const MOUNTAIN_DOWNHILL_SPEED: f64 = 32.0 / 3.6;
 
 impl BuiltinCycle {

@@ -3,7 +3,7 @@
 //! A [`Cycle`] is a table of points `(t_k, v_k, α_k, gear_k)`:
 //!
 //! * the speed `v` \[m/s\] is linear in time between neighbouring points, so the
-//!   acceleration `a` [m/s²] is constant on each segment `[t_k, t_{k+1})`;
+//!   acceleration `a` \[m/s²\] is constant on each segment `[t_k, t_{k+1})`;
 //! * the slope angle `α` \[rad\] and the gear are piecewise constant: the values
 //!   of point `k` apply on `[t_k, t_{k+1})`;
 //! * everything is *right-continuous*: at a point `t_k` the sample takes the
@@ -98,7 +98,7 @@ pub struct Cycle {
     alpha: Vec<f64>,
     /// Manual gear on `[t_k, t_{k+1})`, 0 = neutral / no schedule.
     gear: Vec<i32>,
-    /// Acceleration of segment `[t_k, t_{k+1})` [m/s²]; one less than points.
+    /// Acceleration of segment `[t_k, t_{k+1})` \[m/s²\]; one less than points.
     accel: Vec<f64>,
     /// Distance driven from `t_0` to `t_k` \[m\].
     dist: Vec<f64>,
@@ -109,7 +109,7 @@ pub struct Cycle {
 pub struct CycleSample {
     /// Vehicle speed \[m/s\].
     pub v: f64,
-    /// Acceleration [m/s²]: slope of the speed segment that contains `t`
+    /// Acceleration \[m/s²\]: slope of the speed segment that contains `t`
     /// (right-continuous: at a point, the segment that starts there); 0
     /// outside the cycle and at its end.
     pub a: f64,

@@ -16,7 +16,7 @@ const FEASIBLE_TOL: f64 = 1e-12;
 ///
 /// The minimum at each table power is exact for the bilinear map (up to
 /// rounding): along the hyperbola τ = P_m / ω the bilinear map is, inside one
-/// grid cell, f = A + B ω + C / ω, so the search splits [ω_idle, ω_max] at the
+/// grid cell, f = A + B ω + C / ω, so the search splits \[ω_idle, ω_max\] at the
 /// grid speeds, at the crossings ω = P_m / τ_j of the torque grid lines and at
 /// the crossings of the max-torque curve, and on every feasible piece
 /// evaluates both ends, the middle and the stationary point ω = √(C/B).
@@ -24,9 +24,9 @@ const FEASIBLE_TOL: f64 = 1e-12;
 pub struct ELine {
     /// Table powers P_m,k \[W\]: k·dp, the last one P_max.
     pub(super) p: Vec<f64>,
-    /// E-line speed ω_k [rad/s] at `p[k]`.
+    /// E-line speed ω_k \[rad/s\] at `p[k]`.
     pub(super) omega: Vec<f64>,
-    /// E-line fuel rate f_eline(P_m,k) [g/s] (3.10).
+    /// E-line fuel rate f_eline(P_m,k) \[g/s\] (3.10).
     pub(super) fuel: Vec<f64>,
     /// Table step dp \[W\].
     pub(super) dp: f64,
@@ -34,7 +34,7 @@ pub struct ELine {
     pub(super) map: EngineMap,
 }
 
-/// One segment Ω_i = [P_m,i, P_m,i+1] of the piece-wise affine fit
+/// One segment Ω_i = \[P_m,i, P_m,i+1\] of the piece-wise affine fit
 /// f(P_m) ≈ f_i + λ_i P_m (3.15)–(3.16).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AffineSegment {
@@ -42,14 +42,14 @@ pub struct AffineSegment {
     pub p_lo: f64,
     /// Upper bound P_m,i+1 \[W\].
     pub p_hi: f64,
-    /// Fuel offset f_i [g/s]: the affine function at P_m = 0 (3.15).
+    /// Fuel offset f_i \[g/s\]: the affine function at P_m = 0 (3.15).
     pub f_i: f64,
-    /// Incremental cost λ_i [g/J] (3.14), slope of the segment.
+    /// Incremental cost λ_i \[g/J\] (3.14), slope of the segment.
     pub lambda_i: f64,
 }
 
 impl AffineSegment {
-    /// f_i + λ_i P_m [g/s] at power `p_m` \[W\] (no range check).
+    /// f_i + λ_i P_m \[g/s\] at power `p_m` \[W\] (no range check).
     pub fn fuel_rate(&self, p_m: f64) -> f64 {
         self.f_i + self.lambda_i * p_m
     }
@@ -121,16 +121,16 @@ impl ELine {
         (k, (p - self.p[k]) / (self.p[k + 1] - self.p[k]), p)
     }
 
-    /// f_eline(P_m) (3.10) [g/s]: linear interpolation in the table; `p_m`
-    /// \[W\] is clamped to [0, P_max] (NaN → 0). No allocation.
+    /// f_eline(P_m) (3.10) \[g/s\]: linear interpolation in the table; `p_m`
+    /// \[W\] is clamped to \[0, P_max\] (NaN → 0). No allocation.
     #[inline]
     pub fn fuel_rate(&self, p_m: f64) -> f64 {
         let (k, t, _) = self.segment(p_m);
         lerp(self.fuel[k], self.fuel[k + 1], t)
     }
 
-    /// (τ_m [N·m], ω [rad/s]) on the e-line at power `p_m` \[W\] (clamped to
-    /// [0, P_max], NaN → 0): ω interpolated linearly in the table and
+    /// (τ_m \[N·m\], ω \[rad/s\]) on the e-line at power `p_m` \[W\] (clamped to
+    /// \[0, P_max\], NaN → 0): ω interpolated linearly in the table and
     /// τ = P_m / ω, so τ·ω = P_m, and τ ≤ τ_max(ω) (up to a relative 10⁻¹²
     /// of rounding where the e-line runs on the max-torque curve). Where the
     /// interpolated ω would violate the max-torque curve (between two table
@@ -149,8 +149,8 @@ impl ELine {
         }
     }
 
-    /// λ(P_m) = ∂f_eline/∂P_m (3.14) [g/J]: slope of the table segment that
-    /// contains `p_m` \[W\] (clamped to [0, P_max]; right-continuous at the
+    /// λ(P_m) = ∂f_eline/∂P_m (3.14) \[g/J\]: slope of the table segment that
+    /// contains `p_m` \[W\] (clamped to \[0, P_max\]; right-continuous at the
     /// table points, the last segment at P_max).
     #[inline]
     pub fn lambda(&self, p_m: f64) -> f64 {
@@ -173,12 +173,12 @@ impl ELine {
         &self.p
     }
 
-    /// E-line speeds ω_k [rad/s] at the table powers.
+    /// E-line speeds ω_k \[rad/s\] at the table powers.
     pub fn speeds(&self) -> &[f64] {
         &self.omega
     }
 
-    /// E-line fuel rates f_eline(P_m,k) [g/s] at the table powers.
+    /// E-line fuel rates f_eline(P_m,k) \[g/s\] at the table powers.
     pub fn fuel_rates(&self) -> &[f64] {
         &self.fuel
     }
@@ -256,7 +256,7 @@ impl ELine {
         segments
     }
 
-    /// Root-mean-square error [g/s] of a piece-wise affine fit over the table
+    /// Root-mean-square error \[g/s\] of a piece-wise affine fit over the table
     /// points (each point evaluated with the first segment that contains it;
     /// points outside every segment count with the nearest one). NaN for no
     /// segments.
@@ -284,7 +284,7 @@ impl ELine {
     }
 }
 
-/// The e-line point (ω [rad/s], f [g/s]) at power `p` > 0 \[W\]: the minimum of
+/// The e-line point (ω \[rad/s\], f \[g/s\]) at power `p` > 0 \[W\]: the minimum of
 /// f(p | ω) over the feasible speeds, exact for the bilinear map (see
 /// [`ELine`]). `bp` is scratch space for the breakpoints.
 fn best_speed(map: &EngineMap, p: f64, bp: &mut Vec<f64>) -> (f64, f64) {

@@ -2,8 +2,8 @@
 //! (3.6), the e-line (3.8)–(3.10) with its incremental cost λ (3.14) and the
 //! piece-wise affine fit (3.15)–(3.17).
 //!
-//! SI units inside: ω [rad/s], τ_m [N·m], P_m = τ_m ω \[W\], fuel rate f [g/s],
-//! λ [g/J]. τ_m > 0 drives the crankshaft, τ_m < 0 drags the engine.
+//! SI units inside: ω \[rad/s\], τ_m \[N·m\], P_m = τ_m ω \[W\], fuel rate f \[g/s\],
+//! λ \[g/J\]. τ_m > 0 drives the crankshaft, τ_m < 0 drags the engine.
 //!
 //! # Data
 //!
@@ -24,7 +24,7 @@
 //!    which is exactly the thesis' "fuel offset" picture; the result is
 //!    positive at all 12 speeds and rises with speed as friction does, so no
 //!    alternative was needed (the loader reports an error if it ever is not
-//!    positive). Values [g/s], raw map | 100 kW map:
+//!    positive). Values \[g/s\], raw map | 100 kW map:
 //!
 //!    | rpm | 800 (idle) | 1000 | 1500 | 2000 | 3000 | 4000 | 5000 | 6000 |
 //!    |---|---|---|---|---|---|---|---|---|
@@ -60,7 +60,7 @@
 //!    grid torque 171.6 N·m, so no feasible point is beyond the grid (torque
 //!    scaling keeps that); the code would extrapolate linearly from the last
 //!    two columns. Clamping, for every finite or non-finite input: ω to
-//!    [ω_idle, ω_max] (NaN → ω_idle), τ to [τ_drag(ω), τ_max(ω)] (NaN → 0),
+//!    \[ω_idle, ω_max\] (NaN → ω_idle), τ to \[τ_drag(ω), τ_max(ω)\] (NaN → 0),
 //!    power NaN → 0; every evaluation returns a finite value ≥ 0. Callers
 //!    check limits themselves ([`EngineMap::tau_max`],
 //!    [`EngineMap::is_feasible`], …).
@@ -81,7 +81,7 @@
 //! bilinear map (see its doc), and gives f_eline(P_m) (3.10), the operating
 //! point and λ(P_m) (3.14). On the 100 kW map (dp = 100 W): λ = 7.15·10⁻⁵,
 //! 6.80·10⁻⁵ and 9.46·10⁻⁵ g/J at 10, 30 and 60 kW (λ·h_f = 3.2, 3.0, 4.2),
-//! λ ∈ [5.3·10⁻⁵, 1.02·10⁻⁴] g/J over 5..80 kW. The 3-segment fit
+//! λ ∈ \[5.3·10⁻⁵, 1.02·10⁻⁴\] g/J over 5..80 kW. The 3-segment fit
 //! ([`ELine::affine_fit`]) is 0..19.7 kW: f₁ = 0.141 g/s,
 //! λ₁ = 6.34·10⁻⁵ g/J; 19.7..52.2 kW: f₂ = −0.009 g/s, λ₂ = 6.84·10⁻⁵ g/J;
 //! 52.2..100 kW: f₃ = −1.367 g/s, λ₃ = 9.44·10⁻⁵ g/J (rms error 0.016 g/s),
@@ -103,7 +103,7 @@ use std::path::Path;
 
 pub use eline::{AffineSegment, ELine};
 
-/// Lower heating value of gasoline h_f [J/g] (thesis 2.1.1: 44.5 kJ/g).
+/// Lower heating value of gasoline h_f \[J/g\] (thesis 2.1.1: 44.5 kJ/g).
 pub const H_F: f64 = 44_500.0;
 
 /// Idle speed of the engine \[rpm\] (see the module doc, choice 2).
@@ -122,8 +122,8 @@ pub const ADVISOR_FILE: &str = "FC_SI95.m";
 /// rpm → rad/s.
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
-/// Engine efficiency η_ice = P_m / (h_f · f) [-] (thesis (2.2), (3.7)) for the
-/// crankshaft power `p_m` \[W\] and the fuel rate `fuel_rate` [g/s].
+/// Engine efficiency η_ice = P_m / (h_f · f) \[-\] (thesis (2.2), (3.7)) for the
+/// crankshaft power `p_m` \[W\] and the fuel rate `fuel_rate` \[g/s\].
 ///
 /// Returns 0 when `fuel_rate` is not positive or an input is not finite (no
 /// fuel, no efficiency: e.g. fuel cut-off). Negative power with positive fuel
@@ -149,7 +149,7 @@ impl fmt::Display for MapError {
 
 impl std::error::Error for MapError {}
 
-/// Static fuel map of a combustion engine: f(τ_m, ω) [g/s] (thesis 2.1.1),
+/// Static fuel map of a combustion engine: f(τ_m, ω) \[g/s\] (thesis 2.1.1),
 /// scaled in torque.
 ///
 /// Invariants (checked by the loader): at least 2 speeds and 2 torques, both
@@ -158,38 +158,38 @@ impl std::error::Error for MapError {}
 /// `[ω_idle, ω_max]`.
 #[derive(Clone, Debug)]
 pub struct EngineMap {
-    /// Speed grid ω_i [rad/s], strictly increasing.
+    /// Speed grid ω_i \[rad/s\], strictly increasing.
     speeds: Vec<f64>,
-    /// Torque grid τ_j [N·m], strictly increasing; `torques[0] = 0` is the
+    /// Torque grid τ_j \[N·m\], strictly increasing; `torques[0] = 0` is the
     /// extrapolated zero-torque column.
     torques: Vec<f64>,
-    /// Fuel rate f(τ_j, ω_i) [g/s], row-major: `fuel[i * torques.len() + j]`.
+    /// Fuel rate f(τ_j, ω_i) \[g/s\], row-major: `fuel[i * torques.len() + j]`.
     fuel: Vec<f64>,
-    /// Speeds of the max-torque curve [rad/s], strictly increasing.
+    /// Speeds of the max-torque curve \[rad/s\], strictly increasing.
     tmax_speeds: Vec<f64>,
-    /// Max torque τ_max at `tmax_speeds` [N·m] (linear in between).
+    /// Max torque τ_max at `tmax_speeds` \[N·m\] (linear in between).
     tmax: Vec<f64>,
-    /// Closed-throttle coefficient k_ct [N·m] of
+    /// Closed-throttle coefficient k_ct \[N·m\] of
     /// τ_drag(ω) = −k_ct · (9 x² + 14 x), x = ω / ω_ref (ADVISOR `fc_ct_trq`).
     k_ct: f64,
-    /// Reference speed ω_ref of the closed-throttle correlation [rad/s]
+    /// Reference speed ω_ref of the closed-throttle correlation \[rad/s\]
     /// (`max(fc_map_spd)`).
     omega_ct_ref: f64,
-    /// Idle speed ω_idle [rad/s], lower end of the operating range.
+    /// Idle speed ω_idle \[rad/s\], lower end of the operating range.
     omega_idle: f64,
-    /// Maximum speed ω_max [rad/s], upper end of the operating range.
+    /// Maximum speed ω_max \[rad/s\], upper end of the operating range.
     omega_max: f64,
-    /// Maximum power P_max = max τ_max(ω)·ω over [ω_idle, ω_max] \[W\].
+    /// Maximum power P_max = max τ_max(ω)·ω over \[ω_idle, ω_max\] \[W\].
     p_max: f64,
-    /// Speed at which P_max is reached [rad/s].
+    /// Speed at which P_max is reached \[rad/s\].
     omega_p_max: f64,
-    /// Torque (and fuel) scale factor relative to the loaded map [-].
+    /// Torque (and fuel) scale factor relative to the loaded map \[-\].
     torque_scale: f64,
 }
 
 /// Interval `k` (with `xs[k] <= x < xs[k+1]`, clamped to the first and last
 /// interval) and the fraction `(x − xs[k]) / (xs[k+1] − xs[k])`, which is
-/// outside [0, 1] when `x` is outside the grid (linear extrapolation).
+/// outside \[0, 1\] when `x` is outside the grid (linear extrapolation).
 /// Needs `xs.len() >= 2`.
 #[inline]
 fn locate(xs: &[f64], x: f64) -> (usize, f64) {
@@ -428,12 +428,12 @@ impl EngineMap {
         Ok(map)
     }
 
-    /// Fuel rate f(τ_m, ω) [g/s] (thesis 2.1.1) at crankshaft torque `tau`
-    /// [N·m] and speed `omega` [rad/s].
+    /// Fuel rate f(τ_m, ω) \[g/s\] (thesis 2.1.1) at crankshaft torque `tau`
+    /// \[N·m\] and speed `omega` \[rad/s\].
     ///
     /// Defined for every input; callers check the limits themselves:
-    /// * ω is clamped to [ω_idle, ω_max] (NaN counts as ω_idle);
-    /// * τ is clamped to [τ_drag(ω), τ_max(ω)] (NaN counts as 0, idling);
+    /// * ω is clamped to \[ω_idle, ω_max\] (NaN counts as ω_idle);
+    /// * τ is clamped to \[τ_drag(ω), τ_max(ω)\] (NaN counts as 0, idling);
     /// * τ ≥ 0: bilinear interpolation on the (ω, τ) grid with the added
     ///   zero-torque column;
     /// * τ_drag(ω) ≤ τ < 0: linear from f(0, ω) at τ = 0 to 0 at τ_drag
@@ -472,7 +472,7 @@ impl EngineMap {
         lerp(row(i), row(i + 1), u)
     }
 
-    /// ω clamped to [ω_idle, ω_max], NaN → ω_idle.
+    /// ω clamped to \[ω_idle, ω_max\], NaN → ω_idle.
     #[inline]
     fn clamp_omega(&self, omega: f64) -> f64 {
         if omega.is_nan() {
@@ -482,68 +482,68 @@ impl EngineMap {
         }
     }
 
-    /// τ_max(ω) [N·m] for ω already in the operating range.
+    /// τ_max(ω) \[N·m\] for ω already in the operating range.
     #[inline]
     fn tau_max_clamped(&self, w: f64) -> f64 {
         let (k, t) = locate(&self.tmax_speeds, w);
         lerp(self.tmax[k], self.tmax[k + 1], t)
     }
 
-    /// τ_drag(ω) [N·m] for ω already in the operating range.
+    /// τ_drag(ω) \[N·m\] for ω already in the operating range.
     #[inline]
     fn tau_drag_clamped(&self, w: f64) -> f64 {
         let x = w / self.omega_ct_ref;
         -self.k_ct * (9.0 * x * x + 14.0 * x)
     }
 
-    /// Maximum torque τ_max(ω) [N·m]: the max-torque curve, linear between
-    /// its points; ω clamped to [ω_idle, ω_max] (NaN → ω_idle).
+    /// Maximum torque τ_max(ω) \[N·m\]: the max-torque curve, linear between
+    /// its points; ω clamped to \[ω_idle, ω_max\] (NaN → ω_idle).
     pub fn tau_max(&self, omega: f64) -> f64 {
         self.tau_max_clamped(self.clamp_omega(omega))
     }
 
-    /// Drag (fuel cut-off, closed-throttle) torque τ_drag(ω) < 0 [N·m]
+    /// Drag (fuel cut-off, closed-throttle) torque τ_drag(ω) < 0 \[N·m\]
     /// (thesis 2.1.1, Fig. 2.3): ADVISOR's correlation
     /// τ_drag = −k_ct (9 x² + 14 x), x = ω / ω_max, scaled with the map;
-    /// ω clamped to [ω_idle, ω_max] (NaN → ω_idle).
+    /// ω clamped to \[ω_idle, ω_max\] (NaN → ω_idle).
     pub fn tau_drag(&self, omega: f64) -> f64 {
         self.tau_drag_clamped(self.clamp_omega(omega))
     }
 
-    /// Idle speed ω_idle [rad/s] ([`IDLE_SPEED_RPM`]).
+    /// Idle speed ω_idle \[rad/s\] ([`IDLE_SPEED_RPM`]).
     pub fn omega_idle(&self) -> f64 {
         self.omega_idle
     }
 
-    /// Maximum speed ω_max [rad/s] (top of the map's speed grid).
+    /// Maximum speed ω_max \[rad/s\] (top of the map's speed grid).
     pub fn omega_max(&self) -> f64 {
         self.omega_max
     }
 
-    /// Maximum power P_max = max τ_max(ω)·ω over [ω_idle, ω_max] \[W\].
+    /// Maximum power P_max = max τ_max(ω)·ω over \[ω_idle, ω_max\] \[W\].
     pub fn p_max(&self) -> f64 {
         self.p_max
     }
 
-    /// Speed at which [`EngineMap::p_max`] is reached [rad/s].
+    /// Speed at which [`EngineMap::p_max`] is reached \[rad/s\].
     pub fn omega_at_p_max(&self) -> f64 {
         self.omega_p_max
     }
 
-    /// Torque (and fuel) scale factor relative to the loaded map [-]
+    /// Torque (and fuel) scale factor relative to the loaded map \[-\]
     /// (1 for [`EngineMap::saturn_1_9`]).
     pub fn torque_scale(&self) -> f64 {
         self.torque_scale
     }
 
-    /// Idle fuel rate f(0, ω_idle) [g/s]: the fuel offset of the thesis.
+    /// Idle fuel rate f(0, ω_idle) \[g/s\]: the fuel offset of the thesis.
     pub fn fuel_rate_idle(&self) -> f64 {
         self.fuel_rate(0.0, self.omega_idle)
     }
 
-    /// f(P_m | ω) (3.6): fuel rate [g/s] at crankshaft power `p_m` \[W\] and
-    /// speed `omega` [rad/s], i.e. [`EngineMap::fuel_rate`] at τ = P_m / ω
-    /// with ω first clamped to [ω_idle, ω_max] (so ω = 0 gives the idle
+    /// f(P_m | ω) (3.6): fuel rate \[g/s\] at crankshaft power `p_m` \[W\] and
+    /// speed `omega` \[rad/s\], i.e. [`EngineMap::fuel_rate`] at τ = P_m / ω
+    /// with ω first clamped to \[ω_idle, ω_max\] (so ω = 0 gives the idle
     /// speed); NaN power counts as 0.
     #[inline]
     pub fn fuel_rate_at_power(&self, p_m: f64, omega: f64) -> f64 {
@@ -553,43 +553,43 @@ impl EngineMap {
     }
 
     /// Whether power `p_m` \[W\] is within the max-torque curve at `omega`
-    /// [rad/s] (clamped), i.e. `p_m ≤ τ_max(ω)·ω`.
+    /// \[rad/s\] (clamped), i.e. `p_m ≤ τ_max(ω)·ω`.
     pub fn is_feasible(&self, p_m: f64, omega: f64) -> bool {
         let w = self.clamp_omega(omega);
         p_m <= self.tau_max_clamped(w) * w
     }
 
-    /// Speed grid ω_i [rad/s].
+    /// Speed grid ω_i \[rad/s\].
     pub fn speeds(&self) -> &[f64] {
         &self.speeds
     }
 
-    /// Torque grid τ_j [N·m], starting with the added zero-torque column.
+    /// Torque grid τ_j \[N·m\], starting with the added zero-torque column.
     pub fn torques(&self) -> &[f64] {
         &self.torques
     }
 
-    /// Fuel rate at grid point (`speeds()[i]`, `torques()[j]`) [g/s], also
+    /// Fuel rate at grid point (`speeds()[i]`, `torques()[j]`) \[g/s\], also
     /// outside the max-torque curve (where [`EngineMap::fuel_rate`] clamps).
     pub fn grid_fuel_rate(&self, i: usize, j: usize) -> Option<f64> {
         let nt = self.torques.len();
         (i < self.speeds.len() && j < nt).then(|| self.fuel[i * nt + j])
     }
 
-    /// The fuel rates of the grid, row-major by speed [g/s]:
+    /// The fuel rates of the grid, row-major by speed \[g/s\]:
     /// `fuel_grid()[i · torques().len() + j]` is
     /// [`EngineMap::grid_fuel_rate`]`(i, j)`.
     pub fn fuel_grid(&self) -> &[f64] {
         &self.fuel
     }
 
-    /// Speeds and torques of the max-torque curve ([rad/s], [N·m]).
+    /// Speeds and torques of the max-torque curve (\[rad/s\], \[N·m\]).
     pub fn max_torque_curve(&self) -> (&[f64], &[f64]) {
         (&self.tmax_speeds, &self.tmax)
     }
 
-    /// (P_max \[W\], its speed [rad/s]): the exact maximum of the piece-wise
-    /// quadratic τ_max(ω)·ω over [ω_idle, ω_max].
+    /// (P_max \[W\], its speed \[rad/s\]): the exact maximum of the piece-wise
+    /// quadratic τ_max(ω)·ω over \[ω_idle, ω_max\].
     fn compute_p_max(&self) -> (f64, f64) {
         let (lo, hi) = (self.omega_idle, self.omega_max);
         let mut best = (f64::NEG_INFINITY, lo);

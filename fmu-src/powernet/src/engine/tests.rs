@@ -6,7 +6,7 @@ use super::*;
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data");
 const RPM_: f64 = PI / 30.0;
 /// Zero-torque fuel rate of ADVISOR's FC_SI63_emis.m (Saturn 1.9 L SOHC,
-/// same displacement, so no size scaling) [g/s], the same at every speed.
+/// same displacement, so no size scaling) \[g/s\], the same at every speed.
 const SI63_ZERO_TORQUE_FUEL: f64 = 0.1935;
 
 fn raw() -> EngineMap {
@@ -21,7 +21,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-/// Rows of the CSV: (rpm, τ [N·m], BSFC [g/kWh], fuel [g/s]).
+/// Rows of the CSV: (rpm, τ \[N·m\], BSFC \[g/kWh\], fuel \[g/s\]).
 fn csv_rows() -> Vec<(f64, f64, f64, f64)> {
     let text = std::fs::read_to_string(format!("{DATA}/engine/{FUEL_MAP_FILE}")).unwrap();
     text.lines()

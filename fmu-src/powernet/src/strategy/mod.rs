@@ -78,17 +78,17 @@ pub enum StrategyKind {
 /// What a controller measures at a communication point (its inputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Measurement {
-    /// Time of the communication point `t` [s] (the start of the coming step).
+    /// Time of the communication point `t` \[s\] (the start of the coming step).
     pub t: f64,
-    /// Vehicle speed `v` [m/s].
+    /// Vehicle speed `v` \[m/s\].
     pub v: f64,
-    /// Demand of the coming step `P_d` [W] (2.6).
+    /// Demand of the coming step `P_d` \[W\] (2.6).
     pub p_d: f64,
-    /// Drive-train side speed of the machines `ω_d` [rad/s] (2.3).
+    /// Drive-train side speed of the machines `ω_d` \[rad/s\] (2.3).
     pub w_d: f64,
     /// Engaged gear (0 neutral).
     pub gear: i32,
-    /// Electric load power `P_L` [W].
+    /// Electric load power `P_L` \[W\].
     pub p_l: f64,
     /// State of energy as a fraction (2.12).
     pub soe: f64,
@@ -99,12 +99,12 @@ pub struct Measurement {
 pub struct Decision {
     pub setpoints: Setpoints,
     pub mode: Mode,
-    /// Expected net battery power `P_s` [W] and fuel rate [g/s].
+    /// Expected net battery power `P_s` \[W\] and fuel rate \[g/s\].
     pub p_s: f64,
     pub fuel_rate: f64,
-    /// The λ used [g/J].
+    /// The λ used \[g/J\].
     pub lambda: f64,
-    /// Its equivalent fuel cost `J` [g/s].
+    /// Its equivalent fuel cost `J` \[g/s\].
     pub cost: f64,
 }
 
@@ -122,34 +122,34 @@ pub struct Decision {
 /// integral term, `|K_I·∫e dt| ≤ integral_max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PiTuning {
-    /// Initial guess `λ₀` [g/J].
+    /// Initial guess `λ₀` \[g/J\].
     pub lambda_0: f64,
-    /// Gain `k` = `K_P` [g/J] (A.6).
+    /// Gain `k` = `K_P` \[g/J\] (A.6).
     pub k: f64,
-    /// Time constant `τ` [s]; `K_I = k/τ` (A.6).
+    /// Time constant `τ` \[s\]; `K_I = k/τ` (A.6).
     pub tau: f64,
     pub lambda_min: f64,
     pub lambda_max: f64,
-    /// Bound of the integral term `|K_I·∫e dt|` [g/J] (`f64::INFINITY`: none).
+    /// Bound of the integral term `|K_I·∫e dt|` \[g/J\] (`f64::INFINITY`: none).
     pub integral_max: f64,
-    /// Weight `w_kin` of the recoverable kinetic energy in the SOE target [-]
+    /// Weight `w_kin` of the recoverable kinetic energy in the SOE target \[-\]
     /// (0: the thesis' fixed target).
     pub kinetic: f64,
 }
 
-/// Thesis λ₀ [g/J] (A.2, the S-HEV on the NEDC).
+/// Thesis λ₀ \[g/J\] (A.2, the S-HEV on the NEDC).
 pub const LAMBDA_0: f64 = 7.0e-5;
-/// Curvature `c` of (A.2) the default gain is designed for [g·s/J²]: inside
+/// Curvature `c` of (A.2) the default gain is designed for \[g·s/J²\]: inside
 /// the thesis' range for the S-HEV, `1e-12 ≤ c ≤ 4e-9` (A.1.1).
 pub const C_PI: f64 = 1.0e-9;
-/// Default PI time constant `τ` [s]: closed-loop bandwidth `2/τ` (A.11).
+/// Default PI time constant `τ` \[s\]: closed-loop bandwidth `2/τ` (A.11).
 pub const TAU_PI: f64 = 60.0;
-/// Default bound of the integral term as a share of `λ₀` [-].
+/// Default bound of the integral term as a share of `λ₀` \[-\].
 pub const INTEGRAL_BAND: f64 = 0.1;
 
 impl PiTuning {
     /// The thesis' S-HEV tuning (k = 2.4e-5 g/J, τ = 85 s, A.2) carried to a
-    /// battery of `e_cap` [J] by the critical-damping rule (A.10),
+    /// battery of `e_cap` \[J\] by the critical-damping rule (A.10),
     /// `k = 8·c·E_cap/τ`: the same `c` and `τ`, so `k` scales with `E_cap`.
     /// Fixed SOE target, no band on the integral.
     pub fn thesis(e_cap: f64) -> PiTuning {
@@ -164,7 +164,7 @@ impl PiTuning {
         }
     }
 
-    /// The default for a battery of `e_cap` [J]: critical damping (A.10) for
+    /// The default for a battery of `e_cap` \[J\]: critical damping (A.10) for
     /// `c` = [`C_PI`] and `τ` = [`TAU_PI`], `k = 8·c·E_cap/τ`, the SOE target
     /// lowered by the recoverable kinetic energy (`w_kin = 1`) and the
     /// integral term held within ±[`INTEGRAL_BAND`]·λ₀ (docs/controller.md
@@ -182,11 +182,11 @@ impl PiTuning {
     }
 }
 
-/// Deceleration of the stop [`recoverable_soe`] assumes `a_b` [m/s²].
+/// Deceleration of the stop [`recoverable_soe`] assumes `a_b` \[m/s²\].
 pub const A_BRAKE: f64 = 1.0;
 
-/// Share of the battery a stop from speed `v` [m/s] at deceleration
-/// `a_b` = [`A_BRAKE`] would recover, `ΔSOE_rec(v)` [-]:
+/// Share of the battery a stop from speed `v` \[m/s\] at deceleration
+/// `a_b` = [`A_BRAKE`] would recover, `ΔSOE_rec(v)` \[-\]:
 ///
 /// ```text
 /// ΔSOE_rec = [η_gm·η⁺·∫₀^v min(r·max(0, m·a_b − F_res(u))·u, P_rg) du/a_b − P_L·v/(η⁻·a_b)]⁺ / E_cap
@@ -221,7 +221,7 @@ pub fn recoverable_soe(veh: &Vehicle, v: f64) -> f64 {
     e.max(0.0) / b.e_cap
 }
 
-/// Speed step of the controller's table of [`recoverable_soe`] [m/s].
+/// Speed step of the controller's table of [`recoverable_soe`] \[m/s\].
 const REC_DV: f64 = 0.25;
 /// Entries of that table (0 to 60 m/s).
 const REC_N: usize = 241;
@@ -231,27 +231,27 @@ const REC_N: usize = 241;
 pub struct Controller {
     model: Plant,
     pub kind: StrategyKind,
-    /// Fixed incremental fuel cost of [`StrategyKind::Ecms`] `λ` [g/J].
+    /// Fixed incremental fuel cost of [`StrategyKind::Ecms`] `λ` \[g/J\].
     pub lambda: f64,
     pub pi: PiTuning,
-    /// Battery-wear weight `μ` [g/J] of `½·μ·|P_s|` (3.117)–(3.118); 0: off.
+    /// Battery-wear weight `μ` \[g/J\] of `½·μ·|P_s|` (3.117)–(3.118); 0: off.
     pub mu: f64,
-    /// Fuel charged for starting the engine `m_start` [g], spread over the
+    /// Fuel charged for starting the engine `m_start` \[g\], spread over the
     /// step the start happens in (the thesis' recommendation in 4.3.2 against
     /// frequent stop/start); 0 (off) reproduces the thesis' results.
     pub start_penalty: f64,
     /// Power demand management (conventional, (6.43)–(6.47)): the average
-    /// power the flexible load must take above `P_L,min` [W] (0: PSM only,
+    /// power the flexible load must take above `P_L,min` \[W\] (0: PSM only,
     /// the loads take `P_L`). With it the controller sets `P_L_set` to the
     /// load power of least equivalent fuel in `[P_L,min(t), P_L,max]`, where
     /// `P_L,min(t)` rises by this average while the load's energy lags
     /// behind it (6.46)–(6.47).
     pub pdm_extra: f64,
-    /// Energy the flexible load took above `P_L,min` so far [J], and the
-    /// time it had [s] (6.46).
+    /// Energy the flexible load took above `P_L,min` so far \[J\], and the
+    /// time it had \[s\] (6.46).
     pdm_energy: f64,
     pdm_time: f64,
-    /// The load power of the last decision [W].
+    /// The load power of the last decision \[W\].
     decided_p_l: f64,
     /// Whether the engine ran in the last step taken.
     engine_was_on: bool,
@@ -266,13 +266,13 @@ pub struct Controller {
     screen_series: bool,
     /// Setpoints replayed by [`StrategyKind::Schedule`] (none: baseline).
     pub schedule: Option<Schedule>,
-    /// Integral of the SOE error `∫e dt` [s].
+    /// Integral of the SOE error `∫e dt` \[s\].
     integral: f64,
-    /// [`recoverable_soe`] every [`REC_DV`] from 0 [-].
+    /// [`recoverable_soe`] every [`REC_DV`] from 0 \[-\].
     rec_table: Vec<f64>,
 }
 
-/// Equivalent fuel rate charged per watt of unmet demand [g/J]: far above
+/// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
 /// any λ, so a candidate that leaves demand unmet never wins.
 const UNMET_COST: f64 = 1.0e-2;
 
@@ -314,7 +314,7 @@ impl Controller {
         self.model.vehicle()
     }
 
-    /// The SOE the PI controller aims at for speed `v` [m/s]:
+    /// The SOE the PI controller aims at for speed `v` \[m/s\]:
     /// `SOE_ref − w_kin·ΔSOE_rec(v)` ([`PiTuning`]).
     pub fn soe_target(&self, soe_ref: f64, v: f64) -> f64 {
         if self.pi.kinetic == 0.0 || !v.is_finite() || v <= 0.0 {
@@ -326,7 +326,7 @@ impl Controller {
         soe_ref - self.pi.kinetic * (t[i] + (t[i + 1] - t[i]) * (x - i as f64))
     }
 
-    /// The λ the next decision uses [g/J] at measurement `m`.
+    /// The λ the next decision uses \[g/J\] at measurement `m`.
     pub fn lambda_hat(&self, m: &Measurement, soe_ref: f64) -> f64 {
         match self.kind {
             StrategyKind::Baseline | StrategyKind::Schedule => 0.0,
@@ -340,7 +340,7 @@ impl Controller {
         }
     }
 
-    /// Advances the PI integrator over a step of `h` [s] (after the step was
+    /// Advances the PI integrator over a step of `h` \[s\] (after the step was
     /// taken with the decision made at measurement `m`).
     pub fn advance(&mut self, m: &Measurement, soe_ref: f64, h: f64) {
         self.engine_was_on = self.decided_on;
@@ -453,7 +453,7 @@ impl Controller {
         self.decided_on = on;
     }
 
-    /// Decides the setpoints of the coming step of length `h` [s].
+    /// Decides the setpoints of the coming step of length `h` \[s\].
     pub fn decide(&mut self, m: &Measurement, soe_ref: f64, h: f64) -> Decision {
         if self.kind == StrategyKind::Schedule {
             if let Some(sp) = self.schedule.as_ref().map(|s| s.at(m.t, m.p_l)) {

@@ -1336,7 +1336,7 @@ mod tests {
     }
 
     /// Traction and braking (powertrain share 0.6·P_d), 5..50 m/s,
-    /// λ ∈ [2·10⁻⁵, 2·10⁻⁴] g/J, loose and tight battery bounds.
+    /// λ ∈ \[2·10⁻⁵, 2·10⁻⁴\] g/J, loose and tight battery bounds.
     fn random_case(rng: &mut Rng) -> Case {
         let v = rng.range(5.0, 50.0);
         let omega_r = 4.0 / 0.3 * v;
