@@ -444,7 +444,7 @@ fn interpolate(j: &[f64], e_lo: f64, de: f64, e: f64) -> f64 {
         return f64::INFINITY;
     }
     let x = x.clampf(0.0, last);
-    let i = (x.floor() as usize).min(j.len().saturating_sub(2));
+    let i = (x as usize).min(j.len().saturating_sub(2)); // x ≥ 0: the cast floors
     let w = x - i as f64;
     if j.len() == 1 {
         return j[0];

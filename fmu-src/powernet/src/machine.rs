@@ -431,7 +431,13 @@ impl fmt::Display for Alternator {
 #[inline]
 fn cell(x: f64, n: usize) -> (usize, f64) {
     let last = (n - 2) as f64;
-    let i = x.floor().clampf(0.0, last);
+    // `floor` for x ≥ 0 without a libm call (the cast truncates); below 0
+    // and NaN the first cell.
+    let i = if x > 0.0 {
+        (x as usize as f64).min(last)
+    } else {
+        0.0
+    };
     (i as usize, x - i)
 }
 
@@ -551,11 +557,16 @@ impl Alternator {
             );
             a + (b - a) * s
         };
-        // The first column above p_g (one exists below hi or the table
-        // continues linearly in its last cell).
-        let mut j = 0;
-        while j + 2 < MAP_POWERS && col(j + 1) <= p_g {
-            j += 1;
+        // The cell below the first column above p_g (the columns increase;
+        // past the last one the table continues linearly in its last cell).
+        let (mut j, mut top) = (0, MAP_POWERS - 2);
+        while j < top {
+            let mid = (j + top).div_ceil(2);
+            if col(mid) <= p_g {
+                j = mid;
+            } else {
+                top = mid - 1;
+            }
         }
         let (c0, c1) = (col(j), col(j + 1));
         let x = if c1 > c0 {

@@ -20,9 +20,9 @@
 //!
 //! * series HEV: every power of the tabulated e-line (the engine runs on it)
 //!   and the power of zero battery power (3.43)–(3.54); the plant evaluates
-//!   the few that can hold the minimum (`Controller::series_powers`: the
-//!   battery's share of `J` is linear in the power between the crossings of
-//!   the battery's bounds and of zero), with the decision of all of them;
+//!   the few that can hold the minimum (`Controller::series_powers`: `J` of
+//!   a table power is known exactly until a battery bound clamps), with the
+//!   decision of all of them;
 //! * parallel HEV: the ISG powers that put the engine torque on a torque
 //!   line of the map, zero ISG power, zero battery power and the limits
 //!   (3.69)–(3.79);
@@ -322,7 +322,7 @@ impl Controller {
         }
         let t = &self.rec_table;
         let x = (v / REC_DV).min((t.len() - 1) as f64);
-        let i = (x.floor() as usize).min(t.len() - 2);
+        let i = (x as usize).min(t.len() - 2); // x > 0: the cast floors
         soe_ref - self.pi.kinetic * (t[i] + (t[i + 1] - t[i]) * (x - i as f64))
     }
 
@@ -723,15 +723,15 @@ impl Controller {
     /// their index, and the last) that can hold the least cost, for the
     /// step's powertrain share, MG2 regeneration setpoint and load setpoint
     /// `(p_pt, regen, p_l)` \[W\] and battery bounds `(lo, hi)` \[W\]. At a
-    /// table power the plant's fuel rate is the table's, and its battery
-    /// power `P_b` is affine in `P` until a bound clamps it, so the cost is
-    /// the table's fuel rate plus a term linear in `P` between the powers
-    /// where the unclamped `P_b` (with and without MG2's regeneration)
-    /// crosses `lo`, 0 or `hi`. Per such stretch the least `fuel + term`
-    /// (ties to the lowest `|P_b|`) goes to the plant, with the powers on
-    /// both sides of every crossing and the first and last, where the
-    /// plant's clamps (unmet power, less regeneration or generation) take
-    /// over; the plant's costs decide among them.
+    /// table power the plant's fuel rate is the table's and its battery
+    /// power is `P_b = P_g(P) + c`, so its cost is computed here exactly —
+    /// until a bound clamps `P_b` and the plant cuts traction, load,
+    /// regeneration or generation. So per stretch between the powers where
+    /// `P_b` (with and without MG2's regeneration) crosses `lo`, 0 or `hi`,
+    /// the power of least cost (ties to the lowest `|P_b|`) goes to the
+    /// plant, with the powers on both sides of every crossing and the first
+    /// and last, where the clamps take over; the plant's costs decide among
+    /// them.
     fn series_powers(
         &self,
         powers: impl Iterator<Item = (usize, f64)>,
@@ -746,51 +746,52 @@ impl Controller {
         let mut flags = 0;
         let p_l = self.model.load_power(p_l_set, &mut flags);
         let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
-        // Which side of each crossing a power is on.
-        let side = |p: f64| {
-            let b = self.model.series_balance(p, p_em2, p_l);
-            let b0 = self.model.series_balance(p, 0.0, p_l);
-            [b < lo, b < 0.0, b < hi, b0 < hi]
-        };
-        let mut best: Option<(f64, f64, f64)> = None; // (cost, |P_b|, P)
-        let mut prev: Option<(f64, [bool; 4])> = None;
+        // P_b = P_g(P) + c, and with MG2's regeneration cut, P_g(P) + c_0.
+        let c = self.model.series_balance(0.0, p_em2, p_l);
+        let c_0 = self.model.series_balance(0.0, 0.0, p_l);
+        let gen = self.model.vehicle().generator.as_ref().expect("validated");
+        // The least model cost of the stretch so far: (cost, |P_b|, P).
+        let mut best = (f64::INFINITY, 0.0, f64::NAN);
+        // The side of each crossing the last power was on (none yet: MAX).
+        let (mut prev_side, mut prev_p) = (u8::MAX, f64::NAN);
         for (k, p) in powers {
-            let s = side(p);
-            let crossed = prev.is_some_and(|(_, s0)| s0 != s);
-            if crossed || prev.is_none() {
-                if let Some((_, _, bp)) = best.take() {
-                    push(bp);
+            let p_g = gen.p_g(p);
+            let b = p_g + c;
+            let side = u8::from(b < lo)
+                | u8::from(b < 0.0) << 1
+                | u8::from(b < hi) << 2
+                | u8::from(p_g + c_0 < hi) << 3;
+            if side != prev_side {
+                if best.0.is_finite() {
+                    push(best.2);
                 }
-                if let Some((p0, _)) = prev {
-                    push(p0);
+                if prev_side != u8::MAX {
+                    push(prev_p);
                 }
                 push(p);
+                (best, prev_side) = ((f64::INFINITY, 0.0, f64::NAN), side);
             }
             let fuel = if k + 1 < fuels.len() {
                 fuels[k]
             } else {
                 eline.fuel_rate(p)
             };
-            let p_b = self.model.series_balance(p, p_em2, p_l).clampf(lo, hi);
+            let p_b = b.clampf(lo, hi);
             // The start charge and MG2's unmet power are the same for all.
-            let c = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
-            let take = match best {
-                None => true,
-                Some((bc, bb, _)) => {
-                    let tol = 1e-12 * bc.abs().max(1e-9);
-                    c < bc - tol || ((c - bc).abs() <= tol && p_b.abs() < bb)
-                }
-            };
-            if take {
-                best = Some((c, p_b.abs(), p));
+            let cost = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
+            let tol = 1e-12 * best.0.abs().max(1e-9);
+            let first = !best.0.is_finite();
+            if first || cost < best.0 - tol || ((cost - best.0).abs() <= tol && p_b.abs() < best.1)
+            {
+                best = (cost, p_b.abs(), p);
             }
-            prev = Some((p, s));
+            prev_p = p;
         }
-        if let Some((_, _, bp)) = best {
-            push(bp);
+        if best.0.is_finite() {
+            push(best.2);
         }
-        if let Some((p, _)) = prev {
-            push(p);
+        if prev_side != u8::MAX {
+            push(prev_p);
         }
     }
 
