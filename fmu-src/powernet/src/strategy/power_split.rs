@@ -90,7 +90,8 @@
 //! the plant applies the setpoint unclamped.
 //!
 //! Cost: ≈ 60 evaluations of step 1 over all `τ` (≈ 0.15 µs each; 41 of
-//! them in step 3) and ≈ 18 restricted ones, no allocation;
+//! them in step 3) and ≈ 18 restricted ones; no allocation once a thread's
+//! buffers of scan speeds have grown to what its calls need;
 //! `benches/power_split_min.rs` times a call against the 10 W grid
 //! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
 //! grid … for P_em1 and P_em2").
@@ -109,8 +110,6 @@ const ENGINE_MARGIN: f64 = 1e-9;
 /// Fuel maps with up to this many torques use the fast evaluation (one
 /// interpolated row per speed).
 const MAX_TORQUES: usize = 32;
-/// Capacity of the speed scan.
-const MAX_SPEEDS: usize = 512;
 /// Most local minima that may be refined.
 const MAX_REFINE: usize = 16;
 /// Most points of the local scan.
@@ -333,24 +332,29 @@ struct Row {
     tmax: f64,
 }
 
-/// Speeds to scan, and vertices `(ω, τ)` of lines `τ = const` to
-/// evaluate, without allocation.
+/// Speeds to scan (with `J*` at each), and vertices `(ω, τ)` of lines
+/// `τ = const` to evaluate: the buffers of one thread's searches, kept
+/// between calls (a call allocates only when it needs more room than any
+/// before it on its thread).
+#[derive(Default)]
 struct Speeds {
-    w: [f64; MAX_SPEEDS],
-    n: usize,
-    pts: [(f64, f64); MAX_SPEEDS],
-    n_pts: usize,
+    w: Vec<f64>,
+    js: Vec<f64>,
+    pts: Vec<(f64, f64)>,
     /// Whether line vertices go to `pts` (else to `w`).
     line_points: bool,
     lo: f64,
     hi: f64,
 }
 
+thread_local! {
+    static SPEEDS: std::cell::RefCell<Speeds> = std::cell::RefCell::default();
+}
+
 impl Speeds {
     fn push(&mut self, w: f64) {
-        if w.is_finite() && w >= self.lo && w <= self.hi && self.n < MAX_SPEEDS {
-            self.w[self.n] = w;
-            self.n += 1;
+        if w.is_finite() && w >= self.lo && w <= self.hi {
+            self.w.push(w);
         }
     }
 
@@ -358,9 +362,8 @@ impl Speeds {
     fn push_vertex(&mut self, w: f64, tau: f64) {
         if !self.line_points {
             self.push(w);
-        } else if w.is_finite() && w >= self.lo && w <= self.hi && self.n_pts < MAX_SPEEDS {
-            self.pts[self.n_pts] = (w, tau);
-            self.n_pts += 1;
+        } else if w.is_finite() && w >= self.lo && w <= self.hi {
+            self.pts.push((w, tau));
         }
     }
 }
@@ -437,7 +440,8 @@ impl PowerSplitModel<'_> {
     }
     /// The minimiser (3.102) with the engine on; `None` when `Q` is empty
     /// (or for arguments [`PowerSplitModel::evaluate`] refuses). Method in
-    /// the module documentation; no allocation.
+    /// the module documentation; no allocation once the thread's buffers
+    /// have grown.
     pub fn minimize(
         &self,
         p_pt: f64,
@@ -643,22 +647,24 @@ struct Search<'s, 'a> {
 impl Search<'_, '_> {
     /// Steps 2 and 3 of the method: the best point found.
     fn run(&self, pa: &Params) -> Pt {
+        SPEEDS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut s) => self.run_with(pa, &mut s),
+            Err(_) => self.run_with(pa, &mut Speeds::default()),
+        })
+    }
+
+    fn run_with(&self, pa: &Params, s: &mut Speeds) -> Pt {
         let n_refine = pa.n_refine;
         let c = &self.c;
-        let mut s = Speeds {
-            w: [0.0; MAX_SPEEDS],
-            n: 0,
-            pts: [(0.0, 0.0); MAX_SPEEDS],
-            n_pts: 0,
-            line_points: pa.line_points,
-            lo: c.wlo,
-            hi: c.whi,
-        };
-        self.scan_speeds(pa, &mut s);
-        let ws = &mut s.w[..s.n];
-        ws.sort_unstable_by(f64::total_cmp);
-        let n = ws.len();
-        let mut js = [f64::INFINITY; MAX_SPEEDS];
+        s.w.clear();
+        s.pts.clear();
+        (s.line_points, s.lo, s.hi) = (pa.line_points, c.wlo, c.whi);
+        self.scan_speeds(pa, s);
+        s.w.sort_unstable_by(f64::total_cmp);
+        let n = s.w.len();
+        s.js.clear();
+        s.js.resize(n, f64::INFINITY);
+        let (ws, js) = (&s.w, &mut s.js);
         let mut best = Pt::NONE;
         for i in 0..n {
             if i > 0 && ws[i] == ws[i - 1] {
@@ -672,7 +678,7 @@ impl Search<'_, '_> {
             }
         }
         // The vertices on lines: J near `τ` at their speed.
-        for &(w, tau) in &s.pts[..s.n_pts] {
+        for &(w, tau) in &s.pts {
             let d = 1e-6 * (1.0 + tau.abs());
             let p = self.best_in(w, tau - d, tau + d);
             if better_pt(&p, &best) {
@@ -734,16 +740,14 @@ impl Search<'_, '_> {
         self.m.mg1.p_e_of_p_em(c_w * tau) + self.m.mg2.p_e_of_p_em(c.k * tau - c.p_pt) - c.p_l
     }
 
-    /// The fuel map at speed `omega`.
+    /// The fuel map at speed `omega`, written into `row` (built in place:
+    /// a `Row` is large).
     #[inline]
-    fn row(&self, omega: f64) -> Row {
+    fn fill_row(&self, omega: f64, row: &mut Row) {
         let map = self.m.map;
-        let mut row = Row {
-            omega,
-            f: [0.0; MAX_TORQUES],
-            td: map.tau_drag(omega),
-            tmax: map.tau_max(omega),
-        };
+        row.omega = omega;
+        row.td = map.tau_drag(omega);
+        row.tmax = map.tau_max(omega);
         if self.fast {
             let w = omega.clampf(map.omega_idle(), map.omega_max());
             let (i, u) = locate(map.speeds(), w);
@@ -757,7 +761,6 @@ impl Search<'_, '_> {
                 *f = (1.0 - u) * a + u * b;
             }
         }
-        row
     }
 
     /// `f(τ, ω)` as [`EngineMap::fuel_rate`], for `τ ≤ τ_max(ω)`.
@@ -958,7 +961,13 @@ impl Search<'_, '_> {
     fn best_in(&self, omega: f64, t_lo: f64, t_hi: f64) -> Pt {
         let c = &self.c;
         let mut best = Pt::NONE;
-        let row = self.row(omega);
+        let mut row = Row {
+            omega,
+            f: [0.0; MAX_TORQUES],
+            td: 0.0,
+            tmax: 0.0,
+        };
+        self.fill_row(omega, &mut row);
         let mg1 = self.m.mg1;
         let cw = omega - c.k;
         let (mut a, mut b) = (c.t2lo, c.t2hi);
