@@ -1015,7 +1015,7 @@ impl Search<'_, '_> {
 
     /// `J` at `τ` (fuel rate `fuel`) on the row; kept in `best` if better.
     /// `P_b` is that of `τ` (on a piece, `P_b` is linear in `τ`).
-    #[inline]
+    #[inline(always)]
     fn try_tau(&self, row: &Row, cw: f64, tau: f64, fuel: f64, p_b: f64, best: &mut Pt) {
         let c = &self.c;
         let cost = fuel - c.lambda * self.p_s(p_b);
