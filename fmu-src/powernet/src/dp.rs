@@ -537,11 +537,8 @@ mod tests {
     use crate::cycle::BuiltinCycle;
     use crate::strategy::{Controller, StrategyKind};
     use crate::vehicle::Vehicle;
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     /// Every input sequence of `p`: the least fuel (with start penalties)
     /// that keeps E_s within its limits and ends at E_s(T) ≥ E_s(0).

@@ -311,11 +311,8 @@ mod tests {
     use super::*;
     use crate::cycle::BuiltinCycle;
     use crate::vehicle::VehicleClass;
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     #[test]
     fn the_hull_drops_dominated_points_and_keeps_the_convex_ones() {

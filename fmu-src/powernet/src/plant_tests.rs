@@ -1,10 +1,7 @@
 use super::*;
 use crate::cycle::{BuiltinCycle, Cycle};
-use std::path::PathBuf;
 
-fn data() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-}
+use crate::testing::data_dir as data;
 
 fn plant(class: VehicleClass) -> Plant {
     Plant::new(Vehicle::builtin(class, &data()).unwrap(), &data()).unwrap()

@@ -416,11 +416,8 @@ mod tests {
     use super::*;
     use crate::cycle::BuiltinCycle;
     use crate::vehicle::Vehicle;
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     fn conventional() -> Plant {
         let v = Vehicle::builtin(VehicleClass::Conventional, &data()).unwrap();

@@ -217,11 +217,8 @@ mod tests {
     use crate::cycle::BuiltinCycle;
     use crate::strategy::StrategyKind;
     use crate::vehicle::{Vehicle, VehicleClass};
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     fn nedc() -> Cycle {
         Cycle::builtin(BuiltinCycle::Nedc, &data().join("cycles")).unwrap()

@@ -1,5 +1,12 @@
 //! Helpers for tests and benchmarks.
 
+use std::path::PathBuf;
+
+/// The package's data directory (engine map, cycles, vehicle definitions).
+pub fn data_dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+}
+
 /// xorshift64*: reproducible pseudo-random numbers, for randomised tests and
 /// benchmarks without an extra crate.
 #[derive(Clone, Debug)]

@@ -833,11 +833,8 @@ fn mode_of(class: VehicleClass, r: &StepReport, p_d: f64) -> Mode {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     #[test]
     fn the_series_screen_decides_as_every_power_in_the_plant() {

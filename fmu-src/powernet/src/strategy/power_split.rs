@@ -1299,11 +1299,8 @@ mod tests {
     use crate::drivetrain::Segment;
     use crate::plant::{Plant, Setpoints};
     use crate::vehicle::{Vehicle, VehicleClass};
-    use std::path::PathBuf;
 
-    fn data() -> PathBuf {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
-    }
+    use crate::testing::data_dir as data;
 
     /// The thesis' S/P-HEV (Table 4.1) and its 100 kW engine map.
     struct Fixture {
