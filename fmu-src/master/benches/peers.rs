@@ -36,15 +36,7 @@ fn in_process(class: VehicleClass) -> (f64, f64) {
         let t0 = k as f64;
         c.segments_into(t0, t0 + 1.0, &mut segments);
         let pv = plant.preview(&segments);
-        let m = Measurement {
-            t: t0,
-            v: c.sample(t0).v,
-            p_d: pv.p_d,
-            w_d: pv.omega_d,
-            gear: pv.gear,
-            p_l: plant.vehicle().loads.p_l,
-            soe: plant.soe(),
-        };
+        let m = Measurement::of(&plant, &c, t0, &pv);
         let a = Instant::now();
         let d = ctl.decide(&m, 0.75, 1.0);
         ctl.advance(&m, 0.75, 1.0);

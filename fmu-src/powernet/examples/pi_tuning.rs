@@ -35,7 +35,9 @@
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::plant::Plant;
 use powernet::sim::{self, RunResult};
-use powernet::strategy::{recoverable_soe, Controller, Measurement, Mode, PiTuning, StrategyKind};
+use powernet::strategy::{
+    recoverable_soe, Controller, Measurement, Mode, PiTuning, SpeedTable, StrategyKind,
+};
 use powernet::vehicle::{Vehicle, VehicleClass};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -45,8 +47,6 @@ const SOE_REF: f64 = 0.75;
 const H: f64 = 1.0;
 /// Thesis λ₀ \[g/J\].
 const LAMBDA_0: f64 = 7.0e-5;
-/// Speed step of the kinetic-share table \[m/s\].
-const KIN_DV: f64 = 0.25;
 
 /// Anti-windup law of the integrator (integral term `I` in g/J).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,34 +164,19 @@ fn run_law(veh: &Vehicle, data: &Path, cycle: &Cycle, law: &Law) -> RunResult {
     };
     let (mut lambda_sum, mut t_sum) = (0.0, 0.0);
     let mut integ = 0.0;
-    let kin_table: Vec<f64> = (0..=240)
-        .map(|i| kinetic_share(veh, i as f64 * KIN_DV, law.kin_recoverable))
-        .collect();
-    let kin_at = |v: f64| {
-        let x = (v / KIN_DV).clamp(0.0, (kin_table.len() - 1) as f64);
-        let i = (x.floor() as usize).min(kin_table.len() - 2);
-        kin_table[i] + (kin_table[i + 1] - kin_table[i]) * (x - i as f64)
-    };
+    let kin_table = SpeedTable::new(|v| kinetic_share(veh, v, law.kin_recoverable));
     for step in 0..n {
         let t0 = cycle.t_start() + step as f64 * H;
         let t1 = if step + 1 == n { cycle.t_end() } else { t0 + H };
         let dt = t1 - t0;
         cycle.segments_into(t0, t1, &mut segments);
         let preview = plant.preview(&segments);
-        let v = cycle.sample(t0).v;
-        let m = Measurement {
-            t: t0,
-            v,
-            p_d: preview.p_d,
-            w_d: preview.omega_d,
-            gear: preview.gear,
-            p_l: plant.vehicle().loads.p_l,
-            soe: plant.soe(),
-        };
+        let m = Measurement::of(&plant, cycle, t0, &preview);
+        let v = m.v;
         let kin = if law.kin == 0.0 {
             0.0
         } else {
-            law.kin * kin_at(v)
+            law.kin * kin_table.at(v)
         };
         let e = SOE_REF - kin - m.soe;
         let sched = match law.k_sched {

@@ -70,15 +70,7 @@ pub fn run_with_reference(
         cycle.segments_into(t0, t1, &mut segments);
         let preview = plant.preview(&segments);
         let soe_ref = soe_ref_at(t0);
-        let m = Measurement {
-            t: t0,
-            v: cycle.sample(t0).v,
-            p_d: preview.p_d,
-            w_d: preview.omega_d,
-            gear: preview.gear,
-            p_l: plant.vehicle().loads.p_l,
-            soe: plant.soe(),
-        };
+        let m = Measurement::of(&plant, cycle, t0, &preview);
         let d = controller.decide(&m, soe_ref, t1 - t0);
         let report = plant.step(&segments, &d.setpoints);
         if report.engine_on && !was_on {

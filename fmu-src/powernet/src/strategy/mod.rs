@@ -36,8 +36,9 @@
 
 pub mod power_split;
 
+use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
-use crate::plant::{Plant, Setpoints, StepReport};
+use crate::plant::{Plant, Preview, Setpoints, StepReport};
 use crate::schedule::Schedule;
 use crate::vehicle::{Vehicle, VehicleClass};
 use crate::Clampf;
@@ -92,6 +93,23 @@ pub struct Measurement {
     pub p_l: f64,
     /// State of energy as a fraction (2.12).
     pub soe: f64,
+}
+
+impl Measurement {
+    /// What a controller wired to `plant` measures at time `t` \[s\] of
+    /// `cycle`, the coming step's `preview` given (the co-simulation's
+    /// signals, in process).
+    pub fn of(plant: &Plant, cycle: &Cycle, t: f64, preview: &Preview) -> Measurement {
+        Measurement {
+            t,
+            v: cycle.sample(t).v,
+            p_d: preview.p_d,
+            w_d: preview.omega_d,
+            gear: preview.gear,
+            p_l: plant.vehicle().loads.p_l,
+            soe: plant.soe(),
+        }
+    }
 }
 
 /// One decision.
@@ -221,10 +239,35 @@ pub fn recoverable_soe(veh: &Vehicle, v: f64) -> f64 {
     e.max(0.0) / b.e_cap
 }
 
-/// Speed step of the controller's table of [`recoverable_soe`] \[m/s\].
-const REC_DV: f64 = 0.25;
-/// Entries of that table (0 to 60 m/s).
-const REC_N: usize = 241;
+/// A function of the vehicle speed tabulated every 0.25 m/s from 0 to
+/// 60 m/s and interpolated linearly (speeds outside held at the ends), for
+/// a per-step lookup of a closed form such as [`recoverable_soe`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedTable(Vec<f64>);
+
+impl SpeedTable {
+    /// Speed step \[m/s\].
+    const DV: f64 = 0.25;
+    /// Entries (0 to 60 m/s).
+    const N: usize = 241;
+
+    /// `f` tabulated.
+    pub fn new(f: impl Fn(f64) -> f64) -> SpeedTable {
+        SpeedTable((0..Self::N).map(|i| f(i as f64 * Self::DV)).collect())
+    }
+
+    /// The table at speed `v` \[m/s\] (NaN gives the value at 0).
+    pub fn at(&self, v: f64) -> f64 {
+        let t = &self.0;
+        let x = if v > 0.0 {
+            (v / Self::DV).min((t.len() - 1) as f64)
+        } else {
+            0.0
+        };
+        let i = (x as usize).min(t.len() - 2); // x ≥ 0: the cast floors
+        t[i] + (t[i + 1] - t[i]) * (x - i as f64)
+    }
+}
 
 /// An energy-management controller with its control model.
 #[derive(Clone, Debug)]
@@ -268,8 +311,8 @@ pub struct Controller {
     pub schedule: Option<Schedule>,
     /// Integral of the SOE error `∫e dt` \[s\].
     integral: f64,
-    /// [`recoverable_soe`] every [`REC_DV`] from 0 \[-\].
-    rec_table: Vec<f64>,
+    /// [`recoverable_soe`] of the control model's vehicle \[-\].
+    rec_table: SpeedTable,
 }
 
 /// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
@@ -285,9 +328,7 @@ impl Controller {
         kind: StrategyKind,
     ) -> Result<Controller, String> {
         let e_cap = vehicle.battery.e_cap;
-        let rec_table = (0..REC_N)
-            .map(|i| recoverable_soe(&vehicle, i as f64 * REC_DV))
-            .collect();
+        let rec_table = SpeedTable::new(|v| recoverable_soe(&vehicle, v));
         let model = Plant::new(vehicle, data_dir)?;
         Ok(Controller {
             model,
@@ -320,10 +361,7 @@ impl Controller {
         if self.pi.kinetic == 0.0 || !v.is_finite() || v <= 0.0 {
             return soe_ref;
         }
-        let t = &self.rec_table;
-        let x = (v / REC_DV).min((t.len() - 1) as f64);
-        let i = (x as usize).min(t.len() - 2); // x > 0: the cast floors
-        soe_ref - self.pi.kinetic * (t[i] + (t[i + 1] - t[i]) * (x - i as f64))
+        soe_ref - self.pi.kinetic * self.rec_table.at(v)
     }
 
     /// The λ the next decision uses \[g/J\] at measurement `m`.
@@ -835,6 +873,16 @@ mod tests {
     use super::*;
 
     use crate::testing::data_dir as data;
+
+    #[test]
+    fn a_speed_table_interpolates_its_function_and_holds_its_ends() {
+        let t = SpeedTable::new(|v| v * v);
+        assert_eq!(t.at(10.0), 100.0);
+        assert_eq!(t.at(10.125), 0.5 * (100.0 + 10.25 * 10.25));
+        assert_eq!(t.at(-3.0), 0.0);
+        assert_eq!(t.at(f64::NAN), 0.0);
+        assert_eq!(t.at(100.0), 3600.0);
+    }
 
     #[test]
     fn the_series_screen_decides_as_every_power_in_the_plant() {
