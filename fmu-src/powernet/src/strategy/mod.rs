@@ -552,11 +552,7 @@ impl Controller {
             let c = this.cost(&r, lambda);
             let better = match &best {
                 None => true,
-                Some((_, br, bc)) => {
-                    c < bc - 1e-12 * bc.abs().max(1e-9)
-                        || ((c - bc).abs() <= 1e-12 * bc.abs().max(1e-9)
-                            && r.flows.p_b.abs() < br.flows.p_b.abs())
-                }
+                Some((_, br, bc)) => preferred((c, r.flows.p_b), (*bc, br.flows.p_b)),
             };
             if better {
                 best = Some((sp, r, c));
@@ -788,7 +784,7 @@ impl Controller {
         let c = self.model.series_balance(0.0, p_em2, p_l);
         let c_0 = self.model.series_balance(0.0, 0.0, p_l);
         let gen = self.model.vehicle().generator.as_ref().expect("validated");
-        // The least model cost of the stretch so far: (cost, |P_b|, P).
+        // The least model cost of the stretch so far: (cost, P_b, P).
         let mut best = (f64::INFINITY, 0.0, f64::NAN);
         // The side of each crossing the last power was on (none yet: MAX).
         let (mut prev_side, mut prev_p) = (u8::MAX, f64::NAN);
@@ -817,11 +813,8 @@ impl Controller {
             let p_b = b.clampf(lo, hi);
             // The start charge and MG2's unmet power are the same for all.
             let cost = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
-            let tol = 1e-12 * best.0.abs().max(1e-9);
-            let first = !best.0.is_finite();
-            if first || cost < best.0 - tol || ((cost - best.0).abs() <= tol && p_b.abs() < best.1)
-            {
-                best = (cost, p_b.abs(), p);
+            if !best.0.is_finite() || preferred((cost, p_b), (best.0, best.1)) {
+                best = (cost, p_b, p);
             }
             prev_p = p;
         }
@@ -841,6 +834,13 @@ impl Controller {
             _ => idle,
         }
     }
+}
+
+/// Whether `(cost, P_b)` is preferred to `best`: a lower cost (beyond
+/// 10⁻¹² relative), ties to the lower battery activity `|P_b|` (3.3.4).
+fn preferred((cost, p_b): (f64, f64), (best_cost, best_p_b): (f64, f64)) -> bool {
+    let tol = 1e-12 * best_cost.abs().max(1e-9);
+    cost < best_cost - tol || ((cost - best_cost).abs() <= tol && p_b.abs() < best_p_b.abs())
 }
 
 /// The mode a decision puts the vehicle in.
