@@ -763,14 +763,25 @@ impl Search<'_, '_> {
         }
     }
 
-    /// `f(τ, ω)` as [`EngineMap::fuel_rate`], for `τ ≤ τ_max(ω)`.
+    /// `f(τ, ω)` as [`EngineMap::fuel_rate`], for `τ ≤ τ_max(ω)`; `cell` is
+    /// the torque cell of the last call on this row (found again by walking
+    /// from it: consecutive candidates are near each other).
     #[inline]
-    fn fuel(&self, row: &Row, tau: f64) -> f64 {
+    fn fuel(&self, row: &Row, tau: f64, cell: &mut usize) -> f64 {
         if !self.fast {
             return self.m.map.fuel_rate(tau, row.omega);
         }
         if tau >= 0.0 {
-            let (j, v) = locate(self.m.map.torques(), tau);
+            // The cell as `locate` finds it, walked to from the last one.
+            let ts = self.m.map.torques();
+            while *cell + 2 < ts.len() && ts[*cell + 1] <= tau {
+                *cell += 1;
+            }
+            while *cell > 0 && ts[*cell] > tau {
+                *cell -= 1;
+            }
+            let j = *cell;
+            let v = (tau - ts[j]) / (ts[j + 1] - ts[j]);
             (1.0 - v) * row.f[j] + v * row.f[j + 1]
         } else if tau <= row.td {
             0.0
@@ -1080,6 +1091,7 @@ impl Search<'_, '_> {
         let bat = self.m.battery;
         let quad = bat.beta > 0.0 && c.lambda > 0.0 && alpha != 0.0;
         let mut prev = (f64::NAN, f64::NAN);
+        let mut quad_cell = 0;
         let mut emit = |tau: f64, fuel: f64, best: &mut Pt| {
             if quad && prev.0 < tau {
                 let (ta, fa) = prev;
@@ -1100,7 +1112,8 @@ impl Search<'_, '_> {
                         let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
                         if x > ta && x < tau {
                             let pb = pb_s + alpha * (x - s);
-                            self.try_tau(row, cw, x, self.fuel(row, x), pb, best);
+                            let f = self.fuel(row, x, &mut quad_cell);
+                            self.try_tau(row, cw, x, f, pb, best);
                         }
                     }
                 }
@@ -1111,18 +1124,7 @@ impl Search<'_, '_> {
         // Fuel at increasing τ: the torque cell is found by walking on.
         let torques = self.m.map.torques();
         let mut cell = 0;
-        let mut fuel_at = |tau: f64| {
-            if self.fast && tau >= 0.0 {
-                while cell + 2 < torques.len() && torques[cell + 1] <= tau {
-                    cell += 1;
-                }
-                let (a, b) = (torques[cell], torques[cell + 1]);
-                let w = (tau - a) / (b - a);
-                (1.0 - w) * row.f[cell] + w * row.f[cell + 1]
-            } else {
-                self.fuel(row, tau)
-            }
-        };
+        let mut fuel_at = |tau: f64| self.fuel(row, tau, &mut cell);
         emit(u, fuel_at(u), best);
         // P_b = 0 (the kink of P_s) and the map's torque grid inside.
         let x0 = if alpha != 0.0 { s - pb_s / alpha } else { u };
@@ -1139,11 +1141,7 @@ impl Search<'_, '_> {
                     }
                     zero_due = false;
                 }
-                let f = if self.fast {
-                    row.f[j]
-                } else {
-                    self.fuel(row, tj)
-                };
+                let f = if self.fast { row.f[j] } else { fuel_at(tj) };
                 emit(tj, f, best);
             }
         }
