@@ -8,6 +8,7 @@ its inputs), set them on the plant, step both over [t, t + h].
 """
 
 import argparse
+import csv
 import pathlib
 import time
 
@@ -17,6 +18,16 @@ MEASUREMENTS = ["v", "a", "P_d", "w_d", "gear", "P_L", "SOE"]
 SETPOINTS = ["engine_on", "P_em1", "P_em2", "P_L_set"]
 STRATEGIES = {"baseline": 1, "ecms": 2, "ecms_pi": 3, "schedule": 4}
 T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0, "UDDS": 1369.0, "HWFET": 765.0, "mountain_trip": 1098.0}
+
+
+def write_csv(path, rows):
+    """Writes `rows` (dicts with the same keys) to the CSV file `path`, its
+    directory created if needed."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
 
 
 def run_system(vehicle, strategy="ecms_pi", cycle="NEDC", h=1.0, fmu_dir=None, plant_start=None,

@@ -10,7 +10,7 @@ default or on a running scheduler; writes a tidy results table
 """
 
 import argparse
-import csv
+import importlib
 import itertools
 import pathlib
 import sys
@@ -26,12 +26,17 @@ ROOT = EXAMPLES.parent
 OUT = ROOT / "target" / "sweep"
 
 
-def run_point(point, fmu_dir):
-    """One run on a worker: the series HEV with the point's parameters."""
+def examples_module(name):
+    """A module of examples/ (on a worker too, whose path may lack it)."""
     if str(EXAMPLES) not in sys.path:
         sys.path.insert(0, str(EXAMPLES))
-    import cosim
-    import plant_baselines
+    return importlib.import_module(name)
+
+
+def run_point(point, fmu_dir):
+    """One run on a worker: the series HEV with the point's parameters."""
+    cosim = examples_module("cosim")
+    plant_baselines = examples_module("plant_baselines")
 
     e_cap, tau, cycle = point["E_cap"], point["tau_pi"], point["cycle"]
     # The critical-damping gain (A.10) with the controller's c = 1e-9 g·s/J².
@@ -77,11 +82,7 @@ def main():
         if cluster is not None:
             cluster.close()
 
-    OUT.mkdir(parents=True, exist_ok=True)
-    with open(OUT / "results.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    examples_module("cosim").write_csv(OUT / "results.csv", rows)
     print(f"{'cycle':<8} {'E_cap [MJ]':>10} {'tau [s]':>8} {'fuel [g]':>9} {'corr. [g]':>10} {'SOE end':>8}")
     for r in rows:
         print(f"{r['cycle']:<8} {r['E_cap'] / 1e6:>10.1f} {r['tau_pi']:>8.0f} {r['fuel_g']:>9.1f} "

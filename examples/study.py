@@ -27,7 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cosim import ROOT, lambda_star, quiet_callbacks, run_system  # noqa: E402
+from cosim import ROOT, lambda_star, quiet_callbacks, run_system, write_csv  # noqa: E402
 
 OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
@@ -82,6 +82,11 @@ def star_run(vehicle, **start):
     return r, tr
 
 
+def out_file(name, suffix):
+    """target/study/<table>.<suffix> for a table named "Table x.y: …"."""
+    return OUT / (name.split(":")[0].strip().replace(" ", "_").lower() + suffix)
+
+
 def table(name, rows, ref_label):
     """Prints and writes rows (label, ours [g], thesis [g] or None, SOE end, note)."""
     ref = next((r for r in rows if r[0] == ref_label), None)
@@ -97,12 +102,8 @@ def table(name, rows, ref_label):
         out.append({"strategy": label, "fuel_g": round(ours, 3), "thesis_g": thesis or "",
                     "relative_pct": rel.replace(" %", ""), "thesis_relative_pct": trel.replace(" %", ""),
                     "soe_end": round(soe, 5), "note": note})
-    OUT.mkdir(parents=True, exist_ok=True)
-    path = OUT / f"{name.split(':')[0].strip().replace(' ', '_').lower()}.csv"
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(out[0]))
-        w.writeheader()
-        w.writerows(out)
+    path = out_file(name, ".csv")
+    write_csv(path, out)
     print(f"({ref_label} = 100 %; {path.relative_to(ROOT)})")
 
 
@@ -126,7 +127,7 @@ def plot(name, traces):
         a.grid(True)
     fig.suptitle(name)
     fig.tight_layout()
-    path = OUT / f"{name.split(':')[0].strip().replace(' ', '_').lower()}.png"
+    path = out_file(name, ".png")
     fig.savefig(path, dpi=90)
     plt.close(fig)
     print(f"plot: {path.relative_to(ROOT)}")
@@ -257,11 +258,7 @@ def conv_study(horizons):
         out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / NEDC_KM, 3),
                     "thesis_g_per_km": thesis, "saving_pct": round(saving, 3), "thesis_saving_pct": round(tsaving, 2),
                     "soe_end": round(soe, 5), "note": note})
-    OUT.mkdir(parents=True, exist_ok=True)
-    with open(OUT / "table_6.2.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(out[0]))
-        w.writeheader()
-        w.writerows(out)
+    write_csv(OUT / "table_6.2.csv", out)
     print(f"({(OUT / 'table_6.2.csv').relative_to(ROOT)})")
     # Fig. 6.5: MPC horizons.
     psm, pdm_h = [], []
