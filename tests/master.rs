@@ -14,8 +14,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("master-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = fmu_master::scratch_dir(&format!("test-{name}"));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -150,7 +150,7 @@ fn main() {
         println!("{:<36} {:>14.2} {:>14.2}", format!("{class:?}"), c, p);
     }
     let fmu_dir = root().join("target/fmu");
-    let dir = std::env::temp_dir().join(format!("peers-{}", std::process::id()));
+    let dir = fmu_master::scratch_dir("peers");
     let ssp = Ssp::open(&fmu_dir.join("PowerSplitHev.ssp"), &dir).expect("cargo fmu first");
     let (h1, fuel1) = master(&ssp, 1, 1180.0, 1.0, 5);
     let (h001, fuel001) = master(&ssp, 1, 1180.0, 0.01, 1);

@@ -5,9 +5,7 @@
 use crate::MasterError;
 use model_description::schema::{ModelDescription, ScalarVariable, VariableKind};
 use std::ffi::{c_char, c_void, CStr, CString};
-use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 type Component = *mut c_void;
@@ -127,29 +125,27 @@ pub struct Fmu {
     _lib: libloading::Library,
 }
 
-static UNPACKED: AtomicU64 = AtomicU64::new(0);
+/// The function `name` of the FMU binary `lib` (of the FMU at `path`, for
+/// the error).
+///
+/// # Safety
+/// `T` must be the function pointer type of the symbol.
+unsafe fn symbol<T: Copy>(
+    lib: &libloading::Library,
+    path: &Path,
+    name: &str,
+) -> Result<T, MasterError> {
+    lib.get::<T>(name.as_bytes())
+        .map(|s| *s)
+        .map_err(|e| MasterError::new(format!("{}: the binary has no {name}: {e}", path.display())))
+}
 
 impl Fmu {
     /// Unpacks `path` into a fresh folder under the system's temporary
     /// directory, reads its model description and loads its binary.
     pub fn open(path: &Path) -> Result<Fmu, MasterError> {
-        let file = std::fs::File::open(path)
-            .map_err(|e| MasterError::new(format!("{}: cannot open: {e}", path.display())))?;
-        let mut zip = zip::ZipArchive::new(file)
-            .map_err(|e| MasterError::new(format!("{}: not an FMU (zip): {e}", path.display())))?;
-        let dir = std::env::temp_dir().join(format!(
-            "fmu-master-{}-{}",
-            std::process::id(),
-            UNPACKED.fetch_add(1, Ordering::Relaxed)
-        ));
-        zip.extract(&dir)
-            .map_err(|e| MasterError::new(format!("{}: cannot unpack: {e}", path.display())))?;
-        let mut xml = String::new();
-        std::fs::File::open(dir.join("modelDescription.xml"))
-            .and_then(|mut f| f.read_to_string(&mut xml))
-            .map_err(|e| {
-                MasterError::new(format!("{}: no modelDescription.xml: {e}", path.display()))
-            })?;
+        let dir = crate::scratch_dir("fmu");
+        let xml = crate::unpack(path, &dir, "FMU", "modelDescription.xml")?;
         let md = model_description::parse(&xml).map_err(|e| {
             MasterError::new(format!("{}: modelDescription.xml: {e}", path.display()))
         })?;
@@ -169,45 +165,25 @@ impl Fmu {
                 so.display()
             ))
         })?;
-        let sym = |name: &str| -> Result<*const c_void, MasterError> {
-            // SAFETY: the symbol is only turned into the fmi2 function type
-            // the standard gives for `name`.
-            unsafe { lib.get::<*const c_void>(name.as_bytes()) }
-                .map(|s| *s)
-                .map_err(|e| {
-                    MasterError::new(format!("{}: the binary has no {name}: {e}", path.display()))
-                })
-        };
-        // SAFETY: each pointer is the function of that name in fmi2Functions.h.
+        // SAFETY (every `symbol` below): the type is the fmi2 function type
+        // fmi2Functions.h gives for the name.
         let api = unsafe {
             Api {
-                instantiate: std::mem::transmute::<*const c_void, FnInstantiate>(sym(
-                    "fmi2Instantiate",
-                )?),
-                setup_experiment: std::mem::transmute::<*const c_void, FnSetup>(sym(
-                    "fmi2SetupExperiment",
-                )?),
-                enter_initialization_mode: std::mem::transmute::<*const c_void, FnMode>(sym(
-                    "fmi2EnterInitializationMode",
-                )?),
-                exit_initialization_mode: std::mem::transmute::<*const c_void, FnMode>(sym(
-                    "fmi2ExitInitializationMode",
-                )?),
-                terminate: std::mem::transmute::<*const c_void, FnMode>(sym("fmi2Terminate")?),
-                do_step: std::mem::transmute::<*const c_void, FnDoStep>(sym("fmi2DoStep")?),
-                free_instance: std::mem::transmute::<*const c_void, FnFree>(sym(
-                    "fmi2FreeInstance",
-                )?),
-                reset: std::mem::transmute::<*const c_void, FnReset>(sym("fmi2Reset")?),
-                get_real: std::mem::transmute::<*const c_void, FnGetReal>(sym("fmi2GetReal")?),
-                set_real: std::mem::transmute::<*const c_void, FnSetReal>(sym("fmi2SetReal")?),
-                get_integer: std::mem::transmute::<*const c_void, FnGetInt>(sym("fmi2GetInteger")?),
-                set_integer: std::mem::transmute::<*const c_void, FnSetInt>(sym("fmi2SetInteger")?),
-                get_boolean: std::mem::transmute::<*const c_void, FnGetInt>(sym("fmi2GetBoolean")?),
-                set_boolean: std::mem::transmute::<*const c_void, FnSetInt>(sym("fmi2SetBoolean")?),
-                set_string: std::mem::transmute::<*const c_void, FnSetString>(sym(
-                    "fmi2SetString",
-                )?),
+                instantiate: symbol(&lib, path, "fmi2Instantiate")?,
+                setup_experiment: symbol(&lib, path, "fmi2SetupExperiment")?,
+                enter_initialization_mode: symbol(&lib, path, "fmi2EnterInitializationMode")?,
+                exit_initialization_mode: symbol(&lib, path, "fmi2ExitInitializationMode")?,
+                terminate: symbol(&lib, path, "fmi2Terminate")?,
+                do_step: symbol(&lib, path, "fmi2DoStep")?,
+                free_instance: symbol(&lib, path, "fmi2FreeInstance")?,
+                reset: symbol(&lib, path, "fmi2Reset")?,
+                get_real: symbol(&lib, path, "fmi2GetReal")?,
+                set_real: symbol(&lib, path, "fmi2SetReal")?,
+                get_integer: symbol(&lib, path, "fmi2GetInteger")?,
+                set_integer: symbol(&lib, path, "fmi2SetInteger")?,
+                get_boolean: symbol(&lib, path, "fmi2GetBoolean")?,
+                set_boolean: symbol(&lib, path, "fmi2SetBoolean")?,
+                set_string: symbol(&lib, path, "fmi2SetString")?,
             }
         };
         Ok(Fmu {

@@ -36,18 +36,46 @@ impl fmt::Display for MasterError {
 
 impl std::error::Error for MasterError {}
 
+/// A fresh folder name under the system's temporary directory:
+/// `fmu-master-<tag>-<process>-<n>` (`n` counts the folders of the process).
+pub fn scratch_dir(tag: &str) -> std::path::PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static MADE: AtomicU64 = AtomicU64::new(0);
+    std::env::temp_dir().join(format!(
+        "fmu-master-{tag}-{}-{}",
+        std::process::id(),
+        MADE.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// Unpacks the archive `path` (an `what`: "FMU", "SSP") into `dir` and reads
+/// its file `entry`; the errors name `path`.
+pub(crate) fn unpack(
+    path: &std::path::Path,
+    dir: &std::path::Path,
+    what: &str,
+    entry: &str,
+) -> Result<String, MasterError> {
+    use std::io::Read;
+    let at = |e: String| MasterError::new(format!("{}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| at(format!("cannot open: {e}")))?;
+    let mut zip =
+        zip::ZipArchive::new(file).map_err(|e| at(format!("not an {what} (zip): {e}")))?;
+    zip.extract(dir)
+        .map_err(|e| at(format!("cannot unpack: {e}")))?;
+    let mut text = String::new();
+    std::fs::File::open(dir.join(entry))
+        .and_then(|mut f| f.read_to_string(&mut text))
+        .map_err(|e| at(format!("no {entry}: {e}")))?;
+    Ok(text)
+}
+
 /// Runs the SSP at `path` (unpacked under the system's temporary folder).
 pub fn run_ssp(
     path: &std::path::Path,
     opts: &system::RunOptions,
 ) -> Result<system::Results, MasterError> {
-    let dir = std::env::temp_dir().join(format!(
-        "fmu-master-ssp-{}-{}",
-        std::process::id(),
-        std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_nanos())
-    ));
+    let dir = scratch_dir("ssp");
     let result = (|| {
         let ssp = ssd::Ssp::open(path, &dir)?;
         let (fmus, _) = system::open(&ssp.system, &ssp.root)?;

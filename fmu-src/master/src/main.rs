@@ -262,7 +262,7 @@ fn sweep(args: &[String]) -> ExitCode {
             _ => return usage(),
         }
     }
-    let dir = std::env::temp_dir().join(format!("fmu-master-sweep-{}", std::process::id()));
+    let dir = fmu_master::scratch_dir("sweep");
     let ssp = match Ssp::open(&ssp_path, &dir) {
         Ok(s) => s,
         Err(e) => {

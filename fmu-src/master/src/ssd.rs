@@ -5,7 +5,7 @@
 use crate::fmu::Value;
 use crate::MasterError;
 use quick_xml::events::{BytesStart, Event};
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// A component: an FMU under a name.
@@ -235,18 +235,7 @@ pub struct Ssp {
 impl Ssp {
     /// Unpacks `path` into `dir` and reads its `SystemStructure.ssd`.
     pub fn open(path: &Path, dir: &Path) -> Result<Ssp, MasterError> {
-        let file = std::fs::File::open(path)
-            .map_err(|e| MasterError::new(format!("{}: cannot open: {e}", path.display())))?;
-        let mut zip = zip::ZipArchive::new(file)
-            .map_err(|e| MasterError::new(format!("{}: not an SSP (zip): {e}", path.display())))?;
-        zip.extract(dir)
-            .map_err(|e| MasterError::new(format!("{}: cannot unpack: {e}", path.display())))?;
-        let mut xml = String::new();
-        std::fs::File::open(dir.join("SystemStructure.ssd"))
-            .and_then(|mut f| f.read_to_string(&mut xml))
-            .map_err(|e| {
-                MasterError::new(format!("{}: no SystemStructure.ssd: {e}", path.display()))
-            })?;
+        let xml = crate::unpack(path, dir, "SSP", "SystemStructure.ssd")?;
         Ok(Ssp {
             system: SystemDescription::parse(&xml)
                 .map_err(|e| MasterError::new(format!("{}: {e}", path.display())))?,
