@@ -76,6 +76,14 @@ fn real(i: &mut Instance<CS>, vr: u32) -> f64 {
     x[0]
 }
 
+/// Sets each `(from, to)` Real of `to` to its `from` Real of `from`.
+fn pass_reals(from: &mut Instance<CS>, to: &mut Instance<CS>, pairs: &[(u32, u32)]) {
+    for &(f, t) in pairs {
+        let x = real(from, f);
+        to.set_real(&[t], &[x]).unwrap();
+    }
+}
+
 #[test]
 fn nedc_through_the_fmi_crate() {
     let import = import();
@@ -196,17 +204,11 @@ fn the_power_split_system_through_the_fmi_crate() {
         (em::vr::P_L_set, pl::vr::P_L_set),
     ];
     for k in 0..1180 {
-        for (from, to) in reals {
-            let x = real(&mut p, from);
-            c.set_real(&[to], &[x]).unwrap();
-        }
+        pass_reals(&mut p, &mut c, &reals);
         let mut g = [0];
         p.get_integer(&[pl::vr::gear], &mut g).unwrap();
         c.set_integer(&[em::vr::gear], &g).unwrap();
-        for (from, to) in setpoints {
-            let x = real(&mut c, from);
-            p.set_real(&[to], &[x]).unwrap();
-        }
+        pass_reals(&mut c, &mut p, &setpoints);
         let mut on = [0];
         c.get_boolean(&[em::vr::engine_on], &mut on).unwrap();
         p.set_boolean(&[pl::vr::engine_on], &on).unwrap();

@@ -71,27 +71,22 @@ fn a_changed_parameter_changes_the_vehicle() {
 fn controller_defaults_are_the_vehicle_definitions_and_the_default_pi() {
     use powernet::strategy::{PiTuning, LAMBDA_0};
     use powernet_fmus::{conventional_em, parallel_hev_em, power_split_hev_em, series_hev_em};
+    // (control model, parameters, class) of a controller FMU's defaults.
+    macro_rules! defaults {
+        ($module:ident, $model:ident, $class:ident) => {{
+            let vars = md::$module::Vars::default();
+            (
+                $module::$model::vehicle(&vars),
+                $module::$model::params(&vars),
+                VehicleClass::$class,
+            )
+        }};
+    }
     let pairs = [
-        (
-            conventional_em::ConventionalEm::vehicle(&md::conventional_em::Vars::default()),
-            conventional_em::ConventionalEm::params(&md::conventional_em::Vars::default()),
-            VehicleClass::Conventional,
-        ),
-        (
-            series_hev_em::SeriesHevEm::vehicle(&md::series_hev_em::Vars::default()),
-            series_hev_em::SeriesHevEm::params(&md::series_hev_em::Vars::default()),
-            VehicleClass::SeriesHev,
-        ),
-        (
-            parallel_hev_em::ParallelHevEm::vehicle(&md::parallel_hev_em::Vars::default()),
-            parallel_hev_em::ParallelHevEm::params(&md::parallel_hev_em::Vars::default()),
-            VehicleClass::ParallelHev,
-        ),
-        (
-            power_split_hev_em::PowerSplitHevEm::vehicle(&md::power_split_hev_em::Vars::default()),
-            power_split_hev_em::PowerSplitHevEm::params(&md::power_split_hev_em::Vars::default()),
-            VehicleClass::PowerSplitHev,
-        ),
+        defaults!(conventional_em, ConventionalEm, Conventional),
+        defaults!(series_hev_em, SeriesHevEm, SeriesHev),
+        defaults!(parallel_hev_em, ParallelHevEm, ParallelHev),
+        defaults!(power_split_hev_em, PowerSplitHevEm, PowerSplitHev),
     ];
     for (vehicle, params, class) in pairs {
         let mut vehicle = vehicle.unwrap();
