@@ -70,16 +70,13 @@
 //! The parameters were chosen against the same search made far denser (400
 //! uniform speeds, 12 refined minima, a local scan of 41 speeds over
 //! ±10 rad/s around the best speed with 4 more refined minima, every line
-//! vertex a full scan speed, a 20 times finer tolerance). On 12 691 feasible
-//! random points the default is worse than that by more than 10⁻⁷
-//! (relative) on 1.9 % of them and by at most 2.2·10⁻³; a search with 24
-//! uniform speeds, a local scan of 15 and every line vertex a scan speed,
-//! which takes 1.4 times as long, on 2.4 % and by at most 8.3·10⁻⁴ — the
-//! rare misses are basins of `J*` that no scan speed falls in, whatever the
-//! number of uniform speeds. Two refined minima instead of three are worse
-//! than the 10 W grid of [`PowerSplitModel::minimize_grid`] by 2·10⁻⁴ on one
-//! of the 2000 points of the acceptance test, on which the default is never
-//! worse (tests).
+//! vertex a full scan speed, a 20 times finer tolerance). On the 12 691
+//! feasible points of 16 000 random ones the default is worse than that by
+//! more than 10⁻⁷ (relative) on 1.9 % of them and by at most 2.2·10⁻³ —
+//! rare basins of `J*` that no scan speed falls in (`cargo test --release
+//! -p powernet power_split_min_against -- --ignored`). Against the 10 W grid
+//! of [`PowerSplitModel::minimize_grid`] it is never worse on the 2000
+//! points of the acceptance test (tests).
 //!
 //! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
 //! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
@@ -89,9 +86,9 @@
 //! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them, so
 //! the plant applies the setpoint unclamped.
 //!
-//! Cost: ≈ 60 evaluations of step 1 over all `τ` (≈ 0.15 µs each; 41 of
-//! them in step 3) and ≈ 18 restricted ones; no allocation once a thread's
-//! buffers of scan speeds have grown to what its calls need;
+//! Cost: some tens of evaluations of step 1, most of them in step 3; no
+//! allocation once a thread's buffers of scan speeds have grown to what its
+//! calls need;
 //! `benches/power_split_min.rs` times a call against the 10 W grid
 //! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
 //! grid … for P_em1 and P_em2").
@@ -1615,6 +1612,41 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 200, "{checked}");
+    }
+
+    /// The module documentation's comparison with the dense search:
+    /// `cargo test --release -p powernet power_split_min_against -- --ignored`
+    /// (≈ 2 s in release).
+    #[test]
+    #[ignore]
+    fn power_split_min_against_the_dense_search_on_16000_points() {
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0x5EED_0777);
+        let (mut n, mut worse, mut worst) = (0, 0, 0.0_f64);
+        for _ in 0..16_000 {
+            let cs = random_case(&mut rng);
+            let Some(c) = m.context(cs.p_pt, cs.omega_r, cs.p_l, cs.lo, cs.hi, cs.lambda) else {
+                continue;
+            };
+            let a = m.minimize_with(&c, &Params::DEFAULT);
+            let r = m.minimize_with(&c, &Params::DENSE);
+            if let (Some(a), Some(r)) = (a, r) {
+                let d = gap(&a, &r, cs.lambda);
+                worst = worst.max(d);
+                worse += usize::from(d > 1e-7);
+                n += 1;
+            }
+        }
+        let share = 100.0 * worse as f64 / n as f64;
+        eprintln!(
+            "power split vs the dense search, {n} feasible points: worse by > 1e-7 on \
+             {worse} ({share:.1} %), worst gap {worst:.2e}"
+        );
+        assert!(
+            n > 12_000 && share < 3.0 && worst < 1e-2,
+            "{n} {share} {worst}"
+        );
     }
 
     #[test]
