@@ -13,6 +13,24 @@ fn builtin(class: VehicleClass) -> Vehicle {
     Vehicle::builtin(class, &data).unwrap()
 }
 
+/// Asserts that `got` (`what`) is the vehicle definition `file` of `class`,
+/// listing the lines of their TOML that differ.
+fn assert_same(got: &Vehicle, file: &Vehicle, class: VehicleClass, what: &str) {
+    let (a, b) = (got.to_toml(), file.to_toml());
+    let differences: Vec<String> = a
+        .lines()
+        .zip(b.lines())
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| format!("  FMU: {x}\n  file: {y}"))
+        .collect();
+    assert!(
+        got == file,
+        "{class:?}: {what} differs from data/vehicles/{}.toml:\n{}",
+        class.file_stem(),
+        differences.join("\n")
+    );
+}
+
 #[test]
 fn fmu_defaults_are_the_vehicle_definitions() {
     let pairs = [
@@ -38,19 +56,7 @@ fn fmu_defaults_are_the_vehicle_definitions() {
     for (from_fmu, class) in pairs {
         let from_fmu = from_fmu.unwrap();
         let file = builtin(class);
-        let (a, b) = (from_fmu.to_toml(), file.to_toml());
-        let differences: Vec<String> = a
-            .lines()
-            .zip(b.lines())
-            .filter(|(x, y)| x != y)
-            .map(|(x, y)| format!("  FMU: {x}\n  file: {y}"))
-            .collect();
-        assert!(
-            from_fmu == file,
-            "{class:?}: the FMU's defaults differ from data/vehicles/{}.toml:\n{}",
-            class.file_stem(),
-            differences.join("\n")
-        );
+        assert_same(&from_fmu, &file, class, "the FMU's defaults");
     }
 }
 
@@ -93,19 +99,7 @@ fn controller_defaults_are_the_vehicle_definitions_and_the_default_pi() {
         let file = builtin(class);
         // A controller measures the SOE: its control model has no initial SOE.
         vehicle.soe_0 = file.soe_0;
-        let differences: Vec<String> = vehicle
-            .to_toml()
-            .lines()
-            .zip(file.to_toml().lines())
-            .filter(|(x, y)| x != y)
-            .map(|(x, y)| format!("  FMU: {x}\n  file: {y}"))
-            .collect();
-        assert!(
-            vehicle == file,
-            "{class:?}: the controller's control model differs from data/vehicles/{}.toml:\n{}",
-            class.file_stem(),
-            differences.join("\n")
-        );
+        assert_same(&vehicle, &file, class, "the controller's control model");
         let want = PiTuning::critical(file.battery.e_cap);
         let got = params.pi;
         for (name, a, b) in [
