@@ -510,6 +510,14 @@ impl EngineMap {
         self.tau_drag_clamped(self.clamp_omega(omega))
     }
 
+    /// Coefficients `(c1, c2)` of τ_drag(ω) = c1·ω + c2·ω² for ω in
+    /// \[ω_idle, ω_max\] (the correlation of [`EngineMap::tau_drag`]
+    /// expanded) \[N·m·s/rad, N·m·s²/rad²\].
+    pub fn drag_polynomial(&self) -> (f64, f64) {
+        let r = self.omega_ct_ref;
+        (-14.0 * self.k_ct / r, -9.0 * self.k_ct / (r * r))
+    }
+
     /// Idle speed ω_idle \[rad/s\] ([`IDLE_SPEED_RPM`]).
     pub fn omega_idle(&self) -> f64 {
         self.omega_idle

@@ -44,39 +44,56 @@
 //!    enumerated (≈ 10–25 evaluations, no allocation). For a battery with
 //!    quadratic losses (`β > 0`, not the thesis' S/P-HEV) the stationary
 //!    point of `f − λ P_s` on each linear stretch is added.
-//! 2. **Scan in `ω`** over the speeds the machine limits allow: the ends
-//!    of that range and the *vertex speeds* of the problem, where the
-//!    structure of the `τ`-solution changes or the feasible set starts or
-//!    ends: the map's speed grid and the max-torque curve's speeds, `ω_idle`,
-//!    `ω_max`, `ω = K` (`P_em1 = 0` for every `τ`), and the intersections of
-//!    the curves `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`,
-//!    `τ_max(ω)`, `τ_drag(ω)` with each other (`P_em1` limit ∩ battery
-//!    level in closed form, `P_em1` limit or battery level ∩ `τ_max` by the
-//!    quadratics per segment of the max-torque curve, ∩ `τ_drag` by
-//!    bisection between 24 uniform speeds). The vertices on the lines
-//!    `τ = const` (MG2 limits, `P_em2 = 0`, the map's torque grid) — their
-//!    intersections with those curves — are evaluated at their own `τ`
-//!    (step 1 restricted to `τ ± 10⁻⁶(1 + |τ|)`, a few candidates). Inside a
-//!    cell of that arrangement `J` is bilinear (no interior minimum), so the
-//!    minimum lies on a cell boundary: at a vertex (evaluated exactly), or
-//!    inside a curved boundary (machine limit, battery level, torque
-//!    curve), which step 3 finds. Evaluating the vertices also finds every
-//!    piece of `Q`, however small.
-//! 3. **Refinement** of `J*(ω) = min_τ J`: Brent's method (parabolic steps
-//!    where `J*` is smooth, golden sections elsewhere) between the
-//!    neighbours of the three best local minima of the scan, down to
-//!    2·10⁻⁴ rad/s.
+//! 2. **Vertices.** Step 1 at the speeds where `J` has a kink along every
+//!    `τ`: the ends of the speed range the machine limits allow (`ω_idle`,
+//!    `ω_max` or where MG1's limits close it), the map's speed grid and
+//!    `ω = K` (`P_em1 = 0` for every `τ`). Step 1 restricted to
+//!    `τ ± 10⁻⁶(1 + |τ|)` at the other vertices `(ω, τ)` of the arrangement
+//!    of the problem's curves: the intersections of the lines `τ = const`
+//!    (MG2 limits, `P_em2 = 0`, the map's torque grid) with the curves
+//!    `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`, `τ_max(ω)`,
+//!    `τ_drag(ω)`, and of those curves with each other (`P_em1` limit ∩
+//!    battery level in closed form, `P_em1` limit or battery level ∩
+//!    `τ_max` by the quadratics per segment of the max-torque curve, ∩
+//!    `τ_drag` by bisection between 24 uniform speeds), and the max-torque
+//!    curve's kinks; a vertex on `τ_max` or `τ_drag` is taken on the
+//!    limit as the search bounds it (10⁻⁹ inside). Evaluating the vertices
+//!    also finds every piece of `Q`, however small.
+//! 3. **Curved edges** (a battery without quadratic losses, the thesis'
+//!    S/P-HEV): at fixed `ω` `J` is linear in `τ` between the breakpoints
+//!    of step 1 (also where the engine is dragged: its fuel is linear in
+//!    `τ` down to `τ_drag`), so no point inside a cell of the arrangement
+//!    is a strict minimum, and on a line `τ = const ≥ 0` `J` is linear in
+//!    `ω` between the map's speeds. A minimum that is no vertex therefore
+//!    lies inside a curved edge — MG1 at a limit and the battery at a level
+//!    (hyperbolas `τ = n/(αω + β)`), the max-torque curve, the drag-torque
+//!    curve, a line `τ = const < 0` (where the dragged engine's fuel is not
+//!    linear in `ω`) — at a stationary point of `J` along it. On each piece
+//!    of such a curve between the map's grid lines and the kinks (`ω = K`,
+//!    `P_em2 = 0`, `P_b = 0`) `J` is smooth, and its stationary points are
+//!    found in closed form — on a hyperbola in a cell of the bilinear map
+//!    `(αω + β)² = n(α b − d β)/c` for `J = a + bτ + cω + dτω`, on a segment
+//!    of `τ_max` a quadratic, on `τ_drag` (fuel cut off) the roots of a
+//!    quadratic — or, where the engine is dragged, by Brent's method on the
+//!    curve (skipped where `J ≥ −λ P_s` already cannot improve). A
+//!    stationary point in `Q` (within 10⁻⁹, relative) that improves on the
+//!    best vertex is replaced by the exact minimum of step 1 at its speed.
+//!    The result is the least `J` over `Q`, up to rounding. For a battery
+//!    with quadratic losses (`β > 0`) the speeds of step 2 are scanned with
+//!    two uniform ones and the three best local minima of `J*(ω) = min_τ J`
+//!    refined by Brent's method (parabolic steps where `J*` is smooth,
+//!    golden sections elsewhere) down to 2·10⁻⁴ rad/s.
 //!
-//! The parameters were chosen against the same search made far denser (400
-//! uniform speeds, 12 refined minima, a local scan of 41 speeds over
-//! ±10 rad/s around the best speed with 4 more refined minima, every line
-//! vertex a full scan speed, a 20 times finer tolerance). On the 12 691
-//! feasible points of 16 000 random ones the default is worse than that by
-//! more than 10⁻⁷ (relative) on 1.9 % of them and by at most 2.2·10⁻³ —
-//! rare basins of `J*` that no scan speed falls in (`cargo test --release
-//! -p powernet power_split_min_against -- --ignored`). Against the 10 W grid
-//! of [`PowerSplitModel::minimize_grid`] it is never worse on the 2000
-//! points of the acceptance test (tests).
+//! Against the same search made far denser (400 uniform speeds, 12 refined
+//! minima of `J*` by Brent's method to 10⁻⁵ rad/s, a local scan of 41
+//! speeds over ±10 rad/s around the best speed with 4 more refined minima,
+//! every vertex a full scan speed): on the 12 691 feasible points of 16 000
+//! random ones the default is worse by more than 10⁻⁷ (relative) on 1.4 %
+//! of them and by at most 6.6·10⁻⁷ — the tolerances of the two searches
+//! (`cargo test --release -p powernet power_split_min_against --
+//! --ignored`). Against the 10 W grid of [`PowerSplitModel::minimize_grid`]
+//! it is never worse by more than 10⁻¹⁰ on the 2000 points of the
+//! acceptance test (tests).
 //!
 //! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
 //! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
@@ -86,9 +103,9 @@
 //! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them, so
 //! the plant applies the setpoint unclamped.
 //!
-//! Cost: some tens of evaluations of step 1, most of them in step 3; no
-//! allocation once a thread's buffers of scan speeds have grown to what its
-//! calls need;
+//! Cost: some tens of evaluations of step 1 (most of them restricted to a
+//! vertex) and a few hundred closed-form stationary points; no allocation
+//! once a thread's buffers of vertices have grown to what its calls need;
 //! `benches/power_split_min.rs` times a call against the 10 W grid
 //! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
 //! grid … for P_em1 and P_em2").
@@ -167,6 +184,10 @@ struct Params {
     /// Whether the vertices on lines `τ = const` are evaluated near their
     /// `τ` only (else they join the scan).
     line_points: bool,
+    /// Whether step 3 takes the stationary points of `J` along the curves
+    /// ([`Search::curve_minima`]; for a battery without quadratic losses)
+    /// instead of refining the scan's minima by Brent's method.
+    curves: bool,
 }
 
 impl Params {
@@ -179,6 +200,7 @@ impl Params {
         n_refine_local: 2,
         tol: 2e-4,
         line_points: true,
+        curves: true,
     };
 
     /// A far denser search, the reference of the tests.
@@ -192,6 +214,7 @@ impl Params {
         n_refine_local: 4,
         tol: 1e-5,
         line_points: false,
+        curves: false,
     };
 }
 
@@ -300,6 +323,19 @@ fn locate(xs: &[f64], x: f64) -> (usize, f64) {
     (k, (x - xs[k]) / (xs[k + 1] - xs[k]))
 }
 
+/// The highest torque the search takes below `τ_max = t` \[N·m\] (the
+/// engine margin inside the limit).
+#[inline]
+fn below_tau_max(t: f64) -> f64 {
+    t - ENGINE_MARGIN * (1.0 + t.abs())
+}
+
+/// The lowest torque the search takes above `τ_drag = t` \[N·m\].
+#[inline]
+fn above_tau_drag(t: f64) -> f64 {
+    t + ENGINE_MARGIN * (1.0 + t.abs())
+}
+
 /// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
 /// `a` is negligible).
 fn quadratic_roots(a: f64, b: f64, c: f64) -> [Option<f64>; 2] {
@@ -329,7 +365,7 @@ struct Row {
     tmax: f64,
 }
 
-/// Speeds to scan (with `J*` at each), and vertices `(ω, τ)` of lines
+/// Speeds to scan (with `J*` and its point at each), and vertices `(ω, τ)` of lines
 /// `τ = const` to evaluate: the buffers of one thread's searches, kept
 /// between calls (a call allocates only when it needs more room than any
 /// before it on its thread).
@@ -337,9 +373,13 @@ struct Row {
 struct Speeds {
     w: Vec<f64>,
     js: Vec<f64>,
+    ps: Vec<Pt>,
     pts: Vec<(f64, f64)>,
     /// Whether line vertices go to `pts` (else to `w`).
     line_points: bool,
+    /// Whether the vertices of two curves, and the max-torque curve's
+    /// kinks, go to `pts` (else to `w`).
+    curve_points: bool,
     lo: f64,
     hi: f64,
 }
@@ -357,7 +397,16 @@ impl Speeds {
 
     /// A vertex of the line `τ = tau` at speed `w`.
     fn push_vertex(&mut self, w: f64, tau: f64) {
-        if !self.line_points {
+        self.push_to(self.line_points, w, tau);
+    }
+
+    /// A vertex `(ω, τ) = (w, tau)` of two curves.
+    fn push_point(&mut self, w: f64, tau: f64) {
+        self.push_to(self.curve_points, w, tau);
+    }
+
+    fn push_to(&mut self, points: bool, w: f64, tau: f64) {
+        if !points {
             self.push(w);
         } else if w.is_finite() && w >= self.lo && w <= self.hi {
             self.pts.push((w, tau));
@@ -656,20 +705,23 @@ impl Search<'_, '_> {
         s.w.clear();
         s.pts.clear();
         (s.line_points, s.lo, s.hi) = (pa.line_points, c.wlo, c.whi);
+        s.curve_points = pa.curves && self.inv_eta_minus.is_some();
         self.scan_speeds(pa, s);
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
         s.js.clear();
         s.js.resize(n, f64::INFINITY);
-        let (ws, js) = (&s.w, &mut s.js);
+        s.ps.clear();
+        s.ps.resize(n, Pt::NONE);
+        let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
         let mut best = Pt::NONE;
         for i in 0..n {
             if i > 0 && ws[i] == ws[i - 1] {
-                js[i] = js[i - 1];
+                (js[i], ps[i]) = (js[i - 1], ps[i - 1]);
                 continue;
             }
             let p = self.best_at(ws[i]);
-            js[i] = p.cost;
+            (js[i], ps[i]) = (p.cost, p);
             if better_pt(&p, &best) {
                 best = p;
             }
@@ -685,6 +737,10 @@ impl Search<'_, '_> {
         if !best.cost.is_finite() {
             return best;
         }
+        if pa.curves && self.inv_eta_minus.is_some() {
+            self.curve_minima(&mut best);
+            return best;
+        }
         // Refine the best local minima of the scan.
         let mut picked = [usize::MAX; MAX_REFINE];
         for slot in 0..n_refine.min(MAX_REFINE) {
@@ -692,7 +748,8 @@ impl Search<'_, '_> {
                 break;
             };
             picked[slot] = i;
-            let p = self.brent(ws[i.saturating_sub(1)], ws[i], ws[(i + 1).min(n - 1)]);
+            let (lo, hi) = (ws[i.saturating_sub(1)], ws[(i + 1).min(n - 1)]);
+            let p = self.brent(lo, &ps[i], hi);
             if better_pt(&p, &best) {
                 best = p;
             }
@@ -707,10 +764,11 @@ impl Search<'_, '_> {
             );
             let mut lw = [0.0; MAX_LOCAL];
             let mut lj = [f64::INFINITY; MAX_LOCAL];
+            let mut lp = [Pt::NONE; MAX_LOCAL];
             for k in 0..n_local {
                 lw[k] = lo + (hi - lo) * k as f64 / (n_local - 1) as f64;
                 let p = self.best_at(lw[k]);
-                lj[k] = p.cost;
+                (lj[k], lp[k]) = (p.cost, p);
                 if better_pt(&p, &best) {
                     best = p;
                 }
@@ -721,7 +779,11 @@ impl Search<'_, '_> {
                     break;
                 };
                 picked[slot] = i;
-                let p = self.brent(lw[i.saturating_sub(1)], lw[i], lw[(i + 1).min(n_local - 1)]);
+                let p = self.brent(
+                    lw[i.saturating_sub(1)],
+                    &lp[i],
+                    lw[(i + 1).min(n_local - 1)],
+                );
                 if better_pt(&p, &best) {
                     best = p;
                 }
@@ -802,8 +864,8 @@ impl Search<'_, '_> {
             s.push(w);
         }
         let (tw, tt) = map.max_torque_curve();
-        for &w in tw {
-            s.push(w);
+        for (&w, &t) in tw.iter().zip(tt) {
+            s.push_point(w, below_tau_max(t));
         }
         s.push(k);
         let levels = [c.lo, c.hi, 0.0];
@@ -815,7 +877,7 @@ impl Search<'_, '_> {
                 if p2 >= mg2.p_em_min && p2 <= mg2.p_em_max {
                     let tau = (p2 + c.p_pt) / k;
                     if tau.abs() > SMALL {
-                        s.push(k + m / tau);
+                        s.push_point(k + m / tau, tau);
                     }
                 }
             }
@@ -827,12 +889,14 @@ impl Search<'_, '_> {
                 if s1 < c.wlo || s0 > c.whi || tt[seg].min(tt[seg + 1]) > c.thi {
                     continue;
                 }
-                let q = (tt[seg + 1] - tt[seg]) / (s1 - s0);
-                let p = tt[seg] - q * s0;
+                // The curve as the search bounds τ (ENGINE_MARGIN inside).
+                let (t0, t1) = (below_tau_max(tt[seg]), below_tau_max(tt[seg + 1]));
+                let q = (t1 - t0) / (s1 - s0);
+                let p = t0 - q * s0;
                 let mut push_in = |r: [Option<f64>; 2]| {
                     for w in r.into_iter().flatten() {
                         if w >= s0 && w <= s1 {
-                            s.push(w);
+                            s.push_point(w, p + q * w);
                         }
                     }
                 };
@@ -861,8 +925,7 @@ impl Search<'_, '_> {
             // P_em1 and P_b on the curve (as best_at bounds it) minus the
             // limits and levels.
             let g = |w: f64| -> [f64; 5] {
-                let td = map.tau_drag(w);
-                let tau = td + ENGINE_MARGIN * (1.0 + td.abs());
+                let tau = above_tau_drag(map.tau_drag(w));
                 let p1 = tau * (w - k);
                 let pb = self.p_b(w - k, tau);
                 [
@@ -874,8 +937,7 @@ impl Search<'_, '_> {
                 ]
             };
             let g1 = |w: f64, f: usize| -> f64 {
-                let td = map.tau_drag(w);
-                let tau = td + ENGINE_MARGIN * (1.0 + td.abs());
+                let tau = above_tau_drag(map.tau_drag(w));
                 match f {
                     0 => tau * (w - k) - mg1.p_em_min,
                     1 => tau * (w - k) - mg1.p_em_max,
@@ -905,8 +967,9 @@ impl Search<'_, '_> {
                                 b = m;
                             }
                         }
-                        s.push(a);
-                        s.push(b);
+                        for w in [a, b] {
+                            s.push_point(w, above_tau_drag(map.tau_drag(w)));
+                        }
                     }
                 }
                 prev = cur;
@@ -930,7 +993,7 @@ impl Search<'_, '_> {
             }
             if tau > 0.0 {
                 for seg in 0..tw.len().saturating_sub(1) {
-                    let (t0, t1) = (tt[seg], tt[seg + 1]);
+                    let (t0, t1) = (below_tau_max(tt[seg]), below_tau_max(tt[seg + 1]));
                     if (t0 - tau) * (t1 - tau) < 0.0 {
                         let w = tw[seg] + (tau - t0) / (t1 - t0) * (tw[seg + 1] - tw[seg]);
                         s.push_vertex(w, tau);
@@ -939,10 +1002,11 @@ impl Search<'_, '_> {
             } else {
                 // τ_drag(ω) = τ: τ_drag falls with the speed; bisection.
                 let (mut a, mut b) = (c.wlo, c.whi);
-                if map.tau_drag(a) > tau && map.tau_drag(b) < tau {
+                let td = |w: f64| above_tau_drag(map.tau_drag(w));
+                if td(a) > tau && td(b) < tau {
                     while b - a > 1e-9 * b {
                         let m = 0.5 * (a + b);
-                        if map.tau_drag(m) > tau {
+                        if td(m) > tau {
                             a = m;
                         } else {
                             b = m;
@@ -986,12 +1050,8 @@ impl Search<'_, '_> {
             a = a.max(mg1.p_em_max / cw);
             b = b.min(mg1.p_em_min / cw);
         }
-        a = a
-            .max(row.td + ENGINE_MARGIN * (1.0 + row.td.abs()))
-            .max(t_lo);
-        b = b
-            .min(row.tmax - ENGINE_MARGIN * (1.0 + row.tmax.abs()))
-            .min(t_hi);
+        a = a.max(above_tau_drag(row.td)).max(t_lo);
+        b = b.min(below_tau_max(row.tmax)).min(t_hi);
         if a > b {
             if a - b <= 1e-12 * (1.0 + a.abs()) {
                 let m = 0.5 * (a + b);
@@ -1151,80 +1211,22 @@ impl Search<'_, '_> {
     }
 
     /// Brent's minimisation of `J*(ω) = min_τ J` over `[a, b]` from the
-    /// point `x` (with `J*(x)` no worse than at `a` and `b`): parabolic
-    /// steps through the three best points where `J*` is smooth, golden
-    /// sections elsewhere (Brent 1973, ch. 5), until the bracket is about
-    /// `tol` wide.
-    fn brent(&self, mut a: f64, x: f64, mut b: f64) -> Pt {
-        const C: f64 = 0.381_966_011_250_105_1; // 2 − φ
-        let tol1 = 0.25 * self.tol;
-        let tol2 = 2.0 * tol1;
-        let px = self.best_at(x);
-        let mut best = px;
-        let (mut x, mut w, mut v) = (x, x, x);
-        let (mut fx, mut fw, mut fv) = (px.cost, px.cost, px.cost);
-        let (mut d, mut e) = (0.0_f64, 0.0_f64);
-        for _ in 0..200 {
-            let xm = 0.5 * (a + b);
-            if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
-                break;
-            }
-            let mut parabolic = false;
-            if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
-                let r = (x - w) * (fx - fv);
-                let mut q = (x - v) * (fx - fw);
-                let mut p = (x - v) * q - (x - w) * r;
-                q = 2.0 * (q - r);
-                if q > 0.0 {
-                    p = -p;
-                } else {
-                    q = -q;
+    /// point `px` (with `J*` there no worse than at `a` and `b`) to a
+    /// bracket about `tol` wide ([`brent_min`]).
+    fn brent(&self, a: f64, px: &Pt, b: f64) -> Pt {
+        let mut best = *px;
+        brent_min(
+            |w| {
+                let p = self.best_at(w);
+                if better_pt(&p, &best) {
+                    best = p;
                 }
-                let e_old = e;
-                e = d;
-                if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
-                    d = p / q;
-                    let u = x + d;
-                    if u - a < tol2 || b - u < tol2 {
-                        d = tol1.copysign(xm - x);
-                    }
-                    parabolic = d.is_finite();
-                }
-            }
-            if !parabolic {
-                e = if x >= xm { a - x } else { b - x };
-                d = C * e;
-            }
-            let u = if d.abs() >= tol1 {
-                x + d
-            } else {
-                x + tol1.copysign(d)
-            };
-            let pu = self.best_at(u);
-            if better_pt(&pu, &best) {
-                best = pu;
-            }
-            let fu = pu.cost;
-            if fu <= fx {
-                if u >= x {
-                    a = x;
-                } else {
-                    b = x;
-                }
-                (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
-            } else {
-                if u < x {
-                    a = u;
-                } else {
-                    b = u;
-                }
-                if fu <= fw || w == x {
-                    (v, fv, w, fw) = (w, fw, u, fu);
-                } else if fu <= fv || v == x || v == w {
-                    (v, fv) = (u, fu);
-                }
-            }
-        }
+                p.cost
+            },
+            (a, b),
+            (px.omega, px.cost),
+            self.tol,
+        );
         best
     }
 
@@ -1268,6 +1270,484 @@ impl Search<'_, '_> {
             cost: best.cost,
         }
     }
+}
+
+/// Slopes `(s1, s2, σ)` of one side of the kinks: `P_b = s1·P_em1 +
+/// s2·P_em2 − P_L` and `P_s = σ·P_b` where `P_em1`, `P_em2` and `P_b` have
+/// the signs these slopes belong to.
+type Modes = (f64, f64, f64);
+
+/// `J = a + b·τ + c·ω + d·τ·ω` \[g/s\]: `J` in one cell of the fuel map
+/// (`τ ≥ 0`) for one set of [`Modes`], without the constant `a` (no
+/// stationary point depends on it).
+#[derive(Clone, Copy, Debug)]
+struct Bilinear {
+    b: f64,
+    c: f64,
+    d: f64,
+}
+
+/// Most breakpoints of one curve (ends, map speeds and torques, a pole).
+const MAX_BREAKS: usize = 64;
+
+/// Sorted breakpoints of a curve within `[lo, hi]`.
+struct Breaks {
+    w: [f64; MAX_BREAKS],
+    n: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl Breaks {
+    fn new(lo: f64, hi: f64) -> Breaks {
+        let mut b = Breaks {
+            w: [0.0; MAX_BREAKS],
+            n: 2,
+            lo,
+            hi,
+        };
+        (b.w[0], b.w[1]) = (lo, hi);
+        b
+    }
+
+    fn push(&mut self, w: f64) {
+        if w > self.lo && w < self.hi && self.n < MAX_BREAKS {
+            self.w[self.n] = w;
+            self.n += 1;
+        }
+    }
+
+    /// The pieces `(start, end)` between consecutive breakpoints.
+    fn pieces(&mut self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let w = &mut self.w[..self.n];
+        w.sort_unstable_by(f64::total_cmp);
+        w.windows(2).map(|p| (p[0], p[1])).filter(|(a, b)| b > a)
+    }
+}
+
+impl Search<'_, '_> {
+    /// Step 3 for a battery without quadratic losses: the minima of `J`
+    /// that are no vertex. At fixed `ω` `J` is linear in `τ` between the
+    /// breakpoints of step 1 (also where the engine is dragged, its fuel
+    /// being linear in `τ` there), so no point inside a cell of the
+    /// arrangement is a strict minimum, and on the lines `τ = const ≥ 0`
+    /// `J` is linear in `ω` between the map's speeds. What remains are the
+    /// curved edges: MG1's limits and the battery levels (hyperbolas
+    /// `τ = n/(αω + β)`), the max-torque and the drag-torque curve, and the
+    /// lines `τ = const < 0` (on which the dragged engine's fuel is not
+    /// linear in `ω`). On each piece of such a curve between the map's
+    /// grid lines `J` is a smooth function of `ω` per set of [`Modes`],
+    /// whose stationary points are found in closed form (bilinear map,
+    /// the drag curve's fuel cut-off) or by [`brent_min`] on the curve
+    /// (the dragged engine). A stationary point whose modes are its own
+    /// and which lies in `Q` is kept as the exact minimum at its speed
+    /// ([`Search::best_at`]) when it improves on `best`.
+    fn curve_minima(&self, best: &mut Pt) {
+        let Some(inv_eta_minus) = self.inv_eta_minus else {
+            return;
+        };
+        let c = &self.c;
+        let (mg1, mg2, k) = (self.m.mg1, self.m.mg2, c.k);
+        let s1s = [mg1.eta_gm, 1.0 / mg1.eta_mm];
+        let s2s = [mg2.eta_gm, 1.0 / mg2.eta_mm];
+        let eta_plus = self.m.battery.eta_plus;
+        let sigmas = [eta_plus, inv_eta_minus];
+        // MG1 at a limit m: τ = m/(ω − K).
+        for m in [mg1.p_em_min, mg1.p_em_max] {
+            if m != 0.0 {
+                self.hyperbola((m, 1.0, -k), None, best);
+            }
+        }
+        // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
+        let levels = [c.lo, c.hi, 0.0];
+        for (i, &l) in levels.iter().enumerate() {
+            if levels[..i].contains(&l) {
+                continue;
+            }
+            let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
+            for s1 in s1s {
+                for s2 in s2s {
+                    let curve = (l + c.p_l + s2 * c.p_pt, s1, (s2 - s1) * k);
+                    self.hyperbola(curve, Some((s1, s2, sg)), best);
+                }
+            }
+        }
+        if c.thi > 0.0 {
+            self.tau_max_curve(best);
+        }
+        for s1 in s1s {
+            for s2 in s2s {
+                for sg in sigmas {
+                    if c.tlo < 0.0 {
+                        self.drag_curve((s1, s2, sg), best);
+                    }
+                }
+            }
+        }
+        let lines = [c.t2lo, c.t2hi, c.t2zero];
+        for (i, &t) in lines.iter().enumerate() {
+            if t < 0.0 && t >= c.tlo && t <= c.thi && !lines[..i].contains(&t) {
+                self.drag_line(t, best);
+            }
+        }
+    }
+
+    /// `J` of the map cell `(i, j)` with modes `md` as a [`Bilinear`].
+    fn cell(&self, i: usize, j: usize, md: Modes) -> Bilinear {
+        let (c, map) = (&self.c, self.m.map);
+        let (ws, ts, g) = (map.speeds(), map.torques(), map.fuel_grid());
+        let nt = ts.len();
+        let (w0, t0) = (ws[i], ts[j]);
+        let (du, dv) = (1.0 / (ws[i + 1] - w0), 1.0 / (ts[j + 1] - t0));
+        let (f00, f10) = (g[i * nt + j], g[(i + 1) * nt + j]);
+        let (f01, f11) = (g[i * nt + j + 1], g[(i + 1) * nt + j + 1]);
+        // f = f00 + fu (ω − ω_i) + fv (τ − τ_j) + fuv (ω − ω_i)(τ − τ_j).
+        let (fu, fv) = ((f10 - f00) * du, (f01 - f00) * dv);
+        let fuv = (f11 - f10 - f01 + f00) * du * dv;
+        // − λ σ P_b, P_b = s1 τ ω + (s2 − s1) K τ − s2 p_pt − P_L.
+        let (s1, s2, sg) = md;
+        let ls = c.lambda * sg;
+        Bilinear {
+            b: fv - fuv * w0 - ls * (s2 - s1) * c.k,
+            c: fu - fuv * t0,
+            d: fuv - ls * s1,
+        }
+    }
+
+    /// `J` with modes `md` at `(τ, ω)` (the plant's fuel rate, `P_b` and
+    /// `P_s` of those modes; outside `Q` too).
+    fn j_modes(&self, tau: f64, omega: f64, md: Modes) -> f64 {
+        let c = &self.c;
+        let (s1, s2, sg) = md;
+        let p_b = s1 * tau * (omega - c.k) + s2 * (c.k * tau - c.p_pt) - c.p_l;
+        self.m.map.fuel_rate(tau, omega) - c.lambda * sg * p_b
+    }
+
+    /// The modes at `(τ, ω)`.
+    fn modes_at(&self, tau: f64, omega: f64) -> Modes {
+        let c = &self.c;
+        let p_b = self.p_b(omega - c.k, tau);
+        let sg = match self.inv_eta_minus {
+            Some(r) if p_b < 0.0 => r,
+            _ => self.m.battery.eta_plus,
+        };
+        (
+            slope(self.m.mg1, tau * (omega - c.k)),
+            slope(self.m.mg2, c.k * tau - c.p_pt),
+            sg,
+        )
+    }
+
+    /// The hyperbola `τ = n/(αω + β)` (MG1 at its limit `n` when `α = 1`
+    /// and `β = −K`, else a battery level), per piece between the map's
+    /// grid lines, where it is in `Q` as far as its monotone quantities
+    /// tell (`τ`, and `P_b` or `P_em1`) and its modes do not change: with
+    /// the modes there, or, for a battery level (`P_b` and so `σ` fixed),
+    /// only where the machines' slopes are `fixed`.
+    fn hyperbola(&self, (n, alpha, beta): (f64, f64, f64), fixed: Option<Modes>, best: &mut Pt) {
+        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
+        if n == 0.0 || alpha == 0.0 {
+            return;
+        }
+        let tau_of = |w: f64| n / (alpha * w + beta);
+        let speed_of = |t: f64| (n / t - beta) / alpha;
+        let on_mg1 = alpha == 1.0 && beta == -c.k;
+        // Coarse pieces: the pole, the kinks and the bounds' crossings.
+        let mut coarse = Breaks::new(c.wlo, c.whi);
+        for t in [c.t2zero, c.tlo, c.thi] {
+            coarse.push(speed_of(t));
+        }
+        coarse.push(-beta / alpha);
+        if on_mg1 {
+            // P_b = L where P_e2 = L + P_L − P_e1(n).
+            let e1 = mg1.p_e_of_p_em(n);
+            for l in [0.0, c.lo, c.hi] {
+                let p2 = mg2.p_em_of_p_e(l + c.p_l - e1);
+                coarse.push(speed_of((p2 + c.p_pt) / c.k));
+            }
+        } else {
+            // P_em1 = m: n (ω − K) = m (αω + β).
+            coarse.push(c.k);
+            for m in [mg1.p_em_min, mg1.p_em_max] {
+                coarse.push((m * beta + n * c.k) / (n - m * alpha));
+            }
+        }
+        let tol = |x: f64| 1e-9 * (1.0 + x.abs());
+        for (cs, ce) in coarse.pieces() {
+            let wm = 0.5 * (cs + ce);
+            let tm = tau_of(wm);
+            if !(tm >= c.tlo - tol(c.tlo) && tm <= c.thi + tol(c.thi)) {
+                continue;
+            }
+            if on_mg1 {
+                let p_b = self.p_b(wm - c.k, tm);
+                if p_b < c.lo - tol(c.lo) || p_b > c.hi + tol(c.hi) {
+                    continue;
+                }
+            } else {
+                let p1 = tm * (wm - c.k);
+                if p1 < mg1.p_em_min - tol(mg1.p_em_min) || p1 > mg1.p_em_max + tol(mg1.p_em_max) {
+                    continue;
+                }
+            }
+            let mut md = self.modes_at(tm, wm);
+            if let Some(f) = fixed {
+                if (f.0, f.1) != (md.0, md.1) {
+                    continue;
+                }
+                md = f;
+            }
+            let mut fine = Breaks::new(cs, ce);
+            for &w in map.speeds() {
+                fine.push(w);
+            }
+            for &t in &map.torques()[1..] {
+                fine.push(speed_of(t));
+            }
+            for (ws, we) in fine.pieces() {
+                let wm = 0.5 * (ws + we);
+                let tm = tau_of(wm);
+                if tm >= 0.0 {
+                    let q = self.cell(locate(map.speeds(), wm).0, locate(map.torques(), tm).0, md);
+                    // dJ/dω = c + n (d β − α b)/u², u = αω + β.
+                    let rhs = n * (alpha * q.b - q.d * beta) / q.c;
+                    if rhs > 0.0 {
+                        let u = rhs.sqrt();
+                        for u in [u, -u] {
+                            self.candidate(n / u, (u - beta) / alpha, (ws, we), md, best);
+                        }
+                    }
+                } else {
+                    self.numeric(tau_of, (ws, we), md, best);
+                }
+            }
+        }
+    }
+
+    /// The least `J` with modes `md` on the curve `τ(ω)` over the piece
+    /// `(ws, we)` where the engine is dragged, by [`brent_min`]; skipped
+    /// where `J ≥ −λ σ P_b` (fuel ≥ 0) cannot improve on `best`.
+    fn numeric(&self, tau: impl Fn(f64) -> f64, (ws, we): (f64, f64), md: Modes, best: &mut Pt) {
+        let c = &self.c;
+        let (s1, s2, sg) = md;
+        let battery = |w: f64| {
+            let t = tau(w);
+            -c.lambda * sg * (s1 * t * (w - c.k) + s2 * (c.k * t - c.p_pt) - c.p_l)
+        };
+        if battery(ws).min(battery(we)) >= best.cost {
+            return;
+        }
+        let wm = 0.5 * (ws + we);
+        let j = |w: f64| self.j_modes(tau(w), w, md);
+        let (w, _) = brent_min(j, (ws, we), (wm, j(wm)), 1e-5 * (1.0 + wm));
+        self.candidate(tau(w), w, (ws, we), md, best);
+    }
+
+    /// The max-torque curve, per segment `τ = p + qω` and piece between
+    /// the map's grid lines and the kinks (`ω = K`, `P_em2 = 0`, `P_b = 0`).
+    fn tau_max_curve(&self, best: &mut Pt) {
+        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
+        let (tw, tt) = map.max_torque_curve();
+        for seg in 0..tw.len().saturating_sub(1) {
+            let (s0, s1) = (tw[seg].max(c.wlo), tw[seg + 1].min(c.whi));
+            if s0 >= s1 || tt[seg].min(tt[seg + 1]) > c.thi {
+                continue;
+            }
+            let q = (tt[seg + 1] - tt[seg]) / (tw[seg + 1] - tw[seg]);
+            let p = tt[seg] - q * tw[seg];
+            let mut br = Breaks::new(s0, s1);
+            for &w in map.speeds() {
+                br.push(w);
+            }
+            if q != 0.0 {
+                for &t in map.torques()[1..].iter().chain([&c.t2zero]) {
+                    br.push((t - p) / q);
+                }
+            }
+            br.push(c.k);
+            // P_b = 0: g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt) = P_L.
+            for g1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
+                for g2 in [mg2.eta_gm, 1.0 / mg2.eta_mm] {
+                    let a = g1 * q;
+                    let b = g1 * (p - q * c.k) + g2 * c.k * q;
+                    let c0 = -g1 * p * c.k + g2 * (c.k * p - c.p_pt) - c.p_l;
+                    for w in quadratic_roots(a, b, c0).into_iter().flatten() {
+                        br.push(w);
+                    }
+                }
+            }
+            for (ws, we) in br.pieces() {
+                let wm = 0.5 * (ws + we);
+                let tm = p + q * wm;
+                let md = self.modes_at(tm, wm);
+                let b = self.cell(locate(map.speeds(), wm).0, locate(map.torques(), tm).0, md);
+                // J = a + b p + (b q + c + d p) ω + d q ω².
+                let (a2, a1) = (b.d * q, b.b * q + b.c + b.d * p);
+                if a2 > 0.0 {
+                    let w = -a1 / (2.0 * a2);
+                    self.candidate(p + q * w, w, (ws, we), md, best);
+                }
+            }
+        }
+    }
+
+    /// The drag-torque curve `τ_drag = c1 ω + c2 ω²` for modes `md`: the
+    /// fuel is cut off, `J = −λ σ P_b` with `P_b + s2 p_pt + P_L =
+    /// τ_drag (s1 ω + (s2 − s1) K)`, a cubic in `ω`.
+    fn drag_curve(&self, md: Modes, best: &mut Pt) {
+        let (c, map) = (&self.c, self.m.map);
+        let (c1, c2) = map.drag_polynomial();
+        let (s1, s2, _) = md;
+        let b0 = (s2 - s1) * c.k;
+        let roots = quadratic_roots(3.0 * c2 * s1, 2.0 * (c2 * b0 + c1 * s1), c1 * b0);
+        for w in roots.into_iter().flatten() {
+            self.candidate(map.tau_drag(w), w, (c.wlo, c.whi), md, best);
+        }
+    }
+
+    /// The line `τ = t < 0` (the dragged engine's fuel not linear in `ω`),
+    /// per piece between the map's speeds, MG1's kink `ω = K`, the speed
+    /// where `τ_drag = t` and the kink of `P_s`.
+    fn drag_line(&self, t: f64, best: &mut Pt) {
+        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
+        let mut br = Breaks::new(c.wlo, c.whi);
+        for &w in map.speeds() {
+            br.push(w);
+        }
+        br.push(c.k);
+        // P_b = s1 t (ω − K) + e2 − P_L = 0.
+        let e2 = mg2.p_e_of_p_em(c.k * t - c.p_pt);
+        for s1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
+            br.push(c.k + (c.p_l - e2) / (s1 * t));
+        }
+        let (c1, c2) = map.drag_polynomial();
+        for w in quadratic_roots(c2, c1, -t).into_iter().flatten() {
+            br.push(w);
+        }
+        for (ws, we) in br.pieces() {
+            let wm = 0.5 * (ws + we);
+            if t >= map.tau_drag(wm) {
+                self.numeric(|_| t, (ws, we), self.modes_at(t, wm), best);
+            }
+        }
+    }
+
+    /// A stationary point `(τ, ω)` found for modes `md` on the piece
+    /// `(ws, we)`: if it lies on the piece, in `Q` (within 10⁻⁹, relative)
+    /// and on its modes' side of the kinks, and its `J` improves on
+    /// `best`, the exact minimum at its speed replaces `best` where better.
+    fn candidate(&self, tau: f64, omega: f64, (ws, we): (f64, f64), md: Modes, best: &mut Pt) {
+        if !(omega > ws && omega < we && tau.is_finite()) {
+            return;
+        }
+        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
+        let inside = |x: f64, lo: f64, hi: f64| {
+            x >= lo - 1e-9 * (1.0 + lo.abs()) && x <= hi + 1e-9 * (1.0 + hi.abs())
+        };
+        let (p1, p2) = (tau * (omega - c.k), c.k * tau - c.p_pt);
+        let p_b = self.p_b(omega - c.k, tau);
+        let (s1, s2, sg) = md;
+        let side = |m: &ElectricMachine, p: f64, s: f64| p.abs() <= SMALL || slope(m, p) == s;
+        let sg_at = if p_b < 0.0 {
+            self.inv_eta_minus
+        } else {
+            Some(self.m.battery.eta_plus)
+        };
+        let ok = inside(p1, mg1.p_em_min, mg1.p_em_max)
+            && inside(p2, mg2.p_em_min, mg2.p_em_max)
+            && inside(tau, map.tau_drag(omega), map.tau_max(omega))
+            && inside(p_b, c.lo, c.hi)
+            && side(mg1, p1, s1)
+            && side(mg2, p2, s2)
+            && (p_b.abs() <= SMALL || sg_at == Some(sg));
+        if !ok {
+            return;
+        }
+        let cost = map.fuel_rate(tau, omega) - c.lambda * self.p_s(p_b);
+        if cost < best.cost - (TIE * cost.abs().max(best.cost.abs()) + TIE_ABS) {
+            let p = self.best_at(omega);
+            if better_pt(&p, best) {
+                *best = p;
+            }
+        }
+    }
+}
+
+/// Brent's minimisation of `f` over `[a, b]` from `x` (with `fx = f(x)`
+/// no worse than at `a` and `b`): parabolic steps through the three best
+/// points where `f` is smooth, golden sections elsewhere (Brent 1973,
+/// ch. 5), until the bracket is about `tol` wide. Returns the best point
+/// and its value.
+fn brent_min(
+    mut f: impl FnMut(f64) -> f64,
+    (mut a, mut b): (f64, f64),
+    (x, fx): (f64, f64),
+    tol: f64,
+) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // 2 − φ
+    let tol1 = 0.25 * tol;
+    let tol2 = 2.0 * tol1;
+    let (mut x, mut w, mut v) = (x, x, x);
+    let (mut fx, mut fw, mut fv) = (fx, fx, fx);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..200 {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut parabolic = false;
+        if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_old = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                parabolic = d.is_finite();
+            }
+        }
+        if !parabolic {
+            e = if x >= xm { a - x } else { b - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, fx)
 }
 
 /// Index of the lowest local minimum of `js` not yet in `picked`.
