@@ -726,8 +726,13 @@ impl Search<'_, '_> {
                 best = p;
             }
         }
-        // The vertices on lines: J near `τ` at their speed.
+        // The other vertices: J near `τ` at their speed, where their J (in
+        // `Q` within 10⁻⁵) can come near the best.
         for &(w, tau) in &s.pts {
+            match self.point_cost(tau, w, 1e-5) {
+                Some((j, _)) if j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS => {}
+                _ => continue,
+            }
             let d = 1e-6 * (1.0 + tau.abs());
             let p = self.best_in(w, tau - d, tau + d);
             if better_pt(&p, &best) {
@@ -849,6 +854,26 @@ impl Search<'_, '_> {
         }
     }
 
+    /// `(J, P_b)` at `(τ, ω)` (the plant's fuel rate) when the point lies
+    /// in `Q` within `eps` (relative to the torque, to MG1's limit, and for
+    /// `P_b` to the powers it sums), else `None`.
+    fn point_cost(&self, tau: f64, omega: f64, eps: f64) -> Option<(f64, f64)> {
+        let (c, map, mg1) = (&self.c, self.m.map, self.m.mg1);
+        if !(tau.is_finite() && omega >= c.wlo && omega <= c.whi) {
+            return None;
+        }
+        let within = |x: f64, lo: f64, hi: f64, scale: f64| {
+            x >= lo - eps * (scale + lo.abs()) && x <= hi + eps * (scale + hi.abs())
+        };
+        let (p1, p2) = (tau * (omega - c.k), c.k * tau - c.p_pt);
+        let p_b = self.p_b(omega - c.k, tau);
+        let ok = within(tau, c.t2lo, c.t2hi, 1.0)
+            && within(p1, mg1.p_em_min, mg1.p_em_max, 1.0)
+            && within(tau, map.tau_drag(omega), map.tau_max(omega), 1.0)
+            && within(p_b, c.lo, c.hi, 1.0 + p1.abs() + p2.abs() + c.p_l.abs());
+        ok.then(|| (map.fuel_rate(tau, omega) - c.lambda * self.p_s(p_b), p_b))
+    }
+
     /// The speeds of the scan: uniform grid and vertex speeds.
     fn scan_speeds(&self, pa: &Params, s: &mut Speeds) {
         let n_uniform = pa.n_uniform;
@@ -886,7 +911,8 @@ impl Search<'_, '_> {
         if c.thi > 0.0 {
             for seg in 0..tw.len().saturating_sub(1) {
                 let (s0, s1) = (tw[seg], tw[seg + 1]);
-                if s1 < c.wlo || s0 > c.whi || tt[seg].min(tt[seg + 1]) > c.thi {
+                let (t_min, t_max) = (tt[seg].min(tt[seg + 1]), tt[seg].max(tt[seg + 1]));
+                if s1 < c.wlo || s0 > c.whi || t_min > c.thi || t_max < c.tlo {
                     continue;
                 }
                 // The curve as the search bounds τ (ENGINE_MARGIN inside).
@@ -1550,7 +1576,8 @@ impl Search<'_, '_> {
         let (tw, tt) = map.max_torque_curve();
         for seg in 0..tw.len().saturating_sub(1) {
             let (s0, s1) = (tw[seg].max(c.wlo), tw[seg + 1].min(c.whi));
-            if s0 >= s1 || tt[seg].min(tt[seg + 1]) > c.thi {
+            let (t_min, t_max) = (tt[seg].min(tt[seg + 1]), tt[seg].max(tt[seg + 1]));
+            if s0 >= s1 || t_min > c.thi || t_max < c.tlo {
                 continue;
             }
             let q = (tt[seg + 1] - tt[seg]) / (tw[seg + 1] - tw[seg]);
@@ -1633,19 +1660,17 @@ impl Search<'_, '_> {
     }
 
     /// A stationary point `(τ, ω)` found for modes `md` on the piece
-    /// `(ws, we)`: if it lies on the piece, in `Q` (within 10⁻⁹, relative)
-    /// and on its modes' side of the kinks, and its `J` improves on
-    /// `best`, the exact minimum at its speed replaces `best` where better.
+    /// `(ws, we)`: if it lies on the piece, in `Q` (within 10⁻⁹) and on its
+    /// modes' side of the kinks, and its `J` improves on `best`, the exact
+    /// minimum at its speed replaces `best` where better.
     fn candidate(&self, tau: f64, omega: f64, (ws, we): (f64, f64), md: Modes, best: &mut Pt) {
-        if !(omega > ws && omega < we && tau.is_finite()) {
+        if !(omega > ws && omega < we) {
             return;
         }
-        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
-        let inside = |x: f64, lo: f64, hi: f64| {
-            x >= lo - 1e-9 * (1.0 + lo.abs()) && x <= hi + 1e-9 * (1.0 + hi.abs())
+        let Some((cost, p_b)) = self.point_cost(tau, omega, 1e-9) else {
+            return;
         };
-        let (p1, p2) = (tau * (omega - c.k), c.k * tau - c.p_pt);
-        let p_b = self.p_b(omega - c.k, tau);
+        let (c, mg1, mg2) = (&self.c, self.m.mg1, self.m.mg2);
         let (s1, s2, sg) = md;
         let side = |m: &ElectricMachine, p: f64, s: f64| p.abs() <= SMALL || slope(m, p) == s;
         let sg_at = if p_b < 0.0 {
@@ -1653,18 +1678,10 @@ impl Search<'_, '_> {
         } else {
             Some(self.m.battery.eta_plus)
         };
-        let ok = inside(p1, mg1.p_em_min, mg1.p_em_max)
-            && inside(p2, mg2.p_em_min, mg2.p_em_max)
-            && inside(tau, map.tau_drag(omega), map.tau_max(omega))
-            && inside(p_b, c.lo, c.hi)
-            && side(mg1, p1, s1)
-            && side(mg2, p2, s2)
+        let on_side = side(mg1, tau * (omega - c.k), s1)
+            && side(mg2, c.k * tau - c.p_pt, s2)
             && (p_b.abs() <= SMALL || sg_at == Some(sg));
-        if !ok {
-            return;
-        }
-        let cost = map.fuel_rate(tau, omega) - c.lambda * self.p_s(p_b);
-        if cost < best.cost - (TIE * cost.abs().max(best.cost.abs()) + TIE_ABS) {
+        if on_side && cost < best.cost - (TIE * cost.abs().max(best.cost.abs()) + TIE_ABS) {
             let p = self.best_at(omega);
             if better_pt(&p, best) {
                 *best = p;
