@@ -1177,29 +1177,8 @@ impl Search<'_, '_> {
         let mut quad_cell = 0;
         let mut emit = |tau: f64, fuel: f64, best: &mut Pt| {
             if quad && prev.0 < tau {
-                let (ta, fa) = prev;
-                let fs = (fuel - fa) / (tau - ta);
-                // dJ/dτ = fs − λ α dP_s/dP_b = 0 → dP_b/dP_s = λ α / fs.
-                if fs * alpha > 0.0 {
-                    let d = c.lambda * alpha / fs;
-                    let ps_charge = (d - 1.0 / bat.eta_plus) / (2.0 * bat.beta);
-                    let ps_dis = (d - bat.eta_minus) / (2.0 * bat.beta);
-                    let ps = if ps_charge >= 0.0 {
-                        Some(ps_charge)
-                    } else if ps_dis < 0.0 && ps_dis >= bat.p_s_min_monotone() {
-                        Some(ps_dis)
-                    } else {
-                        None
-                    };
-                    if let Some(ps) = ps {
-                        let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
-                        if x > ta && x < tau {
-                            let pb = pb_s + alpha * (x - s);
-                            let f = self.fuel(row, x, &mut quad_cell);
-                            self.try_tau(row, cw, x, f, pb, best);
-                        }
-                    }
-                }
+                let line = (s, pb_s, alpha);
+                self.quadratic_point(row, cw, line, prev, (tau, fuel), &mut quad_cell, best);
             }
             prev = (tau, fuel);
             self.try_tau(row, cw, tau, fuel, pb_s + alpha * (tau - s), best);
@@ -1233,6 +1212,45 @@ impl Search<'_, '_> {
         }
         if v > u {
             emit(v, fuel_at(v), best);
+        }
+    }
+
+    /// With quadratic battery losses: the stationary point of `J` between
+    /// the candidates `(ta, fa)` and `(tau, fuel)` (`τ`, fuel rate) of a
+    /// piece on which `P_b = pb_s + α (τ − s)`, kept in `best` if better.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn quadratic_point(
+        &self,
+        row: &Row,
+        cw: f64,
+        (s, pb_s, alpha): (f64, f64, f64),
+        (ta, fa): (f64, f64),
+        (tau, fuel): (f64, f64),
+        cell: &mut usize,
+        best: &mut Pt,
+    ) {
+        let (c, bat) = (&self.c, self.m.battery);
+        let fs = (fuel - fa) / (tau - ta);
+        // dJ/dτ = fs − λ α dP_s/dP_b = 0 → dP_b/dP_s = λ α / fs.
+        if fs * alpha <= 0.0 {
+            return;
+        }
+        let d = c.lambda * alpha / fs;
+        let ps_charge = (d - 1.0 / bat.eta_plus) / (2.0 * bat.beta);
+        let ps_dis = (d - bat.eta_minus) / (2.0 * bat.beta);
+        let ps = if ps_charge >= 0.0 {
+            ps_charge
+        } else if ps_dis < 0.0 && ps_dis >= bat.p_s_min_monotone() {
+            ps_dis
+        } else {
+            return;
+        };
+        let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
+        if x > ta && x < tau {
+            let pb = pb_s + alpha * (x - s);
+            let f = self.fuel(row, x, cell);
+            self.try_tau(row, cw, x, f, pb, best);
         }
     }
 
@@ -1378,6 +1396,12 @@ impl Search<'_, '_> {
         let s2s = [mg2.eta_gm, 1.0 / mg2.eta_mm];
         let eta_plus = self.m.battery.eta_plus;
         let sigmas = [eta_plus, inv_eta_minus];
+        // J ≥ f_low − λ P_s(P_b) over P_b ∈ [lo, hi].
+        let f_low = self.fuel_floor();
+        let j_floor = f_low - (c.lambda * self.p_s(c.lo)).max(c.lambda * self.p_s(c.hi));
+        if j_floor >= best.cost {
+            return;
+        }
         // MG1 at a limit m: τ = m/(ω − K).
         for m in [mg1.p_em_min, mg1.p_em_max] {
             if m != 0.0 {
@@ -1387,10 +1411,11 @@ impl Search<'_, '_> {
         // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
         let levels = [c.lo, c.hi, 0.0];
         for (i, &l) in levels.iter().enumerate() {
-            if levels[..i].contains(&l) {
+            let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
+            // On the level J = f − λ σ L ≥ f_low − λ σ L.
+            if levels[..i].contains(&l) || f_low - c.lambda * sg * l >= best.cost {
                 continue;
             }
-            let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
             for s1 in s1s {
                 for s2 in s2s {
                     let curve = (l + c.p_l + s2 * c.p_pt, s1, (s2 - s1) * k);
@@ -1416,6 +1441,29 @@ impl Search<'_, '_> {
                 self.drag_line(t, best);
             }
         }
+    }
+
+    /// A lower bound of the fuel rate over the torque band and speed
+    /// range \[g/s\]: 0 where the engine may be dragged, else the least
+    /// fuel at the corners of the map cells that cover them (a bilinear
+    /// cell is least at a corner).
+    fn fuel_floor(&self) -> f64 {
+        let (c, map) = (&self.c, self.m.map);
+        let (ws, ts, g) = (map.speeds(), map.torques(), map.fuel_grid());
+        let nt = ts.len();
+        // (Beyond the last torque the map is extrapolated: no bound.)
+        if c.tlo <= 0.0 || c.thi > ts[nt - 1] {
+            return 0.0;
+        }
+        let (i0, i1) = (locate(ws, c.wlo).0, locate(ws, c.whi).0 + 1);
+        let (j0, j1) = (locate(ts, c.tlo).0, locate(ts, c.thi).0 + 1);
+        let mut f = f64::INFINITY;
+        for i in i0..=i1 {
+            for &x in &g[i * nt + j0..=i * nt + j1] {
+                f = f.min(x);
+            }
+        }
+        f.max(0.0)
     }
 
     /// `J` of the map cell `(i, j)` with modes `md` as a [`Bilinear`].
