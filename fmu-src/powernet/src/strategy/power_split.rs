@@ -1402,15 +1402,13 @@ impl Search<'_, '_> {
         if j_floor >= best.cost {
             return;
         }
-        // MG1 at a limit m: τ = m/(ω − K).
-        for m in [mg1.p_em_min, mg1.p_em_max] {
-            if m != 0.0 {
-                self.hyperbola((m, 1.0, -k), None, best);
-            }
-        }
+        // With P_b fixed Q lies on one battery level: the other curves meet
+        // it in vertices only.
+        let one_level = c.lo == c.hi;
         // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
         let levels = [c.lo, c.hi, 0.0];
-        for (i, &l) in levels.iter().enumerate() {
+        let n_levels = if one_level { 1 } else { 3 };
+        for (i, &l) in levels[..n_levels].iter().enumerate() {
             let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
             // On the level J = f − λ σ L ≥ f_low − λ σ L.
             if levels[..i].contains(&l) || f_low - c.lambda * sg * l >= best.cost {
@@ -1421,6 +1419,15 @@ impl Search<'_, '_> {
                     let curve = (l + c.p_l + s2 * c.p_pt, s1, (s2 - s1) * k);
                     self.hyperbola(curve, Some((s1, s2, sg)), best);
                 }
+            }
+        }
+        if one_level {
+            return;
+        }
+        // MG1 at a limit m: τ = m/(ω − K).
+        for m in [mg1.p_em_min, mg1.p_em_max] {
+            if m != 0.0 {
+                self.hyperbola((m, 1.0, -k), None, best);
             }
         }
         if c.thi > 0.0 {
