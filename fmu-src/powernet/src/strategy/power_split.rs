@@ -57,8 +57,10 @@
 //!    `τ_max` by the quadratics per segment of the max-torque curve, ∩
 //!    `τ_drag` by bisection between 24 uniform speeds), and the max-torque
 //!    curve's kinks; a vertex on `τ_max` or `τ_drag` is taken on the
-//!    limit as the search bounds it (10⁻⁹ inside). Evaluating the vertices
-//!    also finds every piece of `Q`, however small.
+//!    limit as the search bounds it (10⁻⁹ inside); a vertex whose `J` (in
+//!    `Q` within 10⁻⁵) cannot come near the best point so far is skipped.
+//!    Evaluating the vertices also finds every piece of `Q`, however
+//!    small.
 //! 3. **Curved edges** (a battery without quadratic losses, the thesis'
 //!    S/P-HEV): at fixed `ω` `J` is linear in `τ` between the breakpoints
 //!    of step 1 (also where the engine is dragged: its fuel is linear in
@@ -78,6 +80,12 @@
 //!    curve (skipped where `J ≥ −λ P_s` already cannot improve). A
 //!    stationary point in `Q` (within 10⁻⁹, relative) that improves on the
 //!    best vertex is replaced by the exact minimum of step 1 at its speed.
+//!    The curves are skipped where a floor of `J` cannot improve on the
+//!    best vertex (the least fuel at the corners of the map cells over the
+//!    torque band, a bilinear cell being least at a corner, minus the most
+//!    `λ P_s` the battery bounds allow; on a battery level its own
+//!    `λ σ L`); with `P_b` fixed (`p_b_lo = p_b_hi`) `Q` lies on one
+//!    battery level and only that level's curve is searched.
 //!    The result is the least `J` over `Q`, up to rounding. For a battery
 //!    with quadratic losses (`β > 0`) the speeds of step 2 are scanned with
 //!    two uniform ones and the three best local minima of `J*(ω) = min_τ J`
