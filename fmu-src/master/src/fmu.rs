@@ -290,7 +290,9 @@ pub struct Instance<'a> {
 }
 
 impl Instance<'_> {
-    fn check(&self, what: &str, st: Status) -> Result<(), MasterError> {
+    /// `Ok` for fmi2OK and fmi2Warning, else the error naming `what` (the
+    /// call, formatted only then) and the FMU's last messages.
+    fn check(&self, what: impl std::fmt::Display, st: Status) -> Result<(), MasterError> {
         if st <= 1 {
             return Ok(());
         }
@@ -354,7 +356,7 @@ impl Instance<'_> {
 
     pub fn do_step(&self, t: f64, h: f64) -> Result<(), MasterError> {
         self.check(
-            &format!("fmi2DoStep(t = {t} s, h = {h} s)"),
+            format_args!("fmi2DoStep(t = {t} s, h = {h} s)"),
             self.raw_do_step(t, h),
         )
     }
@@ -409,7 +411,7 @@ impl Instance<'_> {
                     })?;
                     let p = [c.as_ptr()];
                     self.check(
-                        &format!("fmi2SetString({})", v.name),
+                        format_args!("fmi2SetString({})", v.name),
                         (self.fmu.api.set_string)(self.comp, vr.as_ptr(), 1, p.as_ptr()),
                     )
                 }
@@ -422,21 +424,21 @@ impl Instance<'_> {
                 (VariableKind::Real(_), x) => {
                     let x = [x.as_f64()];
                     self.check(
-                        &format!("fmi2SetReal({})", v.name),
+                        format_args!("fmi2SetReal({})", v.name),
                         (self.fmu.api.set_real)(self.comp, vr.as_ptr(), 1, x.as_ptr()),
                     )
                 }
                 (VariableKind::Integer(_) | VariableKind::Enumeration(_), x) => {
                     let x = [x.as_f64().round() as i32];
                     self.check(
-                        &format!("fmi2SetInteger({})", v.name),
+                        format_args!("fmi2SetInteger({})", v.name),
                         (self.fmu.api.set_integer)(self.comp, vr.as_ptr(), 1, x.as_ptr()),
                     )
                 }
                 (VariableKind::Boolean(_), x) => {
                     let x = [i32::from(x.as_f64() != 0.0)];
                     self.check(
-                        &format!("fmi2SetBoolean({})", v.name),
+                        format_args!("fmi2SetBoolean({})", v.name),
                         (self.fmu.api.set_boolean)(self.comp, vr.as_ptr(), 1, x.as_ptr()),
                     )
                 }
