@@ -492,8 +492,8 @@ impl EngineMap {
     /// τ_drag(ω) \[N·m\] for ω already in the operating range.
     #[inline]
     fn tau_drag_clamped(&self, w: f64) -> f64 {
-        let x = w / self.omega_ct_ref;
-        -self.k_ct * (9.0 * x * x + 14.0 * x)
+        let (c1, c2) = self.drag_polynomial();
+        w * (c1 + c2 * w)
     }
 
     /// Maximum torque τ_max(ω) \[N·m\]: the max-torque curve, linear between
