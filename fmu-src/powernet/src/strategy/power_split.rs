@@ -193,8 +193,9 @@ struct Params {
     /// `τ` only (else they join the scan).
     line_points: bool,
     /// Whether step 3 takes the stationary points of `J` along the curves
-    /// ([`Search::curve_minima`]; for a battery without quadratic losses)
-    /// instead of refining the scan's minima by Brent's method.
+    /// ([`Search::curve_minima`]; for a battery without quadratic losses
+    /// and a map of at most [`MAX_BREAKS`] − 12 speeds and torques) instead
+    /// of refining the scan's minima by Brent's method.
     curves: bool,
 }
 
@@ -519,6 +520,9 @@ impl PowerSplitModel<'_> {
                 && self.map.speeds().len() >= 2,
             inv_eta_minus: (bat.beta == 0.0).then(|| 1.0 / bat.eta_minus),
             tol: p.tol,
+            curves: p.curves
+                && bat.beta == 0.0
+                && self.map.speeds().len() + self.map.torques().len() + 12 <= MAX_BREAKS,
         };
         let best = search.run(p);
         best.cost.is_finite().then(|| search.finish(&best))
@@ -696,6 +700,10 @@ struct Search<'s, 'a> {
     inv_eta_minus: Option<f64>,
     /// Bracket width at which Brent's method stops \[rad/s\].
     tol: f64,
+    /// Whether step 3 takes the stationary points along the curves (a
+    /// battery without quadratic losses, and a map whose grid lines fit a
+    /// curve's [`Breaks`]), else Brent's method.
+    curves: bool,
 }
 
 impl Search<'_, '_> {
@@ -713,7 +721,7 @@ impl Search<'_, '_> {
         s.w.clear();
         s.pts.clear();
         (s.line_points, s.lo, s.hi) = (pa.line_points, c.wlo, c.whi);
-        s.curve_points = pa.curves && self.inv_eta_minus.is_some();
+        s.curve_points = self.curves;
         self.scan_speeds(pa, s);
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
@@ -750,7 +758,7 @@ impl Search<'_, '_> {
         if !best.cost.is_finite() {
             return best;
         }
-        if pa.curves && self.inv_eta_minus.is_some() {
+        if self.curves {
             self.curve_minima(&mut best);
             return best;
         }
@@ -882,6 +890,34 @@ impl Search<'_, '_> {
         ok.then(|| (map.fuel_rate(tau, omega) - c.lambda * self.p_s(p_b), p_b))
     }
 
+    /// The speeds where the torque line `τ = p + qω` crosses the battery
+    /// level `P_b = level` \[W\], per pair of machine slopes `(g1, g2)`:
+    /// the roots of `g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt) − P_L =
+    /// level` (a root outside its slopes' side is no crossing; it only
+    /// adds a speed to evaluate).
+    fn level_on_segment(&self, (p, q): (f64, f64), level: f64) -> [[Option<f64>; 2]; 4] {
+        let (c, mg1, mg2) = (&self.c, self.m.mg1, self.m.mg2);
+        let k = c.k;
+        let mut roots = [[None; 2]; 4];
+        let slopes = [mg1.eta_gm, 1.0 / mg1.eta_mm]
+            .into_iter()
+            .flat_map(|g1| [(g1, mg2.eta_gm), (g1, 1.0 / mg2.eta_mm)]);
+        for ((g1, g2), r) in slopes.zip(&mut roots) {
+            let a = g1 * q;
+            let b = g1 * (p - q * k) + g2 * k * q;
+            let c0 = -g1 * p * k + g2 * (k * p - c.p_pt) - c.p_l - level;
+            *r = quadratic_roots(a, b, c0);
+        }
+        roots
+    }
+
+    /// The speeds where `τ_drag(ω) = t` \[N·m\] (the roots of the drag
+    /// polynomial, [`EngineMap::drag_polynomial`]).
+    fn drag_speeds(&self, t: f64) -> [Option<f64>; 2] {
+        let (c1, c2) = self.m.map.drag_polynomial();
+        quadratic_roots(c2, c1, -t)
+    }
+
     /// The speeds of the scan: uniform grid and vertex speeds.
     fn scan_speeds(&self, pa: &Params, s: &mut Speeds) {
         let n_uniform = pa.n_uniform;
@@ -938,16 +974,9 @@ impl Search<'_, '_> {
                 for &m in &m1s {
                     push_in(quadratic_roots(q, p - q * k, -p * k - m));
                 }
-                // Battery level: g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt)
-                // − P_L = L for each pair of machine modes (slopes g1, g2).
-                for g1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
-                    for g2 in [mg2.eta_gm, 1.0 / mg2.eta_mm] {
-                        let a = g1 * q;
-                        let b = g1 * (p - q * k) + g2 * k * q;
-                        let c0 = -g1 * p * k + g2 * (k * p - c.p_pt) - c.p_l;
-                        for &l in &levels {
-                            push_in(quadratic_roots(a, b, c0 - l));
-                        }
+                for &l in &levels {
+                    for r in self.level_on_segment((p, q), l) {
+                        push_in(r);
                     }
                 }
             }
@@ -1034,19 +1063,11 @@ impl Search<'_, '_> {
                     }
                 }
             } else {
-                // τ_drag(ω) = τ: τ_drag falls with the speed; bisection.
-                let (mut a, mut b) = (c.wlo, c.whi);
-                let td = |w: f64| above_tau_drag(map.tau_drag(w));
-                if td(a) > tau && td(b) < tau {
-                    while b - a > 1e-9 * b {
-                        let m = 0.5 * (a + b);
-                        if td(m) > tau {
-                            a = m;
-                        } else {
-                            b = m;
-                        }
-                    }
-                    s.push_vertex(b, tau);
+                // τ_drag(ω) = τ as the search bounds it: above_tau_drag(t_d)
+                // = t_d (1 − m) + m for t_d < 0.
+                let t_d = (tau - ENGINE_MARGIN) / (1.0 - ENGINE_MARGIN);
+                for w in self.drag_speeds(t_d).into_iter().flatten() {
+                    s.push_vertex(w, tau);
                 }
             }
         };
@@ -1324,6 +1345,15 @@ impl Search<'_, '_> {
     }
 }
 
+/// A hyperbola `τ = n/(αω + β)` of the search.
+#[derive(Clone, Copy, Debug)]
+enum Hyperbola {
+    /// MG1 at its limit `n` (`α = 1`, `β = −K`).
+    Mg1,
+    /// The battery at a level, on the side of the kinks of these modes.
+    Level(Modes),
+}
+
 /// Slopes `(s1, s2, σ)` of one side of the kinks: `P_b = s1·P_em1 +
 /// s2·P_em2 − P_L` and `P_s = σ·P_b` where `P_em1`, `P_em2` and `P_b` have
 /// the signs these slopes belong to.
@@ -1339,7 +1369,9 @@ struct Bilinear {
     d: f64,
 }
 
-/// Most breakpoints of one curve (ends, map speeds and torques, a pole).
+/// Most breakpoints of one curve: its ends, the map's speeds and torques
+/// and at most 10 kinks and poles (maps with more grid lines take Brent's
+/// method, [`Params::curves`]).
 const MAX_BREAKS: usize = 64;
 
 /// Sorted breakpoints of a curve within `[lo, hi]`.
@@ -1363,7 +1395,8 @@ impl Breaks {
     }
 
     fn push(&mut self, w: f64) {
-        if w > self.lo && w < self.hi && self.n < MAX_BREAKS {
+        if w > self.lo && w < self.hi {
+            // Room by the bound on the map's grid lines (`Search::curves`).
             self.w[self.n] = w;
             self.n += 1;
         }
@@ -1425,7 +1458,7 @@ impl Search<'_, '_> {
             for s1 in s1s {
                 for s2 in s2s {
                     let curve = (l + c.p_l + s2 * c.p_pt, s1, (s2 - s1) * k);
-                    self.hyperbola(curve, Some((s1, s2, sg)), best);
+                    self.hyperbola(curve, Hyperbola::Level((s1, s2, sg)), best);
                 }
             }
         }
@@ -1435,7 +1468,7 @@ impl Search<'_, '_> {
         // MG1 at a limit m: τ = m/(ω − K).
         for m in [mg1.p_em_min, mg1.p_em_max] {
             if m != 0.0 {
-                self.hyperbola((m, 1.0, -k), None, best);
+                self.hyperbola((m, 1.0, -k), Hyperbola::Mg1, best);
             }
         }
         if c.thi > 0.0 {
@@ -1506,10 +1539,14 @@ impl Search<'_, '_> {
     /// `J` with modes `md` at `(τ, ω)` (the plant's fuel rate, `P_b` and
     /// `P_s` of those modes; outside `Q` too).
     fn j_modes(&self, tau: f64, omega: f64, md: Modes) -> f64 {
+        self.m.map.fuel_rate(tau, omega) - self.c.lambda * md.2 * self.p_b_modes(tau, omega, md)
+    }
+
+    /// `P_b = s1 τ (ω − K) + s2 (K τ − p_pt) − P_L` \[W\] with the slopes of
+    /// modes `md` (the plant's `P_b` on their side of the kinks).
+    fn p_b_modes(&self, tau: f64, omega: f64, (s1, s2, _): Modes) -> f64 {
         let c = &self.c;
-        let (s1, s2, sg) = md;
-        let p_b = s1 * tau * (omega - c.k) + s2 * (c.k * tau - c.p_pt) - c.p_l;
-        self.m.map.fuel_rate(tau, omega) - c.lambda * sg * p_b
+        s1 * tau * (omega - c.k) + s2 * (c.k * tau - c.p_pt) - c.p_l
     }
 
     /// The modes at `(τ, ω)`.
@@ -1527,20 +1564,19 @@ impl Search<'_, '_> {
         )
     }
 
-    /// The hyperbola `τ = n/(αω + β)` (MG1 at its limit `n` when `α = 1`
-    /// and `β = −K`, else a battery level), per piece between the map's
-    /// grid lines, where it is in `Q` as far as its monotone quantities
-    /// tell (`τ`, and `P_b` or `P_em1`) and its modes do not change: with
-    /// the modes there, or, for a battery level (`P_b` and so `σ` fixed),
-    /// only where the machines' slopes are `fixed`.
-    fn hyperbola(&self, (n, alpha, beta): (f64, f64, f64), fixed: Option<Modes>, best: &mut Pt) {
+    /// The hyperbola `τ = n/(αω + β)` of `kind`, per piece between the
+    /// map's grid lines, where it is in `Q` as far as its monotone
+    /// quantities tell (`τ`, and `P_b` or `P_em1`) and its modes do not
+    /// change: with the modes there, or, for a battery level (`P_b` and so
+    /// `σ` fixed), only where the machines' slopes are the level's.
+    fn hyperbola(&self, (n, alpha, beta): (f64, f64, f64), kind: Hyperbola, best: &mut Pt) {
         let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
         if n == 0.0 || alpha == 0.0 {
             return;
         }
         let tau_of = |w: f64| n / (alpha * w + beta);
         let speed_of = |t: f64| (n / t - beta) / alpha;
-        let on_mg1 = alpha == 1.0 && beta == -c.k;
+        let on_mg1 = matches!(kind, Hyperbola::Mg1);
         // Coarse pieces: the pole, the kinks and the bounds' crossings.
         let mut coarse = Breaks::new(c.wlo, c.whi);
         for t in [c.t2zero, c.tlo, c.thi] {
@@ -1580,7 +1616,7 @@ impl Search<'_, '_> {
                 }
             }
             let mut md = self.modes_at(tm, wm);
-            if let Some(f) = fixed {
+            if let Hyperbola::Level(f) = kind {
                 if (f.0, f.1) != (md.0, md.1) {
                     continue;
                 }
@@ -1617,12 +1653,7 @@ impl Search<'_, '_> {
     /// `(ws, we)` where the engine is dragged, by [`brent_min`]; skipped
     /// where `J ≥ −λ σ P_b` (fuel ≥ 0) cannot improve on `best`.
     fn numeric(&self, tau: impl Fn(f64) -> f64, (ws, we): (f64, f64), md: Modes, best: &mut Pt) {
-        let c = &self.c;
-        let (s1, s2, sg) = md;
-        let battery = |w: f64| {
-            let t = tau(w);
-            -c.lambda * sg * (s1 * t * (w - c.k) + s2 * (c.k * t - c.p_pt) - c.p_l)
-        };
+        let battery = |w: f64| -self.c.lambda * md.2 * self.p_b_modes(tau(w), w, md);
         if battery(ws).min(battery(we)) >= best.cost {
             return;
         }
@@ -1635,7 +1666,7 @@ impl Search<'_, '_> {
     /// The max-torque curve, per segment `τ = p + qω` and piece between
     /// the map's grid lines and the kinks (`ω = K`, `P_em2 = 0`, `P_b = 0`).
     fn tau_max_curve(&self, best: &mut Pt) {
-        let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
+        let (c, map) = (&self.c, self.m.map);
         let (tw, tt) = map.max_torque_curve();
         for seg in 0..tw.len().saturating_sub(1) {
             let (s0, s1) = (tw[seg].max(c.wlo), tw[seg + 1].min(c.whi));
@@ -1655,16 +1686,13 @@ impl Search<'_, '_> {
                 }
             }
             br.push(c.k);
-            // P_b = 0: g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt) = P_L.
-            for g1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
-                for g2 in [mg2.eta_gm, 1.0 / mg2.eta_mm] {
-                    let a = g1 * q;
-                    let b = g1 * (p - q * c.k) + g2 * c.k * q;
-                    let c0 = -g1 * p * c.k + g2 * (c.k * p - c.p_pt) - c.p_l;
-                    for w in quadratic_roots(a, b, c0).into_iter().flatten() {
-                        br.push(w);
-                    }
-                }
+            for w in self
+                .level_on_segment((p, q), 0.0)
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
+                br.push(w);
             }
             for (ws, we) in br.pieces() {
                 let wm = 0.5 * (ws + we);
@@ -1710,8 +1738,7 @@ impl Search<'_, '_> {
         for s1 in [mg1.eta_gm, 1.0 / mg1.eta_mm] {
             br.push(c.k + (c.p_l - e2) / (s1 * t));
         }
-        let (c1, c2) = map.drag_polynomial();
-        for w in quadratic_roots(c2, c1, -t).into_iter().flatten() {
+        for w in self.drag_speeds(t).into_iter().flatten() {
             br.push(w);
         }
         for (ws, we) in br.pieces() {
@@ -1733,17 +1760,13 @@ impl Search<'_, '_> {
         let Some((cost, p_b)) = self.point_cost(tau, omega, 1e-9) else {
             return;
         };
-        let (c, mg1, mg2) = (&self.c, self.m.mg1, self.m.mg2);
-        let (s1, s2, sg) = md;
-        let side = |m: &ElectricMachine, p: f64, s: f64| p.abs() <= SMALL || slope(m, p) == s;
-        let sg_at = if p_b < 0.0 {
-            self.inv_eta_minus
-        } else {
-            Some(self.m.battery.eta_plus)
-        };
-        let on_side = side(mg1, tau * (omega - c.k), s1)
-            && side(mg2, c.k * tau - c.p_pt, s2)
-            && (p_b.abs() <= SMALL || sg_at == Some(sg));
+        // On the modes' side of each kink, or on the kink (within SMALL).
+        let c = &self.c;
+        let at = self.modes_at(tau, omega);
+        let side = |s: f64, s_at: f64, p: f64| s == s_at || p.abs() <= SMALL;
+        let on_side = side(md.0, at.0, tau * (omega - c.k))
+            && side(md.1, at.1, c.k * tau - c.p_pt)
+            && side(md.2, at.2, p_b);
         if on_side && cost < best.cost - (TIE * cost.abs().max(best.cost.abs()) + TIE_ABS) {
             let p = self.best_at(omega);
             if better_pt(&p, best) {
