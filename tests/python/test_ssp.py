@@ -3,7 +3,6 @@ them, and the Rust master (fmu-master) gives the fuel of the fmpy master of
 examples/cosim.py."""
 
 import pathlib
-import subprocess
 import sys
 
 import pytest
@@ -13,16 +12,9 @@ from fmpy.ssp.ssd import read_ssd
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
 import cosim  # noqa: E402
 import plant_baselines  # noqa: E402
+from master_agreement import rust_master_final  # noqa: E402
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
-
-
-def fmu_master():
-    exe = ROOT / "target" / "release" / "fmu-master"
-    if not exe.is_file():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=ROOT, check=True)
-    return exe
 
 
 @pytest.mark.parametrize("vehicle", CLASSES)
@@ -30,12 +22,10 @@ def test_the_ssp_is_valid_and_the_rust_master_agrees_with_fmpy(fmu_dir, vehicle)
     ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
     ssd = read_ssd(str(ssp))  # validates against the SSP 1.0 schema
     assert {c.name for c in ssd.system.elements} == {"plant", "controller"}
-    out = subprocess.run([str(fmu_master()), "run", str(ssp), "--record", "plant.m_fuel,plant.SOE"],
-                         check=True, capture_output=True, text=True)
-    last = dict(line.split(" = ") for line in out.stderr.splitlines() if " = " in line)
+    last = rust_master_final(ssp, ("plant.m_fuel", "plant.SOE"))
     py, _ = cosim.run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks())
-    assert abs(float(last["plant.m_fuel"]) - py["m_fuel"]) <= 1e-3 * py["m_fuel"], (last, py["m_fuel"])
-    assert abs(float(last["plant.SOE"]) - py["SOE"]) < 1e-9
+    assert abs(last["plant.m_fuel"] - py["m_fuel"]) <= 1e-3 * py["m_fuel"], (last, py["m_fuel"])
+    assert abs(last["plant.SOE"] - py["SOE"]) < 1e-9
 
 
 def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
