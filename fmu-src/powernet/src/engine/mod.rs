@@ -192,7 +192,7 @@ pub struct EngineMap {
 /// outside \[0, 1\] when `x` is outside the grid (linear extrapolation).
 /// Needs `xs.len() >= 2`.
 #[inline]
-fn locate(xs: &[f64], x: f64) -> (usize, f64) {
+pub(crate) fn locate(xs: &[f64], x: f64) -> (usize, f64) {
     let k = xs
         .partition_point(|&s| s <= x)
         .saturating_sub(1)

@@ -119,7 +119,7 @@
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
-use crate::engine::EngineMap;
+use crate::engine::{locate, EngineMap};
 use crate::machine::ElectricMachine;
 use crate::Clampf;
 
@@ -319,17 +319,6 @@ fn slope(m: &ElectricMachine, p_em: f64) -> f64 {
     } else {
         1.0 / m.eta_mm
     }
-}
-
-/// Interval of `xs` that holds `x` (clamped to the ends) and the fraction,
-/// as the engine map locates.
-#[inline]
-fn locate(xs: &[f64], x: f64) -> (usize, f64) {
-    let k = xs
-        .partition_point(|&s| s <= x)
-        .saturating_sub(1)
-        .min(xs.len() - 2);
-    (k, (x - xs[k]) / (xs[k + 1] - xs[k]))
 }
 
 /// The highest torque the search takes below `τ_max = t` \[N·m\] (the
