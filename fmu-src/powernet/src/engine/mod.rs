@@ -185,6 +185,34 @@ pub struct EngineMap {
     omega_p_max: f64,
     /// Torque (and fuel) scale factor relative to the loaded map \[-\].
     torque_scale: f64,
+    /// The fuel-over-power floor ([`EngineMap::fuel_floor`]).
+    floor: FuelFloor,
+}
+
+/// A floor of the fuel rate over crankshaft power: for the dragged engine
+/// (`τ < 0`) and the fuelled engine (`τ ≥ 0`) apart, the vertices
+/// `(P_m [W], f [g/s])`, by increasing `P_m`, of a convex piecewise-linear
+/// φ(P_m) with `f(τ, ω) ≥ φ(τ ω)` at every operating point of that part
+/// (`ω ∈ [ω_idle, ω_max]`, `τ_drag(ω) ≤ τ < 0` or `0 ≤ τ ≤ τ_max(ω)`); the
+/// part has no operating point outside the `P_m` of its first and last
+/// vertex.
+///
+/// Each is the lower convex hull of points `(τ ω, f)` at the speeds
+/// `ω_idle`, the grid's speeds in between and `ω_max`. Fuelled: at the
+/// grid's torques below `max τ_max` and `max τ_max` itself (bilinear, as
+/// [`EngineMap::fuel_rate`] extrapolates) — on a rectangle of consecutive
+/// such speeds and torques `f` is bilinear and `τ ω` the same bilinear blend
+/// of its corners' `τ ω` (the weights factor in `ω` and `τ`), so every point
+/// `(τ ω, f)` is a convex combination of the corners' points. Dragged:
+/// `(0, f(0, ω))` and `(τ_drag ω, 0)` — a dragged engine's `(τ ω, f)` lies
+/// between the two, `f(0, ω)` is linear between the speeds and
+/// `τ_drag(ω) ω` falls with `ω`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FuelFloor {
+    /// φ of the dragged engine: `(P_m [W], f [g/s])`, `P_m ≤ 0`.
+    pub dragged: Vec<(f64, f64)>,
+    /// φ of the fuelled engine: `(P_m [W], f [g/s])`, `P_m ≥ 0`.
+    pub fuelled: Vec<(f64, f64)>,
 }
 
 /// Interval `k` (with `xs[k] <= x < xs[k+1]`, clamped to the first and last
@@ -198,6 +226,24 @@ pub(crate) fn locate(xs: &[f64], x: f64) -> (usize, f64) {
         .saturating_sub(1)
         .min(xs.len() - 2);
     (k, (x - xs[k]) / (xs[k + 1] - xs[k]))
+}
+
+/// The lower convex hull of `pts` (Andrew's monotone chain): its vertices
+/// by increasing first coordinate.
+fn lower_hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
+    for p in pts {
+        while let [.., o, a] = hull[..] {
+            // Keep `a` only where o → a → p turns left.
+            if (a.0 - o.0) * (p.1 - o.1) - (a.1 - o.1) * (p.0 - o.0) > 0.0 {
+                break;
+            }
+            hull.pop();
+        }
+        hull.push(p);
+    }
+    hull
 }
 
 /// Linear interpolation `a + t (b − a)` written so that `t = 0` gives `a`
@@ -389,8 +435,10 @@ impl EngineMap {
             p_max: 0.0,
             omega_p_max: omega_max,
             torque_scale: 1.0,
+            floor: FuelFloor::default(),
         };
         (map.p_max, map.omega_p_max) = map.compute_p_max();
+        map.floor = map.compute_floor();
         Ok(map)
     }
 
@@ -425,6 +473,7 @@ impl EngineMap {
             ..self.clone()
         };
         (map.p_max, map.omega_p_max) = map.compute_p_max();
+        map.floor = map.compute_floor();
         Ok(map)
     }
 
@@ -565,6 +614,37 @@ impl EngineMap {
     pub fn is_feasible(&self, p_m: f64, omega: f64) -> bool {
         let w = self.clamp_omega(omega);
         p_m <= self.tau_max_clamped(w) * w
+    }
+
+    /// The fuel-over-power floor φ(P_m) over the whole operating range
+    /// (see [`FuelFloor`]).
+    pub fn fuel_floor(&self) -> &FuelFloor {
+        &self.floor
+    }
+
+    /// [`EngineMap::fuel_floor`].
+    fn compute_floor(&self) -> FuelFloor {
+        let (lo, hi) = (self.omega_idle, self.omega_max);
+        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let mut torques: Vec<f64> = self
+            .torques
+            .iter()
+            .copied()
+            .filter(|&t| t < t_top)
+            .collect();
+        torques.push(t_top);
+        let inner = self.speeds.iter().copied().filter(|&w| w > lo && w < hi);
+        let (mut fuelled, mut dragged) = (Vec::new(), Vec::new());
+        for w in std::iter::once(lo).chain(inner).chain([hi]) {
+            let (i, u) = locate(&self.speeds, w);
+            fuelled.extend(torques.iter().map(|&t| (t * w, self.bilinear(i, u, t))));
+            dragged.push((0.0, self.bilinear(i, u, 0.0)));
+            dragged.push((self.tau_drag_clamped(w) * w, 0.0));
+        }
+        FuelFloor {
+            dragged: lower_hull(dragged),
+            fuelled: lower_hull(fuelled),
+        }
     }
 
     /// Speed grid ω_i \[rad/s\].

@@ -259,6 +259,64 @@ fn p_max_raw_and_scaled() {
 }
 
 #[test]
+fn the_fuel_floor_is_below_every_operating_point_and_touches_the_map() {
+    for map in [raw(), map100()] {
+        let fl = map.fuel_floor();
+        // φ of a part at P_m (None outside its vertices' range).
+        let phi = |part: &[(f64, f64)], p: f64| {
+            let k = part.partition_point(|v| v.0 < p);
+            if p < part[0].0 || k == part.len() {
+                return None;
+            }
+            if k == 0 {
+                return Some(part[0].1);
+            }
+            let ((p0, f0), (p1, f1)) = (part[k - 1], part[k]);
+            Some(f0 + (f1 - f0) * (p - p0) / (p1 - p0))
+        };
+        for part in [&fl.dragged, &fl.fuelled] {
+            assert!(part.len() >= 2, "{part:?}");
+            // Convex: slopes increase.
+            let s: Vec<f64> = part
+                .windows(2)
+                .map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+                .collect();
+            assert!(s.windows(2).all(|w| w[1] > w[0]), "{s:?}");
+        }
+        assert!(fl.dragged.last().unwrap().0 == 0.0 && fl.fuelled[0].0 == 0.0);
+        let mut rng = crate::testing::Rng(0xF100);
+        let (mut tight, mut n) = (0.0_f64, 0);
+        for _ in 0..20_000 {
+            let w = rng.range(map.omega_idle(), map.omega_max());
+            let (td, tm) = (map.tau_drag(w), map.tau_max(w));
+            let tau = if rng.next() < 0.2 {
+                rng.range(td, 0.0)
+            } else {
+                rng.range(0.0, tm)
+            };
+            let part = if tau < 0.0 { &fl.dragged } else { &fl.fuelled };
+            let f = map.fuel_rate(tau, w);
+            let floor = phi(part, tau * w).unwrap_or_else(|| panic!("τ {tau} ω {w} outside"));
+            assert!(
+                floor <= f + 1e-12 * f.max(1.0),
+                "τ {tau} ω {w}: φ {floor} > f {f}"
+            );
+            if tau > 0.0 {
+                tight = tight.max(floor / f);
+                n += 1;
+            }
+        }
+        // The floor is the map's own lower hull: it comes within 1 % of the
+        // fuel somewhere (the best-efficiency points lie on it).
+        assert!(n > 10_000 && tight > 0.99, "{tight}");
+        // Fuel cut-off at the idle speed's drag torque is on the floor.
+        let wi = map.omega_idle();
+        let p_d = map.tau_drag(wi) * wi;
+        assert_eq!(phi(&fl.dragged, p_d), Some(0.0));
+    }
+}
+
+#[test]
 fn efficiency_helper() {
     assert_eq!(efficiency(44_500.0, 1.0), 1.0);
     assert_eq!(efficiency(1e3, 0.0), 0.0);

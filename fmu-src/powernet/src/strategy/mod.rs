@@ -27,7 +27,9 @@
 //!   line of the map, zero ISG power, zero battery power and the limits
 //!   (3.69)–(3.79);
 //! * series/parallel HEV: the minimisation (3.102)–(3.103) of
-//!   [`power_split`];
+//!   [`power_split`], skipped where engine-off costs less than its floor
+//!   over the feasible set (`Controller::off_beats_on`), with the decision
+//!   of the full search;
 //! * conventional (PSM): the alternator outputs of its table, zero battery
 //!   power and the limits (6.36)–(6.42).
 //!
@@ -303,10 +305,13 @@ pub struct Controller {
     /// Restricts the engine-on modes to baseline (the thesis' BL+R+MO
     /// variant, Table 4.3).
     pub bl_r_mo_only: bool,
-    /// Whether the S-HEV's candidate engine powers are screened
-    /// (`Controller::series_powers`) instead of all evaluated in the plant
-    /// (the same decision; `false` for the tests that show it).
-    screen_series: bool,
+    /// Whether candidates that cannot win are screened out before the
+    /// plant evaluates them — the S-HEV's engine powers
+    /// (`Controller::series_powers`), the S/P-HEV's engine-on search where
+    /// engine-off costs less than its floor
+    /// ([`power_split::PowerSplitModel::cost_floor`]) — (the same decision;
+    /// `false` for the tests that show it).
+    screen: bool,
     /// Setpoints replayed by [`StrategyKind::Schedule`] (none: baseline).
     pub schedule: Option<Schedule>,
     /// Integral of the SOE error `∫e dt` \[s\].
@@ -344,7 +349,7 @@ impl Controller {
             engine_was_on: true,
             decided_on: true,
             bl_r_mo_only: false,
-            screen_series: true,
+            screen: true,
             schedule: None,
             integral: 0.0,
             rec_table,
@@ -653,7 +658,7 @@ impl Controller {
                     let powers = (0..=n)
                         .map(|k| (k, k as f64 * eline.dp()))
                         .chain(std::iter::once((n + 1, p_max)));
-                    if self.screen_series {
+                    if self.screen {
                         let (lo, hi) = self.model.battery_bounds(d.h);
                         self.series_powers(
                             powers,
@@ -721,11 +726,22 @@ impl Controller {
                 };
                 let (lo, hi) = self.model.battery_bounds(d.h);
                 let w_r = m.w_d;
+                let regen = if p_pt < 0.0 {
+                    (-p_pt).min(mg2.p_em_max)
+                } else {
+                    0.0
+                };
                 if w_r > 0.0 && !restricted {
-                    // The least cost over all of Q: no worse than the
-                    // baseline's point, which lies in Q.
-                    if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
-                        out.push(on(c.p_em1, c.p_em2));
+                    // The least cost over all of Q (no worse than the
+                    // baseline's point, which lies in Q), unless engine-off
+                    // beats every point of Q.
+                    let skip = engine_off_allowed
+                        && self.screen
+                        && self.off_beats_on(d, &model, (p_pt, p_l, hi, regen), lambda);
+                    if !skip {
+                        if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
+                            out.push(on(c.p_em1, c.p_em2));
+                        }
                     }
                 } else if w_r > 0.0 {
                     // Zero battery power where feasible, else the least battery use.
@@ -737,20 +753,47 @@ impl Controller {
                         out.push(on(c.p_em1, c.p_em2));
                     }
                 }
-                if out.is_empty() {
+                // Q empty and no engine-off candidate: the plant's clamping
+                // of zero machine powers.
+                if out.is_empty() && !engine_off_allowed {
                     out.push(on(0.0, 0.0));
                 }
                 if engine_off_allowed {
-                    let regen = if p_pt < 0.0 {
-                        (-p_pt).min(mg2.p_em_max)
-                    } else {
-                        0.0
-                    };
                     out.push(off(0.0, regen));
                 }
             }
         }
         out
+    }
+
+    /// Whether the S/P-HEV's engine-off candidate (MG2 at `regen` \[W\])
+    /// beats every engine-on point: its cost is below the floor of `J` over
+    /// `Q` ([`power_split::PowerSplitModel::cost_floor`] for the step's
+    /// `(p_pt, p_l, p_b_hi)` \[W\]), and the wear and start charges, which
+    /// only add to an engine-on cost, are not negative. The engine-on
+    /// search is skipped then.
+    fn off_beats_on(
+        &self,
+        d: &StepDemand,
+        model: &power_split::PowerSplitModel,
+        (p_pt, p_l, p_b_hi, regen): (f64, f64, f64, f64),
+        lambda: f64,
+    ) -> bool {
+        // An engine-on point that leaves demand unmet pays UNMET_COST per W,
+        // more than the floor can fall per W of demand (λ/(η_mm η⁻) ≤ 2λ).
+        if !(self.mu >= 0.0 && self.start_penalty >= 0.0 && 2.0 * lambda < UNMET_COST) {
+            return false;
+        }
+        let off = Setpoints {
+            engine_on: false,
+            p_em1: 0.0,
+            p_em2: regen,
+            p_l,
+        };
+        let c_off = self.cost(&self.model.evaluate(d, &off), lambda);
+        // The load the plant applies with this setpoint.
+        let p_l = self.model.load_power(p_l, &mut 0);
+        c_off + 1e-9 * c_off.abs() < model.cost_floor(p_pt, p_l, p_b_hi, lambda)
     }
 
     /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
@@ -884,18 +927,19 @@ mod tests {
         assert_eq!(t.at(100.0), 3600.0);
     }
 
-    #[test]
-    fn the_series_screen_decides_as_every_power_in_the_plant() {
-        // Random steps (traction, braking, standstill; the battery near its
-        // limits; λ from 0 to well above λ*; wear and start charges; more
-        // load than the generator covers): the screened candidates give the
-        // decision of all the e-line's powers evaluated in the plant.
-        let v = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+    /// Random steps of `class` (traction, braking, standstill; the battery
+    /// near its limits; λ from 0 to well above λ*; wear and start charges;
+    /// more load than the generator covers): the screened controller decides
+    /// as the one that evaluates every candidate. The counts of engine-off,
+    /// charging and other decisions, and of the steps where the S/P-HEV's
+    /// engine-on search is skipped.
+    fn screened_decides_as_unscreened(class: VehicleClass, seed: u64) -> ([usize; 3], usize) {
+        let v = Vehicle::builtin(class, &data()).unwrap();
         let mut screened = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
         let mut full = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
-        full.screen_series = false;
-        let mut rng = crate::testing::Rng(0x5E41);
-        let mut kinds = [0; 3];
+        full.screen = false;
+        let mut rng = crate::testing::Rng(seed);
+        let (mut kinds, mut skipped) = ([0; 3], 0);
         for i in 0..3000 {
             let lambda = rng.range(0.0, 3e-4);
             let mu = if rng.next() < 0.3 {
@@ -942,9 +986,44 @@ mod tests {
                 _ if a.p_s > 1.0 => 1,
                 _ => 2,
             }] += 1;
+            if class == VehicleClass::PowerSplitHev && m.w_d > 0.0 {
+                // (decide set the control model's state of energy.)
+                let c = &screened;
+                let d = c.demand(&m, h);
+                let p_pt = c.model.powertrain_share(m.p_d);
+                let mg2 = v.machine2.as_ref().unwrap();
+                let model = power_split::PowerSplitModel {
+                    map: c.model.engine(),
+                    mg1: v.machine1.as_ref().unwrap(),
+                    mg2,
+                    battery: &v.battery,
+                    z: v.planetary.as_ref().unwrap().z,
+                };
+                let regen = if p_pt < 0.0 {
+                    (-p_pt).min(mg2.p_em_max)
+                } else {
+                    0.0
+                };
+                let hi = c.model.battery_bounds(h).1;
+                skipped += c.off_beats_on(&d, &model, (p_pt, m.p_l, hi, regen), lambda) as usize;
+            }
         }
+        (kinds, skipped)
+    }
+
+    #[test]
+    fn the_series_screen_decides_as_every_power_in_the_plant() {
+        let (kinds, _) = screened_decides_as_unscreened(VehicleClass::SeriesHev, 0x5E41);
         // Engine off, charging and the rest all occur.
         assert!(kinds.iter().all(|&n| n > 100), "{kinds:?}");
+    }
+
+    #[test]
+    fn the_split_screen_decides_as_the_full_search() {
+        let (kinds, skipped) = screened_decides_as_unscreened(VehicleClass::PowerSplitHev, 0x5B11);
+        assert!(kinds.iter().all(|&n| n > 100), "{kinds:?}");
+        // The engine-on search is skipped on a good share of the steps.
+        assert!(skipped > 150, "{skipped} of 3000 skipped");
     }
 
     #[test]

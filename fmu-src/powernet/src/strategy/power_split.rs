@@ -499,6 +499,57 @@ impl PowerSplitModel<'_> {
         self.minimize_with(&c, &Params::DEFAULT)
     }
 
+    /// A floor of `J = f − λ P_s` over `Q` \[g/s\] for the step's
+    /// powertrain share `p_pt` \[W\], load `p_l` \[W\], battery bound
+    /// `p_b_hi` \[W\] and `λ` \[g/J\]: no point of `Q` costs less (up to
+    /// rounding); `−∞` where none is derived (`λ ≤ 0`, a battery with
+    /// quadratic losses, non-finite arguments).
+    ///
+    /// With `P_em1 + P_em2 = P_m − p_pt` (Table 3.1) and each machine's
+    /// `P_e = min(P_em/η_mm, η_gm P_em)` concave with a kink at 0, the pair's
+    /// electric power is at most `ê(P_m − p_pt)`, `ê` the better machine's
+    /// curve (`e1(a) + e2(x − a)` is concave in `a`, largest at a kink, where
+    /// one machine carries all of `x`); so
+    /// `P_b ≤ min(p_b_hi, ê(P_m − p_pt) − P_L)`, and with `f ≥ φ(P_m)`
+    /// ([`EngineMap::fuel_floor`], the dragged and the fuelled engine
+    /// apart) and `P_s` increasing,
+    /// `J ≥ φ(P_m) − λ P_s(min(p_b_hi, ê(P_m − p_pt) − P_L))`: on each part a
+    /// convex piecewise-linear function of `P_m` alone, least at a
+    /// breakpoint (φ's vertices, `ê`'s kink, `P_b = 0`, `P_b = p_b_hi`).
+    pub fn cost_floor(&self, p_pt: f64, p_l: f64, p_b_hi: f64, lambda: f64) -> f64 {
+        let bat = self.battery;
+        let usable = lambda > 0.0
+            && lambda.is_finite()
+            && bat.beta == 0.0
+            && p_pt.is_finite()
+            && p_l.is_finite()
+            && !p_b_hi.is_nan();
+        if !usable {
+            return f64::NEG_INFINITY;
+        }
+        let (m1, m2) = (self.mg1, self.mg2);
+        let e_hat = |p_m: f64| m1.p_e_of_p_em(p_m - p_pt).max(m2.p_e_of_p_em(p_m - p_pt));
+        let j = |p_m: f64, f: f64| f - lambda * bat.p_s_of_p_b((e_hat(p_m) - p_l).min(p_b_hi));
+        // ê⁻¹(y): the better machine's generating or motoring slope.
+        let (eta_g, eta_m) = (m1.eta_gm.max(m2.eta_gm), m1.eta_mm.max(m2.eta_mm));
+        let inv = |y: f64| p_pt + if y >= 0.0 { y / eta_g } else { y * eta_m };
+        let kinks = [p_pt, inv(p_l), inv(p_b_hi + p_l)];
+        let floor = self.map.fuel_floor();
+        let mut best = f64::INFINITY;
+        for part in [&floor.dragged, &floor.fuelled] {
+            best = part.iter().fold(best, |b, &(p, f)| b.min(j(p, f)));
+            for p_m in kinks {
+                let k = part.partition_point(|v| v.0 < p_m);
+                if k == 0 || k == part.len() {
+                    continue;
+                }
+                let ((p0, f0), (p1, f1)) = (part[k - 1], part[k]);
+                best = best.min(j(p_m, f0 + (f1 - f0) * (p_m - p0) / (p1 - p0)));
+            }
+        }
+        best
+    }
+
     /// [`Self::minimize`] with the search's parameters `p`.
     fn minimize_with(&self, c: &Ctx, p: &Params) -> Option<PsCandidate> {
         let bat = self.battery;
@@ -2252,6 +2303,43 @@ mod tests {
         }
         eprintln!("power split vs dense speed scan, {n} feasible points: worst gap {worst:.3e}");
         assert!(n > 200);
+    }
+
+    #[test]
+    fn the_cost_floor_is_below_the_minimum_and_close_to_it() {
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0xF1002);
+        let mut gaps = Vec::new();
+        for _ in 0..3000 {
+            let c = random_case(&mut rng);
+            let floor = m.cost_floor(c.p_pt, c.p_l, c.hi, c.lambda);
+            assert!(floor.is_finite(), "{c:?}");
+            let Some(a) = min(&m, &c) else { continue };
+            let scale = a.cost.abs().max(a.fuel_rate).max(1e-3);
+            assert!(
+                floor <= a.cost + 1e-12 * scale,
+                "{c:?}: floor {floor} > J {}",
+                a.cost
+            );
+            gaps.push((a.cost - floor) / scale);
+        }
+        gaps.sort_by(f64::total_cmp);
+        let q = |x: f64| gaps[(x * (gaps.len() - 1) as f64) as usize];
+        // (Quartiles measured: 0.009, 0.13, 0.33 of the scale.)
+        assert!(
+            gaps.len() > 2000 && q(0.25) < 0.02 && q(0.5) < 0.2,
+            "gap quartiles {} {}",
+            q(0.25),
+            q(0.5)
+        );
+        // Nothing derived for λ ≤ 0, NaN or a battery with quadratic losses.
+        assert_eq!(m.cost_floor(1e4, 645.0, 25e3, 0.0), f64::NEG_INFINITY);
+        assert_eq!(m.cost_floor(f64::NAN, 645.0, 25e3, 1e-4), f64::NEG_INFINITY);
+        let mut bat = f.v.battery.clone();
+        bat.beta = 1e-6;
+        let quad = PowerSplitModel { battery: &bat, ..m };
+        assert_eq!(quad.cost_floor(1e4, 645.0, 25e3, 1e-4), f64::NEG_INFINITY);
     }
 
     #[test]
