@@ -280,6 +280,42 @@ impl Value {
     }
 }
 
+/// The numeric type families of FMI 2.0 variables (an enumeration moves as
+/// an Integer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl Family {
+    /// The family of `v` (`None` for a String).
+    pub fn of(v: &ScalarVariable) -> Option<Family> {
+        match v.kind {
+            VariableKind::Real(_) => Some(Family::Real),
+            VariableKind::Integer(_) | VariableKind::Enumeration(_) => Some(Family::Integer),
+            VariableKind::Boolean(_) => Some(Family::Boolean),
+            VariableKind::String(_) => None,
+        }
+    }
+
+    /// A buffer of `n` values of this family (Booleans as fmi2Boolean).
+    pub fn buffer(self, n: usize) -> Numbers {
+        match self {
+            Family::Real => Numbers::Real(vec![0.0; n]),
+            Family::Integer | Family::Boolean => Numbers::Int(vec![0; n]),
+        }
+    }
+}
+
+/// Values moved by [`Instance::get_many`] and [`Instance::set_many`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Numbers {
+    Real(Vec<f64>),
+    Int(Vec<i32>),
+}
+
 /// One instance of an FMU.
 pub struct Instance<'a> {
     fmu: &'a Fmu,
@@ -485,6 +521,72 @@ impl Instance<'_> {
                 stop.unwrap_or(0.0),
             )
         }
+    }
+
+    /// Reads the values of `vrs` of one type family into `out` (as long as
+    /// `vrs`) with one call; `what` names the variables for an error.
+    pub fn get_many(
+        &self,
+        family: Family,
+        vrs: &[u32],
+        out: &mut Numbers,
+        what: &str,
+    ) -> Result<(), MasterError> {
+        let n = vrs.len();
+        // SAFETY: arrays of n elements each.
+        let st = unsafe {
+            match (family, out) {
+                (Family::Real, Numbers::Real(x)) if x.len() == n => {
+                    (self.fmu.api.get_real)(self.comp, vrs.as_ptr(), n, x.as_mut_ptr())
+                }
+                (Family::Integer, Numbers::Int(x)) if x.len() == n => {
+                    (self.fmu.api.get_integer)(self.comp, vrs.as_ptr(), n, x.as_mut_ptr())
+                }
+                (Family::Boolean, Numbers::Int(x)) if x.len() == n => {
+                    (self.fmu.api.get_boolean)(self.comp, vrs.as_ptr(), n, x.as_mut_ptr())
+                }
+                _ => {
+                    return Err(MasterError::new(format!(
+                        "`{}`: {what}: wrong buffer",
+                        self.name
+                    )))
+                }
+            }
+        };
+        self.check(format_args!("fmi2Get{family:?}({what})"), st)
+    }
+
+    /// Writes `values` (as long as `vrs`) to the variables `vrs` of one
+    /// type family with one call; `what` names them for an error.
+    pub fn set_many(
+        &self,
+        family: Family,
+        vrs: &[u32],
+        values: &Numbers,
+        what: &str,
+    ) -> Result<(), MasterError> {
+        let n = vrs.len();
+        // SAFETY: arrays of n elements each.
+        let st = unsafe {
+            match (family, values) {
+                (Family::Real, Numbers::Real(x)) if x.len() == n => {
+                    (self.fmu.api.set_real)(self.comp, vrs.as_ptr(), n, x.as_ptr())
+                }
+                (Family::Integer, Numbers::Int(x)) if x.len() == n => {
+                    (self.fmu.api.set_integer)(self.comp, vrs.as_ptr(), n, x.as_ptr())
+                }
+                (Family::Boolean, Numbers::Int(x)) if x.len() == n => {
+                    (self.fmu.api.set_boolean)(self.comp, vrs.as_ptr(), n, x.as_ptr())
+                }
+                _ => {
+                    return Err(MasterError::new(format!(
+                        "`{}`: {what}: wrong buffer",
+                        self.name
+                    )))
+                }
+            }
+        };
+        self.check(format_args!("fmi2Set{family:?}({what})"), st)
     }
 
     /// `fmi2GetReal` / `fmi2SetReal` on any value references (also unknown

@@ -12,7 +12,7 @@
 //! setpoints, set them on the plant, step both. A cycle of direct
 //! dependencies is an algebraic loop and is refused.
 
-use crate::fmu::{Fmu, Instance, Value};
+use crate::fmu::{Family, Fmu, Instance, Numbers, Value};
 use crate::ssd::SystemDescription;
 use crate::MasterError;
 use model_description::schema::{ScalarVariable, VariableKind};
@@ -69,11 +69,11 @@ impl Results {
 
 /// Type family of a variable for connection checks.
 fn family(v: &ScalarVariable) -> &'static str {
-    match v.kind {
-        VariableKind::Real(_) => "Real",
-        VariableKind::Integer(_) | VariableKind::Enumeration(_) => "Integer",
-        VariableKind::Boolean(_) => "Boolean",
-        VariableKind::String(_) => "String",
+    match Family::of(v) {
+        Some(Family::Real) => "Real",
+        Some(Family::Integer) => "Integer",
+        Some(Family::Boolean) => "Boolean",
+        None => "String",
     }
 }
 
@@ -91,6 +91,75 @@ struct Link {
     from_var: usize,
     to: usize,
     to_var: usize,
+}
+
+/// The connections from one FMU to another that follow each other in the
+/// schedule: per type family one get and one set of all their values each
+/// step (the values of one FMU's outputs do not change while another's
+/// inputs are set); String connections one by one.
+struct Batch {
+    from: usize,
+    to: usize,
+    moves: Vec<Move>,
+    strings: Vec<Link>,
+}
+
+/// One type family's values of a [`Batch`].
+struct Move {
+    family: Family,
+    from_vrs: Vec<u32>,
+    to_vrs: Vec<u32>,
+    values: Numbers,
+    /// The variables at both ends, for an error.
+    from_names: String,
+    to_names: String,
+}
+
+/// The schedule's links as [`Batch`]es, in order.
+fn batches(order: &[Link], fmus: &[Fmu]) -> Vec<Batch> {
+    let var = |k: usize, i: usize| &fmus[k].md.model_variables.variables[i - 1];
+    let mut out: Vec<Batch> = Vec::new();
+    for l in order {
+        if !matches!(out.last(), Some(b) if b.from == l.from && b.to == l.to) {
+            out.push(Batch {
+                from: l.from,
+                to: l.to,
+                moves: Vec::new(),
+                strings: Vec::new(),
+            });
+        }
+        let Some(b) = out.last_mut() else { continue };
+        let (fv, tv) = (var(l.from, l.from_var), var(l.to, l.to_var));
+        let Some(family) = Family::of(fv) else {
+            b.strings.push(*l);
+            continue;
+        };
+        let k = match b.moves.iter().position(|m| m.family == family) {
+            Some(k) => k,
+            None => {
+                b.moves.push(Move {
+                    family,
+                    from_vrs: Vec::new(),
+                    to_vrs: Vec::new(),
+                    values: family.buffer(0),
+                    from_names: String::new(),
+                    to_names: String::new(),
+                });
+                b.moves.len() - 1
+            }
+        };
+        let m = &mut b.moves[k];
+        for (names, v) in [(&mut m.from_names, fv), (&mut m.to_names, tv)] {
+            if !names.is_empty() {
+                names.push_str(", ");
+            }
+            names.push_str(&v.name);
+        }
+        m.from_vrs.push(fv.value_reference);
+        m.to_vrs.push(tv.value_reference);
+        m.values = family.buffer(m.from_vrs.len());
+    }
+    out
 }
 
 /// Opens the FMUs of `sys` (sources relative to `root`) and checks the
@@ -320,25 +389,37 @@ pub fn run(
         Ok(r)
     };
     let mut t = sys.start_time;
-    let step =
-        |t: f64, h: f64, inst: &[Instance], rows: &mut Vec<Vec<f64>>| -> Result<(), MasterError> {
-            for l in &order {
-                let value: Value = inst[l.from].get(var(l.from, l.from_var))?;
-                inst[l.to].set(var(l.to, l.to_var), &value)?;
+    let mut batches = batches(&order, fmus);
+    let mut step = |t: f64, h: f64, rows: &mut Vec<Vec<f64>>| -> Result<(), MasterError> {
+        for b in &mut batches {
+            let (from, to) = (&inst[b.from], &inst[b.to]);
+            for m in &mut b.moves {
+                from.get_many(m.family, &m.from_vrs, &mut m.values, &m.from_names)?;
+                if let (Family::Boolean, Numbers::Int(x)) = (m.family, &mut m.values) {
+                    x.iter_mut().for_each(|b| *b = i32::from(*b != 0));
+                }
             }
-            rows.push(row(t, inst)?);
-            for x in inst {
-                x.do_step(t, h)?;
+            for m in &b.moves {
+                to.set_many(m.family, &m.to_vrs, &m.values, &m.to_names)?;
             }
-            Ok(())
-        };
+            for l in &b.strings {
+                let value: Value = from.get(var(l.from, l.from_var))?;
+                to.set(var(l.to, l.to_var), &value)?;
+            }
+        }
+        rows.push(row(t, &inst)?);
+        for x in &inst {
+            x.do_step(t, h)?;
+        }
+        Ok(())
+    };
     for k in 0..n {
         let t1 = if k + 1 == n {
             stop
         } else {
             sys.start_time + (k + 1) as f64 * opts.step
         };
-        if let Err(e) = step(t, t1 - t, &inst, &mut res.rows) {
+        if let Err(e) = step(t, t1 - t, &mut res.rows) {
             res.error = Some(MasterError::new(format!("stopped at t = {t} s: {e}")));
             break;
         }
