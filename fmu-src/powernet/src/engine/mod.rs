@@ -215,6 +215,27 @@ pub struct FuelFloor {
     pub fuelled: Vec<(f64, f64)>,
 }
 
+impl FuelFloor {
+    /// φ(P_m) \[g/s\] at crankshaft power `p_m` \[W\] on the part that
+    /// holds it (`0` below the dragged part, `None` above the fuelled part
+    /// or for NaN). φ does not fall with `P_m` (the dragged part rises from
+    /// fuel cut-off to the least zero-torque fuel, where the fuelled part
+    /// starts), so `φ(P)` also bounds the fuel at every power above `P`.
+    pub fn at(&self, p_m: f64) -> Option<f64> {
+        let part = if p_m <= 0.0 {
+            &self.dragged
+        } else {
+            &self.fuelled
+        };
+        let k = part.partition_point(|v| v.0 < p_m);
+        if k == 0 {
+            return (p_m <= 0.0).then_some(0.0);
+        }
+        let ((p0, f0), (p1, f1)) = (*part.get(k - 1)?, *part.get(k)?);
+        Some(f0 + (f1 - f0) * (p_m - p0) / (p1 - p0))
+    }
+}
+
 /// Interval `k` (with `xs[k] <= x < xs[k+1]`, clamped to the first and last
 /// interval) and the fraction `(x − xs[k]) / (xs[k+1] − xs[k])`, which is
 /// outside \[0, 1\] when `x` is outside the grid (linear extrapolation).
@@ -229,11 +250,15 @@ pub(crate) fn locate(xs: &[f64], x: f64) -> (usize, f64) {
 }
 
 /// The lower convex hull of `pts` (Andrew's monotone chain): its vertices
-/// by increasing first coordinate.
+/// by strictly increasing first coordinate.
 fn lower_hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut hull: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
     for p in pts {
+        // Of the points with one abscissa the first is the lowest.
+        if hull.last().is_some_and(|l| l.0 == p.0) {
+            continue;
+        }
         while let [.., o, a] = hull[..] {
             // Keep `a` only where o → a → p turns left.
             if (a.0 - o.0) * (p.1 - o.1) - (a.1 - o.1) * (p.0 - o.0) > 0.0 {

@@ -1489,10 +1489,17 @@ impl Search<'_, '_> {
         // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
         let levels = [c.lo, c.hi, 0.0];
         let n_levels = if one_level { 1 } else { 3 };
+        // The engine power a level needs at least: the better machine
+        // making P_b = L out of P_m − p_pt (as in `cost_floor`).
+        let (eta_g, eta_m) = (mg1.eta_gm.max(mg2.eta_gm), mg1.eta_mm.max(mg2.eta_mm));
+        let floor = self.m.map.fuel_floor();
         for (i, &l) in levels[..n_levels].iter().enumerate() {
             let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
-            // On the level J = f − λ σ L ≥ f_low − λ σ L.
-            if levels[..i].contains(&l) || f_low - c.lambda * sg * l >= best.cost {
+            let y = l + c.p_l;
+            let p_m = c.p_pt + if y >= 0.0 { y / eta_g } else { y * eta_m };
+            // On the level J = f − λ σ L ≥ max(f_low, φ(P_m)) − λ σ L.
+            let f_level = floor.at(p_m).map_or(f64::INFINITY, |f| f.max(f_low));
+            if levels[..i].contains(&l) || f_level - c.lambda * sg * l >= best.cost {
                 continue;
             }
             for s1 in s1s {
