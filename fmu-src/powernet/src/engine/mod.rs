@@ -189,6 +189,17 @@ pub struct EngineMap {
     floor: FuelFloor,
 }
 
+/// An engine map's look-ups at one speed ([`EngineMap::at_speed`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AtSpeed {
+    /// Speed interval and fraction on the grid ([`locate`]).
+    pub i: usize,
+    pub u: f64,
+    /// τ_drag(ω) and τ_max(ω) \[N·m\].
+    pub tau_drag: f64,
+    pub tau_max: f64,
+}
+
 /// A floor of the fuel rate over crankshaft power: for the dragged engine
 /// (`τ < 0`) and the fuelled engine (`τ ≥ 0`) apart, the vertices
 /// `(P_m [W], f [g/s])`, by increasing `P_m`, of a convex piecewise-linear
@@ -516,13 +527,32 @@ impl EngineMap {
     /// The result is finite and ≥ 0. No allocation.
     #[inline]
     pub fn fuel_rate(&self, tau: f64, omega: f64) -> f64 {
+        self.fuel_rate_at(&self.at_speed(omega), tau)
+    }
+
+    /// What [`EngineMap::fuel_rate`] looks up at a speed `omega` \[rad/s\]
+    /// (clamped as there), for several torques or the limits too.
+    #[inline]
+    pub(crate) fn at_speed(&self, omega: f64) -> AtSpeed {
         let w = self.clamp_omega(omega);
-        let tau = if tau.is_nan() { 0.0 } else { tau };
         let (i, u) = locate(&self.speeds, w);
+        AtSpeed {
+            i,
+            u,
+            tau_drag: self.tau_drag_clamped(w),
+            tau_max: self.tau_max_clamped(w),
+        }
+    }
+
+    /// [`EngineMap::fuel_rate`] at torque `tau` \[N·m\] and the speed of `a`.
+    #[inline]
+    pub(crate) fn fuel_rate_at(&self, a: &AtSpeed, tau: f64) -> f64 {
+        let (i, u) = (a.i, a.u);
+        let tau = if tau.is_nan() { 0.0 } else { tau };
         if tau >= 0.0 {
-            self.bilinear(i, u, tau.min(self.tau_max_clamped(w)))
+            self.bilinear(i, u, tau.min(a.tau_max))
         } else {
-            let td = self.tau_drag_clamped(w);
+            let td = a.tau_drag;
             if tau <= td {
                 0.0
             } else {

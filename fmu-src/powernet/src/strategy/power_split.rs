@@ -517,6 +517,22 @@ impl PowerSplitModel<'_> {
     /// convex piecewise-linear function of `P_m` alone, least at a
     /// breakpoint (φ's vertices, `ê`'s kink, `P_b = 0`, `P_b = p_b_hi`).
     pub fn cost_floor(&self, p_pt: f64, p_l: f64, p_b_hi: f64, lambda: f64) -> f64 {
+        let floor = self.map.fuel_floor();
+        self.floor_of(
+            &[&floor.dragged, &floor.fuelled],
+            (p_pt, p_l, p_b_hi),
+            lambda,
+        )
+    }
+
+    /// [`PowerSplitModel::cost_floor`] over the engine points whose
+    /// `(P_m, f)` the fuel floors `parts` bound, for `(p_pt, p_l, p_b_hi)`.
+    fn floor_of(
+        &self,
+        parts: &[&[(f64, f64)]],
+        (p_pt, p_l, p_b_hi): (f64, f64, f64),
+        lambda: f64,
+    ) -> f64 {
         let bat = self.battery;
         let usable = lambda > 0.0
             && lambda.is_finite()
@@ -534,9 +550,8 @@ impl PowerSplitModel<'_> {
         let (eta_g, eta_m) = (m1.eta_gm.max(m2.eta_gm), m1.eta_mm.max(m2.eta_mm));
         let inv = |y: f64| p_pt + if y >= 0.0 { y / eta_g } else { y * eta_m };
         let kinks = [p_pt, inv(p_l), inv(p_b_hi + p_l)];
-        let floor = self.map.fuel_floor();
         let mut best = f64::INFINITY;
-        for part in [&floor.dragged, &floor.fuelled] {
+        for part in parts {
             best = part.iter().fold(best, |b, &(p, f)| b.min(j(p, f)));
             for p_m in kinks {
                 let k = part.partition_point(|v| v.0 < p_m);
@@ -762,26 +777,39 @@ impl Search<'_, '_> {
         s.pts.clear();
         (s.line_points, s.lo, s.hi) = (pa.line_points, c.wlo, c.whi);
         s.curve_points = self.curves;
+        // Where every vertex is a point of its own (not a scan speed), the
+        // vertices come after the scan: its best point tells whether the
+        // dragged engine can improve on it.
+        let deferred = s.line_points && s.curve_points;
         self.scan_speeds(pa, s);
+        if !deferred {
+            self.vertices(pa, s, true);
+        }
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
         s.js.clear();
         s.js.resize(n, f64::INFINITY);
         s.ps.clear();
         s.ps.resize(n, Pt::NONE);
-        let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
         let mut best = Pt::NONE;
-        for i in 0..n {
-            if i > 0 && ws[i] == ws[i - 1] {
-                (js[i], ps[i]) = (js[i - 1], ps[i - 1]);
-                continue;
-            }
-            let p = self.best_at(ws[i]);
-            (js[i], ps[i]) = (p.cost, p);
-            if better_pt(&p, &best) {
-                best = p;
+        {
+            let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
+            for i in 0..n {
+                if i > 0 && ws[i] == ws[i - 1] {
+                    (js[i], ps[i]) = (js[i - 1], ps[i - 1]);
+                    continue;
+                }
+                let p = self.best_at(ws[i]);
+                (js[i], ps[i]) = (p.cost, p);
+                if better_pt(&p, &best) {
+                    best = p;
+                }
             }
         }
+        if deferred {
+            self.vertices(pa, s, self.drag_can_improve(&best));
+        }
+        let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
         // The other vertices: J near `τ` at their speed, where their J (in
         // `Q` within 10⁻⁵) can come near the best.
         for &(w, tau) in &s.pts {
@@ -865,12 +893,12 @@ impl Search<'_, '_> {
     #[inline]
     fn fill_row(&self, omega: f64, row: &mut Row) {
         let map = self.m.map;
+        let at = map.at_speed(omega);
         row.omega = omega;
-        row.td = map.tau_drag(omega);
-        row.tmax = map.tau_max(omega);
+        row.td = at.tau_drag;
+        row.tmax = at.tau_max;
         if self.fast {
-            let w = omega.clampf(map.omega_idle(), map.omega_max());
-            let (i, u) = locate(map.speeds(), w);
+            let (i, u) = (at.i, at.u);
             let nt = map.torques().len();
             let grid = map.fuel_grid();
             let (r0, r1) = (
@@ -922,12 +950,16 @@ impl Search<'_, '_> {
             x >= lo - eps * (scale + lo.abs()) && x <= hi + eps * (scale + hi.abs())
         };
         let (p1, p2) = (tau * (omega - c.k), c.k * tau - c.p_pt);
+        if !(within(tau, c.t2lo, c.t2hi, 1.0) && within(p1, mg1.p_em_min, mg1.p_em_max, 1.0)) {
+            return None;
+        }
         let p_b = self.p_b(omega - c.k, tau);
-        let ok = within(tau, c.t2lo, c.t2hi, 1.0)
-            && within(p1, mg1.p_em_min, mg1.p_em_max, 1.0)
-            && within(tau, map.tau_drag(omega), map.tau_max(omega), 1.0)
-            && within(p_b, c.lo, c.hi, 1.0 + p1.abs() + p2.abs() + c.p_l.abs());
-        ok.then(|| (map.fuel_rate(tau, omega) - c.lambda * self.p_s(p_b), p_b))
+        if !within(p_b, c.lo, c.hi, 1.0 + p1.abs() + p2.abs() + c.p_l.abs()) {
+            return None;
+        }
+        let at = map.at_speed(omega);
+        within(tau, at.tau_drag, at.tau_max, 1.0)
+            .then(|| (map.fuel_rate_at(&at, tau) - c.lambda * self.p_s(p_b), p_b))
     }
 
     /// The speeds where the torque line `τ = p + qω` crosses the battery
@@ -958,12 +990,12 @@ impl Search<'_, '_> {
         quadratic_roots(c2, c1, -t)
     }
 
-    /// The speeds of the scan: uniform grid and vertex speeds.
+    /// The speeds of the scan: the range's ends, a uniform grid, the map's
+    /// speeds and `ω = K`.
     fn scan_speeds(&self, pa: &Params, s: &mut Speeds) {
         let n_uniform = pa.n_uniform;
         let c = &self.c;
-        let (mg1, mg2, map) = (self.m.mg1, self.m.mg2, self.m.map);
-        let k = c.k;
+        let (map, k) = (self.m.map, c.k);
         s.push(c.wlo);
         s.push(c.whi);
         for i in 1..n_uniform.saturating_sub(1) {
@@ -972,11 +1004,20 @@ impl Search<'_, '_> {
         for &w in map.speeds() {
             s.push(w);
         }
+        s.push(k);
+    }
+
+    /// Step 2's vertices other than the scan speeds (to `s.pts`, or as
+    /// speeds to `s.w`; see [`Speeds`]); with `drag` false none where the
+    /// engine is dragged.
+    fn vertices(&self, pa: &Params, s: &mut Speeds, drag: bool) {
+        let c = &self.c;
+        let (mg1, mg2, map) = (self.m.mg1, self.m.mg2, self.m.map);
+        let k = c.k;
         let (tw, tt) = map.max_torque_curve();
         for (&w, &t) in tw.iter().zip(tt) {
             s.push_point(w, below_tau_max(t));
         }
-        s.push(k);
         let levels = [c.lo, c.hi, 0.0];
         let m1s = [mg1.p_em_min, mg1.p_em_max];
         // MG1 limit ∩ battery level: P_e2, hence P_em2 and τ, are fixed.
@@ -985,7 +1026,7 @@ impl Search<'_, '_> {
                 let p2 = mg2.p_em_of_p_e(l + c.p_l - mg1.p_e_of_p_em(m));
                 if p2 >= mg2.p_em_min && p2 <= mg2.p_em_max {
                     let tau = (p2 + c.p_pt) / k;
-                    if tau.abs() > SMALL {
+                    if tau.abs() > SMALL && (drag || tau > 0.0) {
                         s.push_point(k + m / tau, tau);
                     }
                 }
@@ -1023,7 +1064,7 @@ impl Search<'_, '_> {
         }
         // Curves ∩ the drag-torque curve (where the engine may be dragged):
         // sign changes on the uniform speeds, then bisection.
-        if c.tlo < 0.0 && pa.n_drag >= 2 {
+        if c.tlo < 0.0 && pa.n_drag >= 2 && drag {
             let n_drag = pa.n_drag;
             // P_em1 and P_b on the curve (as best_at bounds it) minus the
             // limits and levels.
@@ -1080,7 +1121,7 @@ impl Search<'_, '_> {
         }
         // Lines τ = const: MG2 limits, P_em2 = 0, the torque grid.
         let mut line = |tau: f64| {
-            if !(tau >= c.tlo && tau <= c.thi) || tau.abs() <= SMALL {
+            if !(tau >= c.tlo && tau <= c.thi) || tau.abs() <= SMALL || (tau < 0.0 && !drag) {
                 return;
             }
             let e2 = mg2.p_e_of_p_em(k * tau - c.p_pt);
@@ -1521,12 +1562,13 @@ impl Search<'_, '_> {
         if c.thi > 0.0 {
             self.tau_max_curve(best);
         }
+        if !self.drag_can_improve(best) {
+            return;
+        }
         for s1 in s1s {
             for s2 in s2s {
                 for sg in sigmas {
-                    if c.tlo < 0.0 {
-                        self.drag_curve((s1, s2, sg), best);
-                    }
+                    self.drag_curve((s1, s2, sg), best);
                 }
             }
         }
@@ -1536,6 +1578,20 @@ impl Search<'_, '_> {
                 self.drag_line(t, best);
             }
         }
+    }
+
+    /// Whether a point of `Q` with the engine dragged (`τ < 0`) can be
+    /// better than `best`: the torque band reaches below 0 and the floor of
+    /// `J` over the dragged engine ([`PowerSplitModel::cost_floor`] on its
+    /// part) is not above `best` (beyond a tie).
+    fn drag_can_improve(&self, best: &Pt) -> bool {
+        let c = &self.c;
+        let floor = self.m.floor_of(
+            &[&self.m.map.fuel_floor().dragged],
+            (c.p_pt, c.p_l, c.hi),
+            c.lambda,
+        );
+        c.tlo < 0.0 && floor <= best.cost + TIE * best.cost.abs() + TIE_ABS
     }
 
     /// A lower bound of the fuel rate over the torque band and speed
