@@ -60,7 +60,12 @@
 //!    limit as the search bounds it (10⁻⁹ inside); a vertex whose `J` (in
 //!    `Q` within 10⁻⁵) cannot come near the best point so far is skipped.
 //!    Evaluating the vertices also finds every piece of `Q`, however
-//!    small.
+//!    small. The vertices follow the exact minima at the scan speeds, and
+//!    none is generated on a curve whose floor of `J` is above the best of
+//!    those: the dragged engine ([`PowerSplitModel::cost_floor`] on its
+//!    part), a battery level `L` (φ at the least engine power that gives
+//!    `P_b = L`, less `λ P_s(L)`), an MG1 limit `m` (the floor with
+//!    `P_b = e1(m) + e2(P_m − p_pt − m) − P_L`).
 //! 3. **Curved edges** (a battery without quadratic losses, the thesis'
 //!    S/P-HEV): at fixed `ω` `J` is linear in `τ` between the breakpoints
 //!    of step 1 (also where the engine is dragged: its fuel is linear in
@@ -83,8 +88,8 @@
 //!    The curves are skipped where a floor of `J` cannot improve on the
 //!    best vertex (the least fuel at the corners of the map cells over the
 //!    torque band, a bilinear cell being least at a corner, minus the most
-//!    `λ P_s` the battery bounds allow; on a battery level its own
-//!    `λ σ L`); with `P_b` fixed (`p_b_lo = p_b_hi`) `Q` lies on one
+//!    `λ P_s` the battery bounds allow; the floors of step 2 for the
+//!    dragged engine, the battery levels and MG1's limits); with `P_b` fixed (`p_b_lo = p_b_hi`) `Q` lies on one
 //!    battery level and only that level's curve is searched.
 //!    The result is the least `J` over `Q`, up to rounding. For a battery
 //!    with quadratic losses (`β > 0`) the speeds of step 2 are scanned with
@@ -517,43 +522,77 @@ impl PowerSplitModel<'_> {
     /// convex piecewise-linear function of `P_m` alone, least at a
     /// breakpoint (φ's vertices, `ê`'s kink, `P_b = 0`, `P_b = p_b_hi`).
     pub fn cost_floor(&self, p_pt: f64, p_l: f64, p_b_hi: f64, lambda: f64) -> f64 {
+        if !(p_pt.is_finite() && p_l.is_finite()) {
+            return f64::NEG_INFINITY;
+        }
         let floor = self.map.fuel_floor();
-        self.floor_of(
+        self.pair_floor(
             &[&floor.dragged, &floor.fuelled],
             (p_pt, p_l, p_b_hi),
             lambda,
         )
     }
 
-    /// [`PowerSplitModel::cost_floor`] over the engine points whose
-    /// `(P_m, f)` the fuel floors `parts` bound, for `(p_pt, p_l, p_b_hi)`.
-    fn floor_of(
+    /// [`PowerSplitModel::cost_floor`] over the engine points of the fuel
+    /// floors `parts`, for `(p_pt, p_l, p_b_hi)` \[W\].
+    fn pair_floor(
         &self,
         parts: &[&[(f64, f64)]],
         (p_pt, p_l, p_b_hi): (f64, f64, f64),
         lambda: f64,
     ) -> f64 {
+        let e_hat = |p_m: f64| self.e_hat(p_m - p_pt);
+        // ê's kink, P_b = 0 and P_b = p_b_hi.
+        let breaks = [0.0, p_l, p_b_hi + p_l].map(|y| p_pt + self.e_hat_inv(y));
+        self.floor_of(parts, |p_m| e_hat(p_m) - p_l, breaks, (p_b_hi, lambda))
+    }
+
+    /// `ê(x)` \[W\]: the most electric power MG1 and MG2 together make of
+    /// the mechanical power `x` \[W\] — the better machine's curve
+    /// (`e1(a) + e2(x − a)` is concave in `a`, largest where one machine
+    /// carries all of `x`).
+    fn e_hat(&self, x: f64) -> f64 {
+        self.mg1.p_e_of_p_em(x).max(self.mg2.p_e_of_p_em(x))
+    }
+
+    /// `ê⁻¹(y)` \[W\]: the least mechanical power that gives `y` \[W\].
+    fn e_hat_inv(&self, y: f64) -> f64 {
+        let (m1, m2) = (self.mg1, self.mg2);
+        if y >= 0.0 {
+            y / m1.eta_gm.max(m2.eta_gm)
+        } else {
+            y * m1.eta_mm.max(m2.eta_mm)
+        }
+    }
+
+    /// The least of `φ(P_m) − λ P_s(min(p_b_hi, P̂_b(P_m)))` over the
+    /// engine powers of the fuel floors `parts` (\[W\], `(P_m, f)`) for an
+    /// upper bound `p_b_max` = `P̂_b(P_m)` of the battery power \[W\],
+    /// piecewise linear with its kinks and its crossings of `P_b = 0` and
+    /// `P_b = p_b_hi` at `breaks` (\[W\] of `P_m`): least at one of those
+    /// or at a vertex of φ. `−∞` where no floor is derived (`λ ≤ 0`, a
+    /// battery with quadratic losses, non-finite arguments).
+    fn floor_of(
+        &self,
+        parts: &[&[(f64, f64)]],
+        p_b_max: impl Fn(f64) -> f64,
+        breaks: [f64; 3],
+        (p_b_hi, lambda): (f64, f64),
+    ) -> f64 {
         let bat = self.battery;
         let usable = lambda > 0.0
             && lambda.is_finite()
             && bat.beta == 0.0
-            && p_pt.is_finite()
-            && p_l.is_finite()
+            && breaks.iter().all(|b| !b.is_nan())
             && !p_b_hi.is_nan();
         if !usable {
             return f64::NEG_INFINITY;
         }
-        let (m1, m2) = (self.mg1, self.mg2);
-        let e_hat = |p_m: f64| m1.p_e_of_p_em(p_m - p_pt).max(m2.p_e_of_p_em(p_m - p_pt));
-        let j = |p_m: f64, f: f64| f - lambda * bat.p_s_of_p_b((e_hat(p_m) - p_l).min(p_b_hi));
-        // ê⁻¹(y): the better machine's generating or motoring slope.
-        let (eta_g, eta_m) = (m1.eta_gm.max(m2.eta_gm), m1.eta_mm.max(m2.eta_mm));
-        let inv = |y: f64| p_pt + if y >= 0.0 { y / eta_g } else { y * eta_m };
-        let kinks = [p_pt, inv(p_l), inv(p_b_hi + p_l)];
+        let j = |p_m: f64, f: f64| f - lambda * bat.p_s_of_p_b(p_b_max(p_m).min(p_b_hi));
         let mut best = f64::INFINITY;
         for part in parts {
             best = part.iter().fold(best, |b, &(p, f)| b.min(j(p, f)));
-            for p_m in kinks {
+            for p_m in breaks {
                 let k = part.partition_point(|v| v.0 < p_m);
                 if k == 0 || k == part.len() {
                     continue;
@@ -745,6 +784,26 @@ impl PowerSplitModel<'_> {
     }
 }
 
+/// Which of the problem's curves can hold a point better than the best one
+/// so far (their floors of `J` are not above it, beyond a tie): the
+/// dragged engine, the battery levels `[p_b_lo, p_b_hi, 0]` and MG1's
+/// limits `[P_em1,min, P_em1,max]`. A vertex on a closed curve, and the
+/// curve, are not searched.
+#[derive(Clone, Copy, Debug)]
+struct Open {
+    drag: bool,
+    levels: [bool; 3],
+    mg1: [bool; 2],
+}
+
+impl Open {
+    const ALL: Open = Open {
+        drag: true,
+        levels: [true; 3],
+        mg1: [true; 2],
+    };
+}
+
 /// One call's search: the model, the call's constants and the fuel table.
 struct Search<'s, 'a> {
     m: &'s PowerSplitModel<'a>,
@@ -783,7 +842,7 @@ impl Search<'_, '_> {
         let deferred = s.line_points && s.curve_points;
         self.scan_speeds(pa, s);
         if !deferred {
-            self.vertices(pa, s, true);
+            self.vertices(pa, s, Open::ALL);
         }
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
@@ -807,7 +866,7 @@ impl Search<'_, '_> {
             }
         }
         if deferred {
-            self.vertices(pa, s, self.drag_can_improve(&best));
+            self.vertices(pa, s, self.open(&best));
         }
         let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
         // The other vertices: J near `τ` at their speed, where their J (in
@@ -1008,9 +1067,10 @@ impl Search<'_, '_> {
     }
 
     /// Step 2's vertices other than the scan speeds (to `s.pts`, or as
-    /// speeds to `s.w`; see [`Speeds`]); with `drag` false none where the
-    /// engine is dragged.
-    fn vertices(&self, pa: &Params, s: &mut Speeds, drag: bool) {
+    /// speeds to `s.w`; see [`Speeds`]), but none on a curve that `open`
+    /// closes.
+    fn vertices(&self, pa: &Params, s: &mut Speeds, open: Open) {
+        let drag = open.drag;
         let c = &self.c;
         let (mg1, mg2, map) = (self.m.mg1, self.m.mg2, self.m.map);
         let k = c.k;
@@ -1021,10 +1081,10 @@ impl Search<'_, '_> {
         let levels = [c.lo, c.hi, 0.0];
         let m1s = [mg1.p_em_min, mg1.p_em_max];
         // MG1 limit ∩ battery level: P_e2, hence P_em2 and τ, are fixed.
-        for &m in &m1s {
-            for &l in &levels {
+        for (&m, &m_open) in m1s.iter().zip(&open.mg1) {
+            for (&l, &l_open) in levels.iter().zip(&open.levels) {
                 let p2 = mg2.p_em_of_p_e(l + c.p_l - mg1.p_e_of_p_em(m));
-                if p2 >= mg2.p_em_min && p2 <= mg2.p_em_max {
+                if m_open && l_open && p2 >= mg2.p_em_min && p2 <= mg2.p_em_max {
                     let tau = (p2 + c.p_pt) / k;
                     if tau.abs() > SMALL && (drag || tau > 0.0) {
                         s.push_point(k + m / tau, tau);
@@ -1052,10 +1112,10 @@ impl Search<'_, '_> {
                     }
                 };
                 // MG1 limit: (p + q ω)(ω − K) = m.
-                for &m in &m1s {
+                for (&m, _) in m1s.iter().zip(&open.mg1).filter(|x| *x.1) {
                     push_in(quadratic_roots(q, p - q * k, -p * k - m));
                 }
-                for &l in &levels {
+                for (&l, _) in levels.iter().zip(&open.levels).filter(|x| *x.1) {
                     for r in self.level_on_segment((p, q), l) {
                         push_in(r);
                     }
@@ -1099,8 +1159,15 @@ impl Search<'_, '_> {
                     c.wlo + step * i as f64
                 };
                 let cur = g(w);
+                let f_open = [
+                    open.mg1[0],
+                    open.mg1[1],
+                    open.levels[0],
+                    open.levels[1],
+                    open.levels[2],
+                ];
                 for f in 0..5 {
-                    if (prev[f] < 0.0) != (cur[f] < 0.0) {
+                    if f_open[f] && (prev[f] < 0.0) != (cur[f] < 0.0) {
                         let (mut a, mut b) = (w - step, w);
                         let neg_a = prev[f] < 0.0;
                         while b - a > 1e-9 * b {
@@ -1132,7 +1199,14 @@ impl Search<'_, '_> {
                 mg1.p_em_of_p_e(c.hi + c.p_l - e2),
                 mg1.p_em_of_p_e(c.p_l - e2),
             ];
-            for p1 in p1s {
+            let p1_open = [
+                open.mg1[0],
+                open.mg1[1],
+                open.levels[0],
+                open.levels[1],
+                open.levels[2],
+            ];
+            for (p1, _) in p1s.into_iter().zip(p1_open).filter(|x| x.1) {
                 s.push_vertex(k + p1 / tau, tau);
             }
             if tau > 0.0 {
@@ -1530,17 +1604,10 @@ impl Search<'_, '_> {
         // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
         let levels = [c.lo, c.hi, 0.0];
         let n_levels = if one_level { 1 } else { 3 };
-        // The engine power a level needs at least: the better machine
-        // making P_b = L out of P_m − p_pt (as in `cost_floor`).
-        let (eta_g, eta_m) = (mg1.eta_gm.max(mg2.eta_gm), mg1.eta_mm.max(mg2.eta_mm));
-        let floor = self.m.map.fuel_floor();
+        let open = self.open(best);
         for (i, &l) in levels[..n_levels].iter().enumerate() {
             let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
-            let y = l + c.p_l;
-            let p_m = c.p_pt + if y >= 0.0 { y / eta_g } else { y * eta_m };
-            // On the level J = f − λ σ L ≥ max(f_low, φ(P_m)) − λ σ L.
-            let f_level = floor.at(p_m).map_or(f64::INFINITY, |f| f.max(f_low));
-            if levels[..i].contains(&l) || f_level - c.lambda * sg * l >= best.cost {
+            if levels[..i].contains(&l) || !open.levels[i] {
                 continue;
             }
             for s1 in s1s {
@@ -1554,15 +1621,15 @@ impl Search<'_, '_> {
             return;
         }
         // MG1 at a limit m: τ = m/(ω − K).
-        for m in [mg1.p_em_min, mg1.p_em_max] {
-            if m != 0.0 {
+        for (m, m_open) in [mg1.p_em_min, mg1.p_em_max].into_iter().zip(open.mg1) {
+            if m != 0.0 && m_open {
                 self.hyperbola((m, 1.0, -k), Hyperbola::Mg1, best);
             }
         }
         if c.thi > 0.0 {
             self.tau_max_curve(best);
         }
-        if !self.drag_can_improve(best) {
+        if !self.open(best).drag {
             return;
         }
         for s1 in s1s {
@@ -1580,18 +1647,48 @@ impl Search<'_, '_> {
         }
     }
 
-    /// Whether a point of `Q` with the engine dragged (`τ < 0`) can be
-    /// better than `best`: the torque band reaches below 0 and the floor of
-    /// `J` over the dragged engine ([`PowerSplitModel::cost_floor`] on its
-    /// part) is not above `best` (beyond a tie).
-    fn drag_can_improve(&self, best: &Pt) -> bool {
-        let c = &self.c;
-        let floor = self.m.floor_of(
-            &[&self.m.map.fuel_floor().dragged],
-            (c.p_pt, c.p_l, c.hi),
-            c.lambda,
-        );
-        c.tlo < 0.0 && floor <= best.cost + TIE * best.cost.abs() + TIE_ABS
+    /// Which curves can hold a point better than `best` ([`Open`]); all
+    /// for a battery with quadratic losses. The floors: over the dragged
+    /// engine [`PowerSplitModel::cost_floor`] on its part; on a battery
+    /// level `L` the fuel at the least engine power that level needs (the
+    /// better machine making `P_b = L` out of `P_m − p_pt`; φ does not fall
+    /// with `P_m`, and not below the band's corners) less `λ P_s(L)`; on
+    /// MG1's limit `m` the floor with `P_b = e1(m) + e2(P_m − p_pt − m) −
+    /// P_L` exactly.
+    fn open(&self, best: &Pt) -> Open {
+        let Some(inv_eta_minus) = self.inv_eta_minus else {
+            return Open::ALL;
+        };
+        let (c, m) = (&self.c, self.m);
+        let (mg1, mg2) = (m.mg1, m.mg2);
+        let limit = best.cost + TIE * best.cost.abs() + TIE_ABS;
+        let floor = m.map.fuel_floor();
+        let drag = c.tlo < 0.0
+            && m.pair_floor(&[&floor.dragged], (c.p_pt, c.p_l, c.hi), c.lambda) <= limit;
+        let f_low = self.fuel_floor();
+        let levels = [c.lo, c.hi, 0.0].map(|l| {
+            let p_m = c.p_pt + m.e_hat_inv(l + c.p_l);
+            let sg = if l < 0.0 {
+                inv_eta_minus
+            } else {
+                m.battery.eta_plus
+            };
+            let f = floor.at(p_m).map_or(f64::INFINITY, |f| f.max(f_low));
+            f - c.lambda * sg * l <= limit
+        });
+        let mg1_open = [mg1.p_em_min, mg1.p_em_max].map(|p1| {
+            let e1 = mg1.p_e_of_p_em(p1);
+            let at = |p_b: f64| c.p_pt + p1 + mg2.p_em_of_p_e(p_b + c.p_l - e1);
+            let p_b = |p: f64| e1 + mg2.p_e_of_p_em(p - c.p_pt - p1) - c.p_l;
+            let parts: [&[(f64, f64)]; 2] = [&floor.dragged, &floor.fuelled];
+            let breaks = [c.p_pt + p1, at(0.0), at(c.hi)];
+            m.floor_of(&parts, p_b, breaks, (c.hi, c.lambda)) <= limit
+        });
+        Open {
+            drag,
+            levels,
+            mg1: mg1_open,
+        }
     }
 
     /// A lower bound of the fuel rate over the torque band and speed
