@@ -804,6 +804,32 @@ impl Open {
     };
 }
 
+/// The floors of `J` \[g/s\] behind [`Open`] (`−∞`: none).
+#[derive(Clone, Copy, Debug)]
+struct CurveFloors {
+    drag: f64,
+    levels: [f64; 3],
+    mg1: [f64; 2],
+}
+
+impl CurveFloors {
+    const NONE: CurveFloors = CurveFloors {
+        drag: f64::NEG_INFINITY,
+        levels: [f64::NEG_INFINITY; 3],
+        mg1: [f64::NEG_INFINITY; 2],
+    };
+
+    /// The curves that can hold a point better than `best` (beyond a tie).
+    fn open(&self, best: &Pt) -> Open {
+        let limit = best.cost + TIE * best.cost.abs() + TIE_ABS;
+        Open {
+            drag: self.drag <= limit,
+            levels: self.levels.map(|f| f <= limit),
+            mg1: self.mg1.map(|f| f <= limit),
+        }
+    }
+}
+
 /// One call's search: the model, the call's constants and the fuel table.
 struct Search<'s, 'a> {
     m: &'s PowerSplitModel<'a>,
@@ -865,8 +891,13 @@ impl Search<'_, '_> {
                 }
             }
         }
+        let floors = if deferred || self.curves {
+            self.curve_floors()
+        } else {
+            CurveFloors::NONE
+        };
         if deferred {
-            self.vertices(pa, s, self.open(&best));
+            self.vertices(pa, s, floors.open(&best));
         }
         let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
         // The other vertices: J near `τ` at their speed, where their J (in
@@ -886,7 +917,7 @@ impl Search<'_, '_> {
             return best;
         }
         if self.curves {
-            self.curve_minima(&mut best);
+            self.curve_minima(&mut best, &floors);
             return best;
         }
         // Refine the best local minima of the scan.
@@ -1582,7 +1613,7 @@ impl Search<'_, '_> {
     /// (the dragged engine). A stationary point whose modes are its own
     /// and which lies in `Q` is kept as the exact minimum at its speed
     /// ([`Search::best_at`]) when it improves on `best`.
-    fn curve_minima(&self, best: &mut Pt) {
+    fn curve_minima(&self, best: &mut Pt, floors: &CurveFloors) {
         let Some(inv_eta_minus) = self.inv_eta_minus else {
             return;
         };
@@ -1604,7 +1635,7 @@ impl Search<'_, '_> {
         // The battery at a level L: s1 τ (ω − K) + s2 (K τ − p_pt) − P_L = L.
         let levels = [c.lo, c.hi, 0.0];
         let n_levels = if one_level { 1 } else { 3 };
-        let open = self.open(best);
+        let open = floors.open(best);
         for (i, &l) in levels[..n_levels].iter().enumerate() {
             let sg = if l < 0.0 { inv_eta_minus } else { eta_plus };
             if levels[..i].contains(&l) || !open.levels[i] {
@@ -1629,7 +1660,7 @@ impl Search<'_, '_> {
         if c.thi > 0.0 {
             self.tau_max_curve(best);
         }
-        if !self.open(best).drag {
+        if !floors.open(best).drag {
             return;
         }
         for s1 in s1s {
@@ -1647,24 +1678,26 @@ impl Search<'_, '_> {
         }
     }
 
-    /// Which curves can hold a point better than `best` ([`Open`]); all
-    /// for a battery with quadratic losses. The floors: over the dragged
+    /// The floors of `J` on the curves of [`Open`] (none for a battery
+    /// with quadratic losses): over the dragged
     /// engine [`PowerSplitModel::cost_floor`] on its part; on a battery
     /// level `L` the fuel at the least engine power that level needs (the
     /// better machine making `P_b = L` out of `P_m − p_pt`; φ does not fall
     /// with `P_m`, and not below the band's corners) less `λ P_s(L)`; on
     /// MG1's limit `m` the floor with `P_b = e1(m) + e2(P_m − p_pt − m) −
     /// P_L` exactly.
-    fn open(&self, best: &Pt) -> Open {
+    fn curve_floors(&self) -> CurveFloors {
         let Some(inv_eta_minus) = self.inv_eta_minus else {
-            return Open::ALL;
+            return CurveFloors::NONE;
         };
         let (c, m) = (&self.c, self.m);
         let (mg1, mg2) = (m.mg1, m.mg2);
-        let limit = best.cost + TIE * best.cost.abs() + TIE_ABS;
         let floor = m.map.fuel_floor();
-        let drag = c.tlo < 0.0
-            && m.pair_floor(&[&floor.dragged], (c.p_pt, c.p_l, c.hi), c.lambda) <= limit;
+        let drag = if c.tlo < 0.0 {
+            m.pair_floor(&[&floor.dragged], (c.p_pt, c.p_l, c.hi), c.lambda)
+        } else {
+            f64::INFINITY
+        };
         let f_low = self.fuel_floor();
         let levels = [c.lo, c.hi, 0.0].map(|l| {
             let p_m = c.p_pt + m.e_hat_inv(l + c.p_l);
@@ -1674,21 +1707,17 @@ impl Search<'_, '_> {
                 m.battery.eta_plus
             };
             let f = floor.at(p_m).map_or(f64::INFINITY, |f| f.max(f_low));
-            f - c.lambda * sg * l <= limit
+            f - c.lambda * sg * l
         });
-        let mg1_open = [mg1.p_em_min, mg1.p_em_max].map(|p1| {
+        let mg1 = [mg1.p_em_min, mg1.p_em_max].map(|p1| {
             let e1 = mg1.p_e_of_p_em(p1);
             let at = |p_b: f64| c.p_pt + p1 + mg2.p_em_of_p_e(p_b + c.p_l - e1);
             let p_b = |p: f64| e1 + mg2.p_e_of_p_em(p - c.p_pt - p1) - c.p_l;
             let parts: [&[(f64, f64)]; 2] = [&floor.dragged, &floor.fuelled];
             let breaks = [c.p_pt + p1, at(0.0), at(c.hi)];
-            m.floor_of(&parts, p_b, breaks, (c.hi, c.lambda)) <= limit
+            m.floor_of(&parts, p_b, breaks, (c.hi, c.lambda))
         });
-        Open {
-            drag,
-            levels,
-            mg1: mg1_open,
-        }
+        CurveFloors { drag, levels, mg1 }
     }
 
     /// A lower bound of the fuel rate over the torque band and speed
