@@ -28,7 +28,7 @@
 //!   (3.69)–(3.79);
 //! * series/parallel HEV: the minimisation (3.102)–(3.103) of
 //!   [`power_split`], skipped where engine-off costs less than its floor
-//!   over the feasible set (`Controller::off_beats_on`), with the decision
+//!   over the feasible set (`Controller::off_beats_floor`), with the decision
 //!   of the full search;
 //! * conventional (PSM): the alternator outputs of its table, zero battery
 //!   power and the limits (6.36)–(6.42).
@@ -733,13 +733,24 @@ impl Controller {
                 };
                 if w_r > 0.0 && !restricted {
                     // The least cost over all of Q (no worse than the
-                    // baseline's point, which lies in Q), unless engine-off
-                    // beats every point of Q.
-                    let skip = engine_off_allowed
-                        && self.screen
-                        && self.off_beats_on(d, &model, (p_pt, p_l, hi, regen), lambda);
+                    // baseline's point, which lies in Q) where it can beat
+                    // engine-off: none where engine-off beats every point
+                    // of Q, else the search prunes against engine-off's cost.
+                    let c_off = if engine_off_allowed && self.screen {
+                        self.off_cost(d, (p_l, regen), lambda)
+                    } else {
+                        None
+                    };
+                    let skip = c_off
+                        .is_some_and(|c| self.off_beats_floor(c, &model, (p_pt, p_l, hi), lambda));
+                    // (The search's J is the plant's where the plant applies
+                    // the load the search assumes.)
+                    let same_load = self.model.load_power(p_l, &mut 0) == p_l;
+                    let cutoff = c_off.filter(|_| same_load).unwrap_or(f64::INFINITY);
                     if !skip {
-                        if let Some(c) = model.minimize(p_pt, w_r, p_l, lo, hi, lambda) {
+                        if let Some(c) =
+                            model.minimize_below(p_pt, w_r, p_l, lo, hi, lambda, cutoff)
+                        {
                             out.push(on(c.p_em1, c.p_em2));
                         }
                     }
@@ -766,23 +777,16 @@ impl Controller {
         out
     }
 
-    /// Whether the S/P-HEV's engine-off candidate (MG2 at `regen` \[W\])
-    /// beats every engine-on point: its cost is below the floor of `J` over
-    /// `Q` ([`power_split::PowerSplitModel::cost_floor`] for the step's
-    /// `(p_pt, p_l, p_b_hi)` \[W\]), and the wear and start charges, which
-    /// only add to an engine-on cost, are not negative. The engine-on
-    /// search is skipped then.
-    fn off_beats_on(
-        &self,
-        d: &StepDemand,
-        model: &power_split::PowerSplitModel,
-        (p_pt, p_l, p_b_hi, regen): (f64, f64, f64, f64),
-        lambda: f64,
-    ) -> bool {
-        // An engine-on point that leaves demand unmet pays UNMET_COST per W,
-        // more than the floor can fall per W of demand (λ/(η_mm η⁻) ≤ 2λ).
+    /// The cost \[g/s\] of the S/P-HEV's engine-off candidate (MG2 at
+    /// `regen`, load setpoint `p_l` \[W\]) with a tie's margin (10⁻⁹,
+    /// relative), against which an engine-on point is of use only if its
+    /// `J` is lower: `None` where the wear or the start charge, which only
+    /// add to an engine-on cost, are negative, or where an engine-on point
+    /// that leaves demand unmet (`UNMET_COST` per W) could cost less than the
+    /// floor (λ/(η_mm η⁻) ≤ 2λ per W of demand).
+    fn off_cost(&self, d: &StepDemand, (p_l, regen): (f64, f64), lambda: f64) -> Option<f64> {
         if !(self.mu >= 0.0 && self.start_penalty >= 0.0 && 2.0 * lambda < UNMET_COST) {
-            return false;
+            return None;
         }
         let off = Setpoints {
             engine_on: false,
@@ -791,9 +795,23 @@ impl Controller {
             p_l,
         };
         let c_off = self.cost(&self.model.evaluate(d, &off), lambda);
-        // The load the plant applies with this setpoint.
+        Some(c_off + 1e-9 * c_off.abs())
+    }
+
+    /// Whether engine-off at cost `c_off` \[g/s\] ([`Controller::off_cost`])
+    /// beats every engine-on point: it is below the floor of `J` over `Q`
+    /// ([`power_split::PowerSplitModel::cost_floor`] for the step's
+    /// `(p_pt, p_l, p_b_hi)` \[W\], with the load the plant applies). The
+    /// engine-on search is skipped then.
+    fn off_beats_floor(
+        &self,
+        c_off: f64,
+        model: &power_split::PowerSplitModel,
+        (p_pt, p_l, p_b_hi): (f64, f64, f64),
+        lambda: f64,
+    ) -> bool {
         let p_l = self.model.load_power(p_l, &mut 0);
-        c_off + 1e-9 * c_off.abs() < model.cost_floor(p_pt, p_l, p_b_hi, lambda)
+        c_off < model.cost_floor(p_pt, p_l, p_b_hi, lambda)
     }
 
     /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
@@ -929,7 +947,8 @@ mod tests {
 
     /// Random steps of `class` (traction, braking, standstill; the battery
     /// near its limits; λ from 0 to well above λ*; wear and start charges;
-    /// more load than the generator covers): the screened controller decides
+    /// the vehicle's load or any other, up to more than the generator
+    /// covers): the screened controller decides
     /// as the one that evaluates every candidate. The counts of engine-off,
     /// charging and other decisions, and of the steps where the S/P-HEV's
     /// engine-on search is skipped.
@@ -971,7 +990,12 @@ mod tests {
                 p_d: rng.range(-60e3, 80e3),
                 w_d: speed * 30.0,
                 gear: 1,
-                p_l: rng.range(0.0, 6000.0),
+                // The vehicle's load (as the plant reports it) or any.
+                p_l: if rng.next() < 0.5 {
+                    v.loads.p_l
+                } else {
+                    rng.range(0.0, 6000.0)
+                },
                 soe,
             };
             let h = if rng.next() < 0.2 {
@@ -1005,7 +1029,10 @@ mod tests {
                     0.0
                 };
                 let hi = c.model.battery_bounds(h).1;
-                skipped += c.off_beats_on(&d, &model, (p_pt, m.p_l, hi, regen), lambda) as usize;
+                skipped += c
+                    .off_cost(&d, (m.p_l, regen), lambda)
+                    .is_some_and(|o| c.off_beats_floor(o, &model, (p_pt, m.p_l, hi), lambda))
+                    as usize;
             }
         }
         (kinds, skipped)

@@ -275,6 +275,17 @@ impl Pt {
         p_b: 0.0,
         act: 0.0,
     };
+
+    /// No point, but one that costs `cutoff` \[g/s\]: every point of `Q`
+    /// at or below it is better (its `|P_b|` is infinite).
+    fn above(cutoff: f64) -> Pt {
+        Pt {
+            cost: cutoff,
+            p_b: f64::INFINITY,
+            act: f64::INFINITY,
+            ..Pt::NONE
+        }
+    }
 }
 
 /// Whether `a` is preferable to `b`: lower cost, ties (within [`TIE`]
@@ -500,8 +511,29 @@ impl PowerSplitModel<'_> {
         p_b_hi: f64,
         lambda: f64,
     ) -> Option<PsCandidate> {
+        self.minimize_below(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda, f64::INFINITY)
+    }
+
+    /// [`PowerSplitModel::minimize`] where only a minimiser with `J` below
+    /// `cutoff` \[g/s\] (or tied with it) is of use, as when another
+    /// candidate of the step costs `cutoff`: `None` also where no point of
+    /// `Q` does. The search prunes its vertices and curves against
+    /// `cutoff` from its start (with Brent's method, for a battery with
+    /// quadratic losses, it is not used); below it the result is
+    /// [`PowerSplitModel::minimize`]'s.
+    #[allow(clippy::too_many_arguments)]
+    pub fn minimize_below(
+        &self,
+        p_pt: f64,
+        omega_r: f64,
+        p_l: f64,
+        p_b_lo: f64,
+        p_b_hi: f64,
+        lambda: f64,
+        cutoff: f64,
+    ) -> Option<PsCandidate> {
         let c = self.context(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda)?;
-        self.minimize_with(&c, &Params::DEFAULT)
+        self.minimize_with(&c, &Params::DEFAULT, cutoff)
     }
 
     /// A floor of `J = f − λ P_s` over `Q` \[g/s\] for the step's
@@ -605,7 +637,7 @@ impl PowerSplitModel<'_> {
     }
 
     /// [`Self::minimize`] with the search's parameters `p`.
-    fn minimize_with(&self, c: &Ctx, p: &Params) -> Option<PsCandidate> {
+    fn minimize_with(&self, c: &Ctx, p: &Params, cutoff: f64) -> Option<PsCandidate> {
         let bat = self.battery;
         let search = Search {
             m: self,
@@ -618,8 +650,8 @@ impl PowerSplitModel<'_> {
                 && bat.beta == 0.0
                 && self.map.speeds().len() + self.map.torques().len() + 12 <= MAX_BREAKS,
         };
-        let best = search.run(p);
-        best.cost.is_finite().then(|| search.finish(&best))
+        let best = search.run(p, cutoff);
+        (best.cost.is_finite() && best.p_b.is_finite()).then(|| search.finish(&best))
     }
 
     /// Reference: a dense grid over `(P_em1, P_em2)` with step `dp` \[W\]
@@ -848,14 +880,14 @@ struct Search<'s, 'a> {
 
 impl Search<'_, '_> {
     /// Steps 2 and 3 of the method: the best point found.
-    fn run(&self, pa: &Params) -> Pt {
+    fn run(&self, pa: &Params, cutoff: f64) -> Pt {
         SPEEDS.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut s) => self.run_with(pa, &mut s),
-            Err(_) => self.run_with(pa, &mut Speeds::default()),
+            Ok(mut s) => self.run_with(pa, cutoff, &mut s),
+            Err(_) => self.run_with(pa, cutoff, &mut Speeds::default()),
         })
     }
 
-    fn run_with(&self, pa: &Params, s: &mut Speeds) -> Pt {
+    fn run_with(&self, pa: &Params, cutoff: f64, s: &mut Speeds) -> Pt {
         let n_refine = pa.n_refine;
         let c = &self.c;
         s.w.clear();
@@ -876,7 +908,12 @@ impl Search<'_, '_> {
         s.js.resize(n, f64::INFINITY);
         s.ps.clear();
         s.ps.resize(n, Pt::NONE);
-        let mut best = Pt::NONE;
+        // With the curves searched, the best point starts at `cutoff`.
+        let mut best = if self.curves && cutoff < f64::INFINITY {
+            Pt::above(cutoff)
+        } else {
+            Pt::NONE
+        };
         {
             let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
             for i in 0..n {
@@ -2441,8 +2478,8 @@ mod tests {
             let Some(c) = m.context(cs.p_pt, cs.omega_r, cs.p_l, cs.lo, cs.hi, cs.lambda) else {
                 continue;
             };
-            let a = m.minimize_with(&c, &Params::DEFAULT);
-            let r = m.minimize_with(&c, &Params::DENSE);
+            let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
+            let r = m.minimize_with(&c, &Params::DENSE, f64::INFINITY);
             if let (Some(a), Some(r)) = (a, r) {
                 let d = gap(&a, &r, cs.lambda);
                 worst = worst.max(d);
@@ -2476,8 +2513,8 @@ mod tests {
                 assert!(min(&m, &cs).is_none());
                 continue;
             };
-            let a = m.minimize_with(&c, &Params::DEFAULT);
-            let r = m.minimize_with(&c, &Params::DENSE);
+            let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
+            let r = m.minimize_with(&c, &Params::DENSE, f64::INFINITY);
             match (a, r) {
                 (Some(a), Some(r)) => {
                     check_feasible(&m, &cs, &a);
