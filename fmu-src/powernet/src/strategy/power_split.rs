@@ -389,6 +389,8 @@ struct Speeds {
     js: Vec<f64>,
     ps: Vec<Pt>,
     pts: Vec<(f64, f64)>,
+    /// The max-torque curve's torques as the search bounds them.
+    tmax_inside: Vec<f64>,
     /// Whether line vertices go to `pts` (else to `w`).
     line_points: bool,
     /// Whether the vertices of two curves, and the max-torque curve's
@@ -1254,7 +1256,11 @@ impl Search<'_, '_> {
                 prev = cur;
             }
         }
-        // Lines τ = const: MG2 limits, P_em2 = 0, the torque grid.
+        // Lines τ = const: MG2 limits, P_em2 = 0, the torque grid; the
+        // max-torque curve as the search bounds τ.
+        let mut inside = std::mem::take(&mut s.tmax_inside);
+        inside.clear();
+        inside.extend(tt.iter().map(|&t| below_tau_max(t)));
         let mut line = |tau: f64| {
             if !(tau >= c.tlo && tau <= c.thi) || tau.abs() <= SMALL || (tau < 0.0 && !drag) {
                 return;
@@ -1278,8 +1284,8 @@ impl Search<'_, '_> {
                 s.push_vertex(k + p1 / tau, tau);
             }
             if tau > 0.0 {
-                for seg in 0..tw.len().saturating_sub(1) {
-                    let (t0, t1) = (below_tau_max(tt[seg]), below_tau_max(tt[seg + 1]));
+                for (seg, t) in inside.windows(2).enumerate() {
+                    let (t0, t1) = (t[0], t[1]);
                     if (t0 - tau) * (t1 - tau) < 0.0 {
                         let w = tw[seg] + (tau - t0) / (t1 - t0) * (tw[seg + 1] - tw[seg]);
                         s.push_vertex(w, tau);
@@ -1300,6 +1306,7 @@ impl Search<'_, '_> {
         for &t in map.torques() {
             line(t);
         }
+        s.tmax_inside = inside;
     }
 
     /// The exact minimum over `τ` at speed `omega` (step 1 of the method).
