@@ -54,13 +54,7 @@ fn main() {
     let map = EngineMap::saturn_1_9(&data)
         .expect("engine map")
         .scaled_to_power(v.engine.p_max);
-    let m = PowerSplitModel {
-        map: &map,
-        mg1: v.machine1.as_ref().expect("MG1"),
-        mg2: v.machine2.as_ref().expect("MG2"),
-        battery: &v.battery,
-        z: v.planetary.as_ref().expect("planetary").z,
-    };
+    let m = PowerSplitModel::of(&v, &map).expect("an S/P-HEV");
     let mut rng = Rng(0xBE7C_0001);
     let cases: Vec<Case> = (0..100).map(|_| random_case(&mut rng)).collect();
 

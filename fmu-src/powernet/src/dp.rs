@@ -218,11 +218,7 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
             let p_max = gen
                 .p_max
                 .min(model.eline().map_or(gen.p_max, |e| e.p_max()));
-            let regen = if p_pt < 0.0 {
-                (-p_pt).min(mg2.p_em_max)
-            } else {
-                0.0
-            };
+            let regen = mg2.regen_of(p_pt);
             for p in grid(0.0, p_max) {
                 sps.push(sp(true, p, regen));
             }
@@ -236,26 +232,16 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
             for p in grid(isg.p_em_min, isg.p_em_max) {
                 sps.push(sp(true, p, 0.0));
             }
-            let regen = if p_pt < 0.0 {
-                (-p_pt).min(isg.p_em_max)
-            } else {
-                0.0
-            };
+            let regen = isg.regen_of(p_pt);
             sps.push(sp(false, regen, 0.0));
             if regen > 0.0 {
                 sps.push(sp(false, 0.0, 0.0));
             }
         }
         VehicleClass::PowerSplitHev => {
-            let mg1 = v.machine1.as_ref().expect("validated");
-            let mg2 = v.machine2.as_ref().expect("validated");
-            let ps = PowerSplitModel {
-                map: model.engine(),
-                mg1,
-                mg2,
-                battery: &v.battery,
-                z: v.planetary.as_ref().expect("validated").z,
-            };
+            let ps =
+                PowerSplitModel::of(v, model.engine()).expect("validated: MG1, MG2, planetary");
+            let mg2 = ps.mg2;
             let w_r = model.gear_speed_of(d).unwrap_or(0.0);
             if w_r > 0.0 {
                 let (lo, hi) = model.battery_bounds(d.h);
@@ -267,11 +253,7 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
             } else {
                 sps.push(sp(true, 0.0, 0.0));
             }
-            let regen = if p_pt < 0.0 {
-                (-p_pt).min(mg2.p_em_max)
-            } else {
-                0.0
-            };
+            let regen = mg2.regen_of(p_pt);
             sps.push(sp(false, 0.0, regen));
             if regen > 0.0 {
                 sps.push(sp(false, 0.0, 0.0));

@@ -139,6 +139,17 @@ impl ElectricMachine {
         (p_em / self.eta_mm).min(self.eta_gm * p_em)
     }
 
+    /// What the machine recovers in braking for the powertrain's share
+    /// `p_pt` \[W\] of the demand: `−p_pt`, at most `P_em,max`; 0 in traction
+    /// (and for NaN).
+    pub fn regen_of(&self, p_pt: f64) -> f64 {
+        if p_pt < 0.0 {
+            (-p_pt).min(self.p_em_max)
+        } else {
+            0.0
+        }
+    }
+
     /// `p_em` \[W\] limited to `[P_em,min, P_em,max]`, (2.10); NaN gives 0.
     pub fn clamp(&self, p_em: f64) -> f64 {
         nan0(p_em).max(self.p_em_min).min(self.p_em_max)

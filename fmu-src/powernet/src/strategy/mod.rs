@@ -641,11 +641,7 @@ impl Controller {
                 let gen = v.generator.as_ref().expect("validated");
                 let mg2 = v.machine2.as_ref().expect("validated");
                 let eline = self.model.eline().expect("series HEV");
-                let regen = if p_pt < 0.0 {
-                    (-p_pt).min(mg2.p_em_max)
-                } else {
-                    0.0
-                };
+                let regen = mg2.regen_of(p_pt);
                 // Zero battery power: P_g = P_L − P_e2, regeneration at most
                 // what the loads take.
                 let regen_bl = 0.0;
@@ -706,31 +702,16 @@ impl Controller {
                     }
                 }
                 if engine_off_allowed {
-                    let regen = if p_pt < 0.0 {
-                        (-p_pt).min(isg.p_em_max)
-                    } else {
-                        0.0
-                    };
+                    let regen = isg.regen_of(p_pt);
                     out.push(off(regen, 0.0));
                 }
             }
             VehicleClass::PowerSplitHev => {
-                let mg1 = v.machine1.as_ref().expect("validated");
-                let mg2 = v.machine2.as_ref().expect("validated");
-                let model = power_split::PowerSplitModel {
-                    map: self.model.engine(),
-                    mg1,
-                    mg2,
-                    battery: &v.battery,
-                    z: v.planetary.as_ref().expect("validated").z,
-                };
+                let model = power_split::PowerSplitModel::of(v, self.model.engine())
+                    .expect("validated: MG1, MG2, planetary gear");
                 let (lo, hi) = self.model.battery_bounds(d.h);
                 let w_r = m.w_d;
-                let regen = if p_pt < 0.0 {
-                    (-p_pt).min(mg2.p_em_max)
-                } else {
-                    0.0
-                };
+                let regen = model.mg2.regen_of(p_pt);
                 if w_r > 0.0 && !restricted {
                     // The least cost over all of Q (no worse than the
                     // baseline's point, which lies in Q) where it can beat
@@ -1015,19 +996,8 @@ mod tests {
                 let c = &screened;
                 let d = c.demand(&m, h);
                 let p_pt = c.model.powertrain_share(m.p_d);
-                let mg2 = v.machine2.as_ref().unwrap();
-                let model = power_split::PowerSplitModel {
-                    map: c.model.engine(),
-                    mg1: v.machine1.as_ref().unwrap(),
-                    mg2,
-                    battery: &v.battery,
-                    z: v.planetary.as_ref().unwrap().z,
-                };
-                let regen = if p_pt < 0.0 {
-                    (-p_pt).min(mg2.p_em_max)
-                } else {
-                    0.0
-                };
+                let model = power_split::PowerSplitModel::of(&v, c.model.engine()).unwrap();
+                let regen = model.mg2.regen_of(p_pt);
                 let hi = c.model.battery_bounds(h).1;
                 skipped += c
                     .off_cost(&d, (m.p_l, regen), lambda)

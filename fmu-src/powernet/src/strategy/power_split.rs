@@ -126,6 +126,7 @@
 use crate::battery::Battery;
 use crate::engine::{locate, EngineMap};
 use crate::machine::ElectricMachine;
+use crate::vehicle::Vehicle;
 use crate::Clampf;
 
 /// The plant's tolerance on powers \[W\] (`plant::SMALL`).
@@ -429,6 +430,20 @@ impl Speeds {
         }
     }
 }
+impl<'a> PowerSplitModel<'a> {
+    /// The model of an S/P-HEV `v` with the engine map `map` (the vehicle's,
+    /// scaled); `None` for a vehicle without MG1, MG2 or planetary gear.
+    pub fn of(v: &'a Vehicle, map: &'a EngineMap) -> Option<PowerSplitModel<'a>> {
+        Some(PowerSplitModel {
+            map,
+            mg1: v.machine1.as_ref()?,
+            mg2: v.machine2.as_ref()?,
+            battery: &v.battery,
+            z: v.planetary.as_ref()?.z,
+        })
+    }
+}
+
 impl PowerSplitModel<'_> {
     /// `J` at a given `(P_em1, P_em2)` — `None` when outside `Q`.
     ///
@@ -2169,13 +2184,7 @@ mod tests {
         }
 
         fn model(&self) -> PowerSplitModel<'_> {
-            PowerSplitModel {
-                map: &self.map,
-                mg1: self.v.machine1.as_ref().unwrap(),
-                mg2: self.v.machine2.as_ref().unwrap(),
-                battery: &self.v.battery,
-                z: self.v.planetary.as_ref().unwrap().z,
-            }
+            PowerSplitModel::of(&self.v, &self.map).unwrap()
         }
     }
 
