@@ -851,6 +851,12 @@ impl Open {
         levels: [true; 3],
         mg1: [true; 2],
     };
+
+    /// MG1's limits, then the battery levels.
+    fn limits_then_levels(&self) -> [bool; 5] {
+        let (m, l) = (self.mg1, self.levels);
+        [m[0], m[1], l[0], l[1], l[2]]
+    }
 }
 
 /// The floors of `J` \[g/s\] behind [`Open`] (`−∞`: none).
@@ -1244,13 +1250,7 @@ impl Search<'_, '_> {
                     c.wlo + step * i as f64
                 };
                 let cur = g(w);
-                let f_open = [
-                    open.mg1[0],
-                    open.mg1[1],
-                    open.levels[0],
-                    open.levels[1],
-                    open.levels[2],
-                ];
+                let f_open = open.limits_then_levels();
                 for f in 0..5 {
                     if f_open[f] && (prev[f] < 0.0) != (cur[f] < 0.0) {
                         let (mut a, mut b) = (w - step, w);
@@ -1288,14 +1288,11 @@ impl Search<'_, '_> {
                 mg1.p_em_of_p_e(c.hi + c.p_l - e2),
                 mg1.p_em_of_p_e(c.p_l - e2),
             ];
-            let p1_open = [
-                open.mg1[0],
-                open.mg1[1],
-                open.levels[0],
-                open.levels[1],
-                open.levels[2],
-            ];
-            for (p1, _) in p1s.into_iter().zip(p1_open).filter(|x| x.1) {
+            for (p1, _) in p1s
+                .into_iter()
+                .zip(open.limits_then_levels())
+                .filter(|x| x.1)
+            {
                 s.push_vertex(k + p1 / tau, tau);
             }
             if tau > 0.0 {
