@@ -932,7 +932,7 @@ impl Search<'_, '_> {
         s.ps.clear();
         s.ps.resize(n, Pt::NONE);
         // With the curves searched, the best point starts at `cutoff`.
-        let mut best = if self.curves && cutoff < f64::INFINITY {
+        let mut best = if self.curves && cutoff.is_finite() {
             Pt::above(cutoff)
         } else {
             Pt::NONE
@@ -2542,6 +2542,38 @@ mod tests {
         }
         eprintln!("power split vs dense speed scan, {n} feasible points: worst gap {worst:.3e}");
         assert!(n > 200);
+    }
+
+    #[test]
+    fn minimize_below_a_cutoff_is_the_minimum_or_none() {
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0xC07F);
+        let mut n = 0;
+        for _ in 0..1500 {
+            let c = random_case(&mut rng);
+            let below_at =
+                |cut: f64| m.minimize_below(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, cut);
+            let Some(a) = min(&m, &c) else {
+                assert_eq!(below_at(1e9), None, "{c:?}");
+                continue;
+            };
+            // A cutoff above the minimum, or none: the minimum itself.
+            let margin = 1e-3 * a.cost.abs().max(1e-3);
+            for cut in [
+                a.cost + margin,
+                a.cost + 10.0 * margin,
+                f64::INFINITY,
+                f64::NAN,
+                f64::NEG_INFINITY,
+            ] {
+                assert_eq!(below_at(cut), Some(a), "{c:?}, cutoff {cut}");
+            }
+            // Below the minimum: nothing of use.
+            assert_eq!(below_at(a.cost - margin), None, "{c:?}");
+            n += 1;
+        }
+        assert!(n > 1000, "{n} feasible cases");
     }
 
     #[test]
