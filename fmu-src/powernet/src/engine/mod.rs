@@ -187,6 +187,22 @@ pub struct EngineMap {
     torque_scale: f64,
     /// The fuel-over-power floor ([`EngineMap::fuel_floor`]).
     floor: FuelFloor,
+    /// Per grid speed the fuel's lower hull over torque and the torque
+    /// range ([`EngineMap::row_floor`]).
+    row_floors: Vec<RowFloor>,
+}
+
+/// The fuel at one of the map's grid speeds ([`EngineMap::row_floor`]):
+/// there [`EngineMap::fuel_rate`] is piecewise linear in `τ` through the
+/// row's points, `(τ_drag, 0)` and the extrapolation to `max τ_max` (no
+/// interpolation between speeds), and `hull` is the lower convex hull of
+/// those points, `(τ [N·m], f [g/s])` by increasing torque.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowFloor {
+    pub hull: Vec<(f64, f64)>,
+    /// τ_drag and τ_max at that speed \[N·m\].
+    pub tau_drag: f64,
+    pub tau_max: f64,
 }
 
 /// An engine map's look-ups at one speed ([`EngineMap::at_speed`]).
@@ -472,9 +488,11 @@ impl EngineMap {
             omega_p_max: omega_max,
             torque_scale: 1.0,
             floor: FuelFloor::default(),
+            row_floors: Vec::new(),
         };
         (map.p_max, map.omega_p_max) = map.compute_p_max();
         map.floor = map.compute_floor();
+        map.row_floors = map.compute_row_floors();
         Ok(map)
     }
 
@@ -510,6 +528,7 @@ impl EngineMap {
         };
         (map.p_max, map.omega_p_max) = map.compute_p_max();
         map.floor = map.compute_floor();
+        map.row_floors = map.compute_row_floors();
         Ok(map)
     }
 
@@ -675,6 +694,35 @@ impl EngineMap {
     /// (see [`FuelFloor`]).
     pub fn fuel_floor(&self) -> &FuelFloor {
         &self.floor
+    }
+
+    /// The fuel's floor over torque at the grid's speed `i` (`None` off
+    /// the grid).
+    pub fn row_floor(&self, i: usize) -> Option<&RowFloor> {
+        self.row_floors.get(i)
+    }
+
+    /// [`EngineMap::row_floor`] of every grid speed.
+    fn compute_row_floors(&self) -> Vec<RowFloor> {
+        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
+        self.speeds
+            .iter()
+            .map(|&w| {
+                let a = self.at_speed(w);
+                let mut pts = vec![(a.tau_drag, 0.0)];
+                let below = self.torques.iter().copied().filter(|&t| t < t_top);
+                pts.extend(
+                    below
+                        .chain([t_top])
+                        .map(|t| (t, self.bilinear(a.i, a.u, t))),
+                );
+                RowFloor {
+                    hull: lower_hull(pts),
+                    tau_drag: a.tau_drag,
+                    tau_max: a.tau_max,
+                }
+            })
+            .collect()
     }
 
     /// [`EngineMap::fuel_floor`].

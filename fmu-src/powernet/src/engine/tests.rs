@@ -317,6 +317,36 @@ fn the_fuel_floor_is_below_every_operating_point_and_touches_the_map() {
 }
 
 #[test]
+fn a_rows_floor_is_below_its_fuel_and_on_it_at_its_vertices() {
+    for map in [raw(), map100()] {
+        let mut rng = crate::testing::Rng(0x20F2);
+        for (i, &w) in map.speeds().iter().enumerate() {
+            if w < map.omega_idle() {
+                continue;
+            }
+            let r = map.row_floor(i).unwrap();
+            let h = &r.hull;
+            assert!(h.len() >= 3 && h[0] == (r.tau_drag, 0.0), "{h:?}");
+            let phi = |t: f64| {
+                let k = h.partition_point(|v| v.0 < t).clamp(1, h.len() - 1);
+                let ((t0, f0), (t1, f1)) = (h[k - 1], h[k]);
+                f0 + (f1 - f0) * (t - t0) / (t1 - t0)
+            };
+            for _ in 0..500 {
+                let t = rng.range(r.tau_drag, r.tau_max);
+                let f = map.fuel_rate(t, w);
+                assert!(phi(t) <= f + 1e-12, "ω {w} τ {t}: {} > {f}", phi(t));
+            }
+            // The hull's vertices up to τ_max are points of the row.
+            for &(t, f) in h.iter().filter(|v| v.0 <= r.tau_max) {
+                assert!((map.fuel_rate(t, w) - f).abs() <= 1e-12, "ω {w} τ {t}");
+            }
+        }
+        assert!(map.row_floor(map.speeds().len()).is_none());
+    }
+}
+
+#[test]
 fn efficiency_helper() {
     assert_eq!(efficiency(44_500.0, 1.0), 1.0);
     assert_eq!(efficiency(1e3, 0.0), 0.0);

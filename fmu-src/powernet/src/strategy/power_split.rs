@@ -60,9 +60,12 @@
 //!    limit as the search bounds it (10⁻⁹ inside); a vertex whose `J` (in
 //!    `Q` within 10⁻⁵) cannot come near the best point so far is skipped.
 //!    Evaluating the vertices also finds every piece of `Q`, however
-//!    small. The vertices follow the exact minima at the scan speeds, and
-//!    none is generated on a curve whose floor of `J` is above the best of
-//!    those: the dragged engine ([`PowerSplitModel::cost_floor`] on its
+//!    small. The map's grid speeds are taken by increasing floor of `J`
+//!    (their row's lower convex hull over `τ`, [`crate::engine::RowFloor`],
+//!    with `P_b` exact at that speed) after the other scan speeds, and
+//!    skipped where the floor is above the best point. The vertices follow
+//!    the exact minima at the scan speeds, and none is generated on a curve
+//!    whose floor of `J` is above the best of those: the dragged engine ([`PowerSplitModel::cost_floor`] on its
 //!    part), a battery level `L` (φ at the least engine power that gives
 //!    `P_b = L`, less `λ P_s(L)`), an MG1 limit `m` (the floor with
 //!    `P_b = e1(m) + e2(P_m − p_pt − m) − P_L`).
@@ -124,7 +127,7 @@
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
-use crate::engine::{locate, EngineMap};
+use crate::engine::{locate, EngineMap, RowFloor};
 use crate::machine::ElectricMachine;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
@@ -392,6 +395,8 @@ struct Speeds {
     pts: Vec<(f64, f64)>,
     /// The max-torque curve's torques as the search bounds them.
     tmax_inside: Vec<f64>,
+    /// The grid's scan speeds with their floors of `J` (`(floor, ω)`).
+    later: Vec<(f64, f64)>,
     /// Whether line vertices go to `pts` (else to `w`).
     line_points: bool,
     /// Whether the vertices of two curves, and the max-torque curve's
@@ -655,8 +660,15 @@ impl PowerSplitModel<'_> {
 
     /// [`Self::minimize`] with the search's parameters `p`.
     fn minimize_with(&self, c: &Ctx, p: &Params, cutoff: f64) -> Option<PsCandidate> {
+        let search = self.search(c, p);
+        let best = search.run(p, cutoff);
+        (best.cost.is_finite() && best.p_b.is_finite()).then(|| search.finish(&best))
+    }
+
+    /// The search of one call with the constants `c` and parameters `p`.
+    fn search(&self, c: &Ctx, p: &Params) -> Search<'_, '_> {
         let bat = self.battery;
-        let search = Search {
+        Search {
             m: self,
             c: *c,
             fast: (2..=MAX_TORQUES).contains(&self.map.torques().len())
@@ -666,9 +678,7 @@ impl PowerSplitModel<'_> {
             curves: p.curves
                 && bat.beta == 0.0
                 && self.map.speeds().len() + self.map.torques().len() + 12 <= MAX_BREAKS,
-        };
-        let best = search.run(p, cutoff);
-        (best.cost.is_finite() && best.p_b.is_finite()).then(|| search.finish(&best))
+        }
     }
 
     /// Reference: a dense grid over `(P_em1, P_em2)` with step `dp` \[W\]
@@ -937,7 +947,41 @@ impl Search<'_, '_> {
         } else {
             Pt::NONE
         };
-        {
+        if deferred && self.curves {
+            // (Only the best point is of use.) The speeds off the map's
+            // grid first, then the grid's by increasing floor of J, each
+            // skipped where its floor is above the best point.
+            let map = self.m.map;
+            let mut later = std::mem::take(&mut s.later);
+            later.clear();
+            for i in 0..n {
+                let w = s.w[i];
+                if i > 0 && w == s.w[i - 1] {
+                    continue;
+                }
+                let on_grid = map.speeds().binary_search_by(|g| g.total_cmp(&w)).ok();
+                match on_grid.and_then(|g| map.row_floor(g)) {
+                    Some(r) => later.push((self.row_floor_cost(r, w), w)),
+                    None => {
+                        let p = self.best_at(w);
+                        if better_pt(&p, &best) {
+                            best = p;
+                        }
+                    }
+                }
+            }
+            later.sort_by(|x, y| x.0.total_cmp(&y.0));
+            for &(floor, w) in &later {
+                if floor > best.cost + TIE * best.cost.abs() + TIE_ABS {
+                    break;
+                }
+                let p = self.best_at(w);
+                if better_pt(&p, &best) {
+                    best = p;
+                }
+            }
+            s.later = later;
+        } else {
             let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
             for i in 0..n {
                 if i > 0 && ws[i] == ws[i - 1] {
@@ -1337,26 +1381,10 @@ impl Search<'_, '_> {
             tmax: 0.0,
         };
         self.fill_row(omega, &mut row);
-        let mg1 = self.m.mg1;
         let cw = omega - c.k;
-        let (mut a, mut b) = (c.t2lo, c.t2hi);
-        if cw > 0.0 {
-            a = a.max(mg1.p_em_min / cw);
-            b = b.min(mg1.p_em_max / cw);
-        } else if cw < 0.0 {
-            a = a.max(mg1.p_em_max / cw);
-            b = b.min(mg1.p_em_min / cw);
-        }
-        a = a.max(above_tau_drag(row.td)).max(t_lo);
-        b = b.min(below_tau_max(row.tmax)).min(t_hi);
-        if a > b {
-            if a - b <= 1e-12 * (1.0 + a.abs()) {
-                let m = 0.5 * (a + b);
-                (a, b) = (m, m);
-            } else {
-                return best;
-            }
-        }
+        let Some((a, b)) = self.tau_box(cw, (row.td, row.tmax), (t_lo, t_hi)) else {
+            return best;
+        };
         // Pieces between the kinks of P_e1 (τ = 0) and P_e2 (P_em2 = 0).
         let mut cuts = [a, b, b, b];
         let mut n = 1;
@@ -1376,6 +1404,93 @@ impl Search<'_, '_> {
             self.piece(&row, cw, cuts[i], cuts[i + 1], &mut best);
         }
         best
+    }
+
+    /// The torques `[a, b]` of `Q` at a speed with `cw = ω − K` \[rad/s\],
+    /// drag and max torque `(td, tmax)` \[N·m\], within `(t_lo, t_hi)`:
+    /// MG2's and MG1's limits, the engine's torque range (10⁻⁹ inside);
+    /// `None` where empty (an interval empty by rounding only is its
+    /// middle).
+    fn tau_box(
+        &self,
+        cw: f64,
+        (td, tmax): (f64, f64),
+        (t_lo, t_hi): (f64, f64),
+    ) -> Option<(f64, f64)> {
+        let (c, mg1) = (&self.c, self.m.mg1);
+        let (mut a, mut b) = (c.t2lo, c.t2hi);
+        if cw > 0.0 {
+            a = a.max(mg1.p_em_min / cw);
+            b = b.min(mg1.p_em_max / cw);
+        } else if cw < 0.0 {
+            a = a.max(mg1.p_em_max / cw);
+            b = b.min(mg1.p_em_min / cw);
+        }
+        a = a.max(above_tau_drag(td)).max(t_lo);
+        b = b.min(below_tau_max(tmax)).min(t_hi);
+        if a > b {
+            if a - b <= 1e-12 * (1.0 + a.abs()) {
+                let m = 0.5 * (a + b);
+                return Some((m, m));
+            }
+            return None;
+        }
+        Some((a, b))
+    }
+
+    /// A floor of `J` over `Q` at the grid's speed `r` (`omega` \[rad/s\]):
+    /// the least of `φ(τ) − λ P_s(min(p_b_hi, P_b(τ)))` over the torques of
+    /// `Q` there, `φ` the row's lower hull ([`RowFloor`]) and `P_b` exact
+    /// (linear between its kinks `τ = 0` and `P_em2 = 0`); least at a
+    /// vertex of `φ`, a kink, where `P_b` crosses 0 or `p_b_hi`, or an end.
+    /// `+∞` where `Q` has no torque at that speed.
+    fn row_floor_cost(&self, r: &RowFloor, omega: f64) -> f64 {
+        let (c, hull) = (&self.c, &r.hull);
+        let cw = omega - c.k;
+        let inf = f64::INFINITY;
+        let Some((a, b)) = self.tau_box(cw, (r.tau_drag, r.tau_max), (-inf, inf)) else {
+            return inf;
+        };
+        if hull.len() < 2 {
+            return f64::NEG_INFINITY;
+        }
+        let phi = |t: f64| {
+            let k = hull.partition_point(|v| v.0 < t).clamp(1, hull.len() - 1);
+            let ((t0, f0), (t1, f1)) = (hull[k - 1], hull[k]);
+            f0 + (f1 - f0) * (t - t0) / (t1 - t0)
+        };
+        let j = |p_b: f64, f: f64| f - c.lambda * self.p_s(p_b.min(c.hi));
+        let mut ends = [a, c.t2zero, if cw != 0.0 { 0.0 } else { a }, b];
+        for t in &mut ends[1..3] {
+            if !(*t > a && *t < b) {
+                *t = a;
+            }
+        }
+        ends.sort_by(f64::total_cmp);
+        let mut k = hull.partition_point(|v| v.0 <= a);
+        let mut pu = self.p_b(cw, a);
+        let mut floor = j(pu, phi(a));
+        for w in ends.windows(2) {
+            let (u, v) = (w[0], w[1]);
+            if v <= u {
+                continue;
+            }
+            let pv = self.p_b(cw, v);
+            let slope = (pv - pu) / (v - u);
+            while k < hull.len() && hull[k].0 < v {
+                let (t, f) = hull[k];
+                floor = floor.min(j(pu + slope * (t - u), f));
+                k += 1;
+            }
+            for level in [0.0, c.hi] {
+                if (pu - level) * (pv - level) < 0.0 {
+                    floor = floor.min(j(level, phi(u + (level - pu) / slope)));
+                }
+            }
+            floor = floor.min(j(pv, phi(v)));
+            pu = pv;
+        }
+        floor
     }
 
     /// `J` at `τ` (fuel rate `fuel`) on the row; kept in `best` if better.
@@ -2542,6 +2657,40 @@ mod tests {
         }
         eprintln!("power split vs dense speed scan, {n} feasible points: worst gap {worst:.3e}");
         assert!(n > 200);
+    }
+
+    #[test]
+    fn a_grid_speeds_floor_is_below_its_exact_minimum_and_near_it() {
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0x20F1);
+        let (mut n, mut near) = (0, 0);
+        for _ in 0..1000 {
+            let c = random_case(&mut rng);
+            let Some(ctx) = m.context(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda) else {
+                continue;
+            };
+            let s = m.search(&ctx, &Params::DEFAULT);
+            for (i, &w) in m.map.speeds().iter().enumerate() {
+                if w < ctx.wlo || w > ctx.whi {
+                    continue;
+                }
+                let floor = s.row_floor_cost(m.map.row_floor(i).unwrap(), w);
+                let exact = s.best_at(w).cost;
+                if !exact.is_finite() {
+                    continue;
+                }
+                let scale = exact.abs().max(1e-3);
+                assert!(
+                    floor <= exact + 1e-12 * scale,
+                    "{c:?} at {w}: {floor} > {exact}"
+                );
+                n += 1;
+                near += usize::from(floor >= exact - 0.01 * scale);
+            }
+        }
+        // Within 1 % of the exact minimum at most of the speeds.
+        assert!(n > 3000 && 2 * near > n, "{near} of {n}");
     }
 
     #[test]
