@@ -63,7 +63,8 @@
 //!    small. The map's grid speeds are taken by increasing floor of `J`
 //!    (their row's lower convex hull over `τ`, [`crate::engine::RowFloor`],
 //!    with `P_b` exact at that speed) after the other scan speeds, and
-//!    skipped where the floor is above the best point. The vertices follow
+//!    skipped where the floor is above the best point (unless `P_b` is
+//!    fixed). The vertices follow
 //!    the exact minima at the scan speeds, and none is generated on a curve
 //!    whose floor of `J` is above the best of those: the dragged engine ([`PowerSplitModel::cost_floor`] on its
 //!    part), a battery level `L` (φ at the least engine power that gives
@@ -947,10 +948,11 @@ impl Search<'_, '_> {
         } else {
             Pt::NONE
         };
-        if deferred && self.curves {
+        if deferred && self.curves && c.lo < c.hi {
             // (Only the best point is of use.) The speeds off the map's
             // grid first, then the grid's by increasing floor of J, each
-            // skipped where its floor is above the best point.
+            // skipped where its floor is above the best point. (With P_b
+            // fixed a speed's minimum is a few points, as cheap as a floor.)
             let map = self.m.map;
             let mut later = std::mem::take(&mut s.later);
             later.clear();
