@@ -254,13 +254,31 @@ impl FuelFloor {
         } else {
             &self.fuelled
         };
-        let k = part.partition_point(|v| v.0 < p_m);
-        if k == 0 {
+        let (first, last) = (part.first()?.0, part.last()?.0);
+        if p_m.is_nan() {
+            return None;
+        }
+        if p_m <= first {
             return (p_m <= 0.0).then_some(0.0);
         }
-        let ((p0, f0), (p1, f1)) = (*part.get(k - 1)?, *part.get(k)?);
-        Some(f0 + (f1 - f0) * (p_m - p0) / (p1 - p0))
+        (p_m <= last && part.len() >= 2).then(|| pwl_at(part, p_m))
     }
+}
+
+impl RowFloor {
+    /// φ(τ) \[g/s\] at torque `tau` \[N·m\] in `[τ_drag, τ_max]`.
+    pub fn at(&self, tau: f64) -> f64 {
+        pwl_at(&self.hull, tau)
+    }
+}
+
+/// The piecewise-linear function through `pts` (by increasing abscissa, at
+/// least two) at `x`: linear between the vertices around it, extended
+/// linearly beyond the first and the last.
+pub(crate) fn pwl_at(pts: &[(f64, f64)], x: f64) -> f64 {
+    let k = pts.partition_point(|v| v.0 < x).clamp(1, pts.len() - 1);
+    let ((x0, y0), (x1, y1)) = (pts[k - 1], pts[k]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }
 
 /// Interval `k` (with `xs[k] <= x < xs[k+1]`, clamped to the first and last

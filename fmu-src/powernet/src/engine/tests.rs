@@ -264,15 +264,8 @@ fn the_fuel_floor_is_below_every_operating_point_and_touches_the_map() {
         let fl = map.fuel_floor();
         // φ of a part at P_m (None outside its vertices' range).
         let phi = |part: &[(f64, f64)], p: f64| {
-            let k = part.partition_point(|v| v.0 < p);
-            if p < part[0].0 || k == part.len() {
-                return None;
-            }
-            if k == 0 {
-                return Some(part[0].1);
-            }
-            let ((p0, f0), (p1, f1)) = (part[k - 1], part[k]);
-            Some(f0 + (f1 - f0) * (p - p0) / (p1 - p0))
+            let inside = p >= part[0].0 && p <= part[part.len() - 1].0;
+            inside.then(|| fl.at(p)).flatten()
         };
         for part in [&fl.dragged, &fl.fuelled] {
             assert!(part.len() >= 2, "{part:?}");
@@ -327,11 +320,7 @@ fn a_rows_floor_is_below_its_fuel_and_on_it_at_its_vertices() {
             let r = map.row_floor(i).unwrap();
             let h = &r.hull;
             assert!(h.len() >= 3 && h[0] == (r.tau_drag, 0.0), "{h:?}");
-            let phi = |t: f64| {
-                let k = h.partition_point(|v| v.0 < t).clamp(1, h.len() - 1);
-                let ((t0, f0), (t1, f1)) = (h[k - 1], h[k]);
-                f0 + (f1 - f0) * (t - t0) / (t1 - t0)
-            };
+            let phi = |t: f64| r.at(t);
             for _ in 0..500 {
                 let t = rng.range(r.tau_drag, r.tau_max);
                 let f = map.fuel_rate(t, w);

@@ -128,7 +128,7 @@
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
-use crate::engine::{locate, EngineMap, RowFloor};
+use crate::engine::{locate, pwl_at, EngineMap, RowFloor};
 use crate::machine::ElectricMachine;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
@@ -647,13 +647,13 @@ impl PowerSplitModel<'_> {
         let mut best = f64::INFINITY;
         for part in parts {
             best = part.iter().fold(best, |b, &(p, f)| b.min(j(p, f)));
+            let (Some(first), Some(last)) = (part.first(), part.last()) else {
+                continue;
+            };
             for p_m in breaks {
-                let k = part.partition_point(|v| v.0 < p_m);
-                if k == 0 || k == part.len() {
-                    continue;
+                if p_m > first.0 && p_m <= last.0 {
+                    best = best.min(j(p_m, pwl_at(part, p_m)));
                 }
-                let ((p0, f0), (p1, f1)) = (part[k - 1], part[k]);
-                best = best.min(j(p_m, f0 + (f1 - f0) * (p_m - p0) / (p1 - p0)));
             }
         }
         best
@@ -1456,11 +1456,7 @@ impl Search<'_, '_> {
         if hull.len() < 2 {
             return f64::NEG_INFINITY;
         }
-        let phi = |t: f64| {
-            let k = hull.partition_point(|v| v.0 < t).clamp(1, hull.len() - 1);
-            let ((t0, f0), (t1, f1)) = (hull[k - 1], hull[k]);
-            f0 + (f1 - f0) * (t - t0) / (t1 - t0)
-        };
+        let phi = |t: f64| r.at(t);
         let j = |p_b: f64, f: f64| f - c.lambda * self.p_s(p_b.min(c.hi));
         let mut ends = [a, c.t2zero, if cw != 0.0 { 0.0 } else { a }, b];
         for t in &mut ends[1..3] {
