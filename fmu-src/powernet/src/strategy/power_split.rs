@@ -844,42 +844,33 @@ impl PowerSplitModel<'_> {
     }
 }
 
-/// Which of the problem's curves can hold a point better than the best one
-/// so far (their floors of `J` are not above it, beyond a tie): the
+/// A value per curve of the problem that a floor of `J` can close: the
 /// dragged engine, the battery levels `[p_b_lo, p_b_hi, 0]` and MG1's
-/// limits `[P_em1,min, P_em1,max]`. A vertex on a closed curve, and the
-/// curve, are not searched.
+/// limits `[P_em1,min, P_em1,max]` — their floors \[g/s\]
+/// ([`CurveFloors`]) or whether they can hold a point better than the best
+/// one so far ([`Open`]: a vertex on a closed curve, and the curve, are not
+/// searched).
 #[derive(Clone, Copy, Debug)]
-struct Open {
-    drag: bool,
-    levels: [bool; 3],
-    mg1: [bool; 2],
+struct PerCurve<T> {
+    drag: T,
+    levels: [T; 3],
+    mg1: [T; 2],
 }
 
-impl Open {
-    const ALL: Open = Open {
-        drag: true,
-        levels: [true; 3],
-        mg1: [true; 2],
-    };
+type Open = PerCurve<bool>;
+type CurveFloors = PerCurve<f64>;
 
+impl<T: Copy> PerCurve<T> {
     /// MG1's limits, then the battery levels.
-    fn limits_then_levels(&self) -> [bool; 5] {
+    fn limits_then_levels(&self) -> [T; 5] {
         let (m, l) = (self.mg1, self.levels);
         [m[0], m[1], l[0], l[1], l[2]]
     }
 }
 
-/// The floors of `J` \[g/s\] behind [`Open`] (`−∞`: none).
-#[derive(Clone, Copy, Debug)]
-struct CurveFloors {
-    drag: f64,
-    levels: [f64; 3],
-    mg1: [f64; 2],
-}
-
 impl CurveFloors {
-    const NONE: CurveFloors = CurveFloors {
+    /// No floors (`−∞`): every curve open.
+    const NONE: CurveFloors = PerCurve {
         drag: f64::NEG_INFINITY,
         levels: [f64::NEG_INFINITY; 3],
         mg1: [f64::NEG_INFINITY; 2],
@@ -888,7 +879,7 @@ impl CurveFloors {
     /// The curves that can hold a point better than `best` (beyond a tie).
     fn open(&self, best: &Pt) -> Open {
         let limit = best.cost + TIE * best.cost.abs() + TIE_ABS;
-        Open {
+        PerCurve {
             drag: self.drag <= limit,
             levels: self.levels.map(|f| f <= limit),
             mg1: self.mg1.map(|f| f <= limit),
@@ -934,7 +925,7 @@ impl Search<'_, '_> {
         let deferred = s.line_points && s.curve_points;
         self.scan_speeds(pa, s);
         if !deferred {
-            self.vertices(pa, s, Open::ALL);
+            self.vertices(pa, s, CurveFloors::NONE.open(&Pt::NONE));
         }
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
@@ -1886,7 +1877,7 @@ impl Search<'_, '_> {
             let breaks = [c.p_pt + p1, at(0.0), at(c.hi)];
             m.floor_of(&parts, p_b, breaks, (c.hi, c.lambda))
         });
-        CurveFloors { drag, levels, mg1 }
+        PerCurve { drag, levels, mg1 }
     }
 
     /// A lower bound of the fuel rate over the torque band and speed
