@@ -267,6 +267,7 @@ impl FuelFloor {
 
 impl RowFloor {
     /// φ(τ) \[g/s\] at torque `tau` \[N·m\] in `[τ_drag, τ_max]`.
+    #[inline]
     pub fn at(&self, tau: f64) -> f64 {
         pwl_at(&self.hull, tau)
     }
@@ -275,6 +276,7 @@ impl RowFloor {
 /// The piecewise-linear function through `pts` (by increasing abscissa, at
 /// least two) at `x`: linear between the vertices around it, extended
 /// linearly beyond the first and the last.
+#[inline]
 pub(crate) fn pwl_at(pts: &[(f64, f64)], x: f64) -> f64 {
     let k = pts.partition_point(|v| v.0 < x).clamp(1, pts.len() - 1);
     let ((x0, y0), (x1, y1)) = (pts[k - 1], pts[k]);
