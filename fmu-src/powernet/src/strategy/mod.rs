@@ -552,8 +552,14 @@ impl Controller {
         let d = self.demand(m, h);
         let p_l = m.p_l;
         let mut best: Option<(Setpoints, StepReport, f64)> = None;
+        // A candidate the search evaluated already.
+        let mut evaluated = None;
+        let candidates = self.candidates(m, &d, lambda, baseline, &mut evaluated);
         let mut consider = |sp: Setpoints, model: &Plant, this: &Self| {
-            let r = model.evaluate(&d, &sp);
+            let r = match evaluated {
+                Some((e, r)) if e == sp => r,
+                _ => model.evaluate(&d, &sp),
+            };
             let c = this.cost(&r, lambda);
             let better = match &best {
                 None => true,
@@ -563,7 +569,7 @@ impl Controller {
                 best = Some((sp, r, c));
             }
         };
-        for sp in self.candidates(m, &d, lambda, baseline) {
+        for sp in candidates {
             consider(sp, &self.model, self);
         }
         let (sp, r, c) = best.unwrap_or((
@@ -578,13 +584,15 @@ impl Controller {
         self.decision(sp, &r, c, lambda, m.p_d)
     }
 
-    /// The candidate setpoints of a step (see the module doc).
+    /// The candidate setpoints of a step (see the module doc); one the
+    /// plant evaluated on the way goes to `evaluated` with its report.
     fn candidates(
         &self,
         m: &Measurement,
         d: &StepDemand,
         lambda: f64,
         baseline: bool,
+        evaluated: &mut Option<(Setpoints, StepReport)>,
     ) -> Vec<Setpoints> {
         let v = self.model.vehicle();
         let p_l = m.p_l;
@@ -718,15 +726,22 @@ impl Controller {
                     // engine-off: none where engine-off beats every point
                     // of Q, else the search prunes against engine-off's cost.
                     let c_off = if engine_off_allowed && self.screen {
-                        self.off_cost(d, (p_l, regen), lambda)
+                        let sp = off(0.0, regen);
+                        self.off_cost(d, &sp, lambda).map(|(c, r)| {
+                            *evaluated = Some((sp, r));
+                            c
+                        })
                     } else {
                         None
                     };
-                    let skip = c_off
-                        .is_some_and(|c| self.off_beats_floor(c, &model, (p_pt, p_l, hi), lambda));
-                    // (The search's J is the plant's where the plant applies
-                    // the load the search assumes.)
-                    let same_load = self.model.load_power(p_l, &mut 0) == p_l;
+                    // The load the plant applies with these setpoints; the
+                    // search's J is the plant's where it is the load the
+                    // search assumes.
+                    let p_l_plant = self.model.load_power(p_l, &mut 0);
+                    let skip = c_off.is_some_and(|c| {
+                        self.off_beats_floor(c, &model, (p_pt, p_l_plant, hi), lambda)
+                    });
+                    let same_load = p_l_plant == p_l;
                     let cutoff = c_off.filter(|_| same_load).unwrap_or(f64::INFINITY);
                     if !skip {
                         if let Some(c) =
@@ -758,31 +773,26 @@ impl Controller {
         out
     }
 
-    /// The cost \[g/s\] of the S/P-HEV's engine-off candidate (MG2 at
-    /// `regen`, load setpoint `p_l` \[W\]) with a tie's margin (10⁻⁹,
-    /// relative), against which an engine-on point is of use only if its
-    /// `J` is lower: `None` where the wear or the start charge, which only
-    /// add to an engine-on cost, are negative, or where an engine-on point
-    /// that leaves demand unmet (`UNMET_COST` per W) could cost less than the
-    /// floor (λ/(η_mm η⁻) ≤ 2λ per W of demand).
-    fn off_cost(&self, d: &StepDemand, (p_l, regen): (f64, f64), lambda: f64) -> Option<f64> {
+    /// The cost \[g/s\] of the S/P-HEV's engine-off candidate `off` with a
+    /// tie's margin (10⁻⁹, relative), against which an engine-on point is of
+    /// use only if its `J` is lower, and the plant's report of it: `None`
+    /// where the wear or the start charge, which only add to an engine-on
+    /// cost, are negative, or where an engine-on point that leaves demand
+    /// unmet (`UNMET_COST` per W) could cost less than the floor
+    /// (λ/(η_mm η⁻) ≤ 2λ per W of demand).
+    fn off_cost(&self, d: &StepDemand, off: &Setpoints, lambda: f64) -> Option<(f64, StepReport)> {
         if !(self.mu >= 0.0 && self.start_penalty >= 0.0 && 2.0 * lambda < UNMET_COST) {
             return None;
         }
-        let off = Setpoints {
-            engine_on: false,
-            p_em1: 0.0,
-            p_em2: regen,
-            p_l,
-        };
-        let c_off = self.cost(&self.model.evaluate(d, &off), lambda);
-        Some(c_off + 1e-9 * c_off.abs())
+        let r = self.model.evaluate(d, off);
+        let c_off = self.cost(&r, lambda);
+        Some((c_off + 1e-9 * c_off.abs(), r))
     }
 
     /// Whether engine-off at cost `c_off` \[g/s\] ([`Controller::off_cost`])
     /// beats every engine-on point: it is below the floor of `J` over `Q`
     /// ([`power_split::PowerSplitModel::cost_floor`] for the step's
-    /// `(p_pt, p_l, p_b_hi)` \[W\], with the load the plant applies). The
+    /// `(p_pt, p_l, p_b_hi)` \[W\], `p_l` the load the plant applies). The
     /// engine-on search is skipped then.
     fn off_beats_floor(
         &self,
@@ -791,7 +801,6 @@ impl Controller {
         (p_pt, p_l, p_b_hi): (f64, f64, f64),
         lambda: f64,
     ) -> bool {
-        let p_l = self.model.load_power(p_l, &mut 0);
         c_off < model.cost_floor(p_pt, p_l, p_b_hi, lambda)
     }
 
@@ -999,10 +1008,16 @@ mod tests {
                 let model = power_split::PowerSplitModel::of(&v, c.model.engine()).unwrap();
                 let regen = model.mg2.regen_of(p_pt);
                 let hi = c.model.battery_bounds(h).1;
-                skipped += c
-                    .off_cost(&d, (m.p_l, regen), lambda)
-                    .is_some_and(|o| c.off_beats_floor(o, &model, (p_pt, m.p_l, hi), lambda))
-                    as usize;
+                let off = Setpoints {
+                    engine_on: false,
+                    p_em1: 0.0,
+                    p_em2: regen,
+                    p_l: m.p_l,
+                };
+                skipped += c.off_cost(&d, &off, lambda).is_some_and(|(o, _)| {
+                    let p_l = c.model.load_power(m.p_l, &mut 0);
+                    c.off_beats_floor(o, &model, (p_pt, p_l, hi), lambda)
+                }) as usize;
             }
         }
         (kinds, skipped)
