@@ -25,7 +25,7 @@
 use crate::cycle_source;
 use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
 use powernet::cycle::Cycle;
-use powernet::drivetrain::Segment;
+use powernet::drivetrain::{Segment, StepDemand};
 use powernet::ledger::Ledger;
 use powernet::plant::{clamp, Plant, Setpoints, StepReport};
 use powernet::vehicle::Vehicle;
@@ -45,6 +45,10 @@ pub struct PlantCore {
     /// The cycle with the parameters (`cycle`, `cycle_file`) it was loaded for.
     cycle: Option<(Arc<Cycle>, i32, String)>,
     segments: Vec<Segment>,
+    /// What `segments` and the cycle give for the step they were computed
+    /// for: the measurements before and after a change of setpoints only,
+    /// and the step that follows them, use it again.
+    profiled: Option<Profiled>,
     /// Length of the coming step as the measurements assume it \[s\].
     h_next: f64,
     clamp_events: u32,
@@ -67,6 +71,41 @@ pub struct Inputs {
     pub a_ext: f64,
     pub alpha_ext: f64,
     pub gear_ext: i32,
+}
+
+/// The step `[t, t + h]` and the external inputs its speed profile was
+/// computed from, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ProfileKey {
+    t: u64,
+    h: u64,
+    ext: [u64; 3],
+    gear: i32,
+}
+
+impl ProfileKey {
+    fn of(t: f64, h: f64, inputs: &Inputs) -> ProfileKey {
+        ProfileKey {
+            t: t.to_bits(),
+            h: h.to_bits(),
+            ext: [
+                inputs.v_ext.to_bits(),
+                inputs.a_ext.to_bits(),
+                inputs.alpha_ext.to_bits(),
+            ],
+            gear: inputs.gear_ext,
+        }
+    }
+}
+
+/// The drive train's demand over `segments` and the speed, acceleration
+/// and slope at the step's start, for the step of `key`.
+#[derive(Clone, Copy, Debug)]
+struct Profiled {
+    key: ProfileKey,
+    demand: StepDemand,
+    /// `(v, a, α)` at `t` \[m/s, m/s², rad\].
+    at_t: (f64, f64, f64),
 }
 
 /// Measurements at a communication point.
@@ -102,6 +141,7 @@ impl PlantCore {
         let mut plant = Plant::new(vehicle, data).map_err(ModelError::error)?;
         plant.flexible_loads = inputs.flexible_loads;
         self.plant = Some(plant);
+        self.profiled = None;
         self.load_cycle(inputs.cycle, cycle_file, ctx)?;
         self.set_gear_choice(inputs);
         self.h_next = h_default;
@@ -136,12 +176,18 @@ impl PlantCore {
         Ok(())
     }
 
-    /// The speed profile of `[t, t + h]` into `self.segments`.
-    fn profile(&mut self, t: f64, h: f64, inputs: &Inputs) {
+    /// The speed profile of `[t, t + h]` into `self.segments`, with the
+    /// drive train's demand over it and `(v, a, α)` at `t` (computed once
+    /// per step and inputs).
+    fn profile(&mut self, t: f64, h: f64, inputs: &Inputs) -> Option<&Profiled> {
+        let key = ProfileKey::of(t, h, inputs);
+        if self.profiled.as_ref().is_some_and(|p| p.key == key) {
+            return self.profiled.as_ref();
+        }
+        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         match &self.cycle {
             Some((c, _, _)) => c.segments_into(t, t + h, &mut self.segments),
             None => {
-                let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
                 let v0 = finite(inputs.v_ext).max(0.0);
                 self.segments.clear();
                 self.segments.push(Segment {
@@ -153,21 +199,8 @@ impl PlantCore {
                 });
             }
         }
-    }
-
-    /// The measurements at time `t`.
-    pub fn measure(&mut self, t: f64, inputs: &Inputs) -> Measurements {
-        if self.plant.is_none() {
-            return Measurements::default();
-        }
-        let h = self.h_next;
-        self.profile(t, h, inputs);
-        let Some(plant) = &self.plant else {
-            return Measurements::default();
-        };
-        let v = plant.vehicle();
-        let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
-        let (speed, a, alpha) = match &self.cycle {
+        let plant = self.plant.as_ref()?;
+        let at_t = match &self.cycle {
             Some((c, _, _)) => {
                 let s = c.sample(t);
                 (s.v, s.a, s.alpha)
@@ -178,7 +211,23 @@ impl PlantCore {
                 finite(inputs.alpha_ext),
             ),
         };
-        let preview = plant.preview(&self.segments);
+        self.profiled = Some(Profiled {
+            key,
+            demand: plant.demand_of(&self.segments),
+            at_t,
+        });
+        self.profiled.as_ref()
+    }
+
+    /// The measurements at time `t`.
+    pub fn measure(&mut self, t: f64, inputs: &Inputs) -> Measurements {
+        self.profile(t, self.h_next, inputs);
+        let (Some(plant), Some(profiled)) = (&self.plant, &self.profiled) else {
+            return Measurements::default();
+        };
+        let v = plant.vehicle();
+        let (speed, a, alpha) = profiled.at_t;
+        let preview = plant.preview_of(&profiled.demand);
         Measurements {
             v: speed,
             a,
@@ -207,10 +256,9 @@ impl PlantCore {
         inputs: &Inputs,
         ctx: &mut Context,
     ) -> Result<StepReport, ModelError> {
-        if self.plant.is_none() {
+        if self.profile(t, h, inputs).is_none() {
             return Err(ModelError::error("the plant is not initialized"));
         }
-        self.profile(t, h, inputs);
         self.h_next = h;
         if let Some((c, _, _)) = &self.cycle {
             if t + h > c.t_end() + 1e-9 && !self.warned_end {
@@ -228,10 +276,10 @@ impl PlantCore {
         {
             ctx.warn("an external speed, acceleration or slope input is not finite: 0 is used");
         }
-        let Some(plant) = self.plant.as_mut() else {
+        let (Some(plant), Some(profiled)) = (self.plant.as_mut(), &self.profiled) else {
             return Err(ModelError::error("the plant is not initialized"));
         };
-        let report = plant.step(&self.segments, &inputs.setpoints);
+        let report = plant.step_over(&profiled.demand, &inputs.setpoints);
         self.distance += report.demand.distance;
         if report.clamped != 0 {
             self.clamp_events += 1;
@@ -320,6 +368,7 @@ impl PlantCore {
             self.plant = None;
             self.cycle = None;
         }
+        self.profiled = None;
         self.clamp_events = r.u32()?;
         self.unmet_events = r.u32()?;
         self.warned_end = r.bool()?;

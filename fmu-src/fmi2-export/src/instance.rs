@@ -296,7 +296,7 @@ impl Instance {
     }
 
     pub(crate) fn log_call(&self, message: impl FnOnce() -> String) {
-        if self.logger.enabled(Status::Ok, "logCalls") {
+        if self.logger.calls_enabled() {
             self.logger.log(Status::Ok, "logCalls", &message());
         }
     }

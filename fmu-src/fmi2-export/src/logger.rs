@@ -21,6 +21,9 @@ pub struct Logger {
     instance_name: CString,
     categories: &'static [&'static str],
     enabled: Vec<bool>,
+    /// Whether messages of the category `logCalls` reach the host (kept
+    /// with `enabled`: the layer asks on every call).
+    calls: bool,
 }
 
 // SAFETY: the environment pointer is only handed back to the host's callback;
@@ -42,6 +45,7 @@ impl Logger {
             instance_name: to_cstring(instance_name),
             categories,
             enabled: vec![false; categories.len()],
+            calls: false,
         };
         l.set_all(logging_on);
         l
@@ -56,6 +60,12 @@ impl Logger {
         for (e, c) in self.enabled.iter_mut().zip(self.categories) {
             *e = on || *c == "logStatusWarning";
         }
+        self.calls = self.enabled(Status::Ok, "logCalls");
+    }
+
+    /// True when messages of the category `logCalls` reach the host.
+    pub(crate) fn calls_enabled(&self) -> bool {
+        self.calls
     }
 
     /// `fmi2SetDebugLogging`; `Err` names an undeclared category.
@@ -86,6 +96,7 @@ impl Logger {
                 }
             }
         }
+        self.calls = self.enabled(Status::Ok, "logCalls");
         Ok(())
     }
 

@@ -382,7 +382,8 @@ pub fn run(
     let n = ((stop - sys.start_time) / opts.step).round().max(1.0) as usize;
     let t_wall = Instant::now();
     let row = |t: f64, inst: &[Instance]| -> Result<Vec<f64>, MasterError> {
-        let mut r = vec![t];
+        let mut r = Vec::with_capacity(1 + record.len());
+        r.push(t);
         for &(k, i) in &record {
             r.push(inst[k].get(var(k, i))?.as_f64());
         }

@@ -291,12 +291,21 @@ impl Plant {
 
     /// The demand and speeds of a step over `segments`, without taking it.
     pub fn preview(&self, segments: &[Segment]) -> Preview {
-        let d = self.vehicle.drivetrain.step(segments);
+        self.preview_of(&self.demand_of(segments))
+    }
+
+    /// The drive train's demand of a step over `segments` (2.6).
+    pub fn demand_of(&self, segments: &[Segment]) -> StepDemand {
+        self.vehicle.drivetrain.step(segments)
+    }
+
+    /// [`Plant::preview`] of a step whose demand is `d` ([`Plant::demand_of`]).
+    pub fn preview_of(&self, d: &StepDemand) -> Preview {
         Preview {
             p_d: d.p_d,
             v_mean: d.v_mean,
-            omega_d: self.gear_speed(&d).unwrap_or(0.0),
-            gear: self.gear_of(&d),
+            omega_d: self.gear_speed(d).unwrap_or(0.0),
+            gear: self.gear_of(d),
         }
     }
 
@@ -304,10 +313,14 @@ impl Plant {
     /// [`crate::cycle::Cycle::segments_into`], or one segment built from
     /// external speed and acceleration inputs).
     pub fn step(&mut self, segments: &[Segment], sp: &Setpoints) -> StepReport {
-        let d = self.vehicle.drivetrain.step(segments);
-        let report = self.evaluate(&d, sp);
+        self.step_over(&self.demand_of(segments), sp)
+    }
+
+    /// [`Plant::step`] of a step whose demand is `d` ([`Plant::demand_of`]).
+    pub fn step_over(&mut self, d: &StepDemand, sp: &Setpoints) -> StepReport {
+        let report = self.evaluate(d, sp);
         if report.demand.h > 0.0 {
-            self.ledger.add(d.h, H_F, &report.flows, &d);
+            self.ledger.add(d.h, H_F, &report.flows, d);
             self.e_s += report.flows.p_s * d.h;
             self.clamp_count += u64::from(report.clamped.count_ones());
         }

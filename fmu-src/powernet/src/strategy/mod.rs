@@ -318,6 +318,9 @@ pub struct Controller {
     integral: f64,
     /// [`recoverable_soe`] of the control model's vehicle \[-\].
     rec_table: SpeedTable,
+    /// The candidates of the step being decided (a buffer kept between
+    /// steps; no state).
+    candidates: Vec<Setpoints>,
 }
 
 /// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
@@ -353,6 +356,7 @@ impl Controller {
             schedule: None,
             integral: 0.0,
             rec_table,
+            candidates: Vec::with_capacity(64),
         })
     }
 
@@ -554,7 +558,10 @@ impl Controller {
         let mut best: Option<(Setpoints, StepReport, f64)> = None;
         // A candidate the search evaluated already.
         let mut evaluated = None;
-        let candidates = self.candidates(m, &d, lambda, baseline, &mut evaluated);
+        // The candidates' buffer is kept between steps (no allocation per step).
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
+        self.candidates_into(m, &d, lambda, baseline, &mut evaluated, &mut candidates);
         let mut consider = |sp: Setpoints, model: &Plant, this: &Self| {
             let r = match evaluated {
                 Some((e, r)) if e == sp => r,
@@ -569,9 +576,10 @@ impl Controller {
                 best = Some((sp, r, c));
             }
         };
-        for sp in candidates {
+        for &sp in &candidates {
             consider(sp, &self.model, self);
         }
+        self.candidates = candidates;
         let (sp, r, c) = best.unwrap_or((
             Setpoints {
                 engine_on: true,
@@ -584,16 +592,18 @@ impl Controller {
         self.decision(sp, &r, c, lambda, m.p_d)
     }
 
-    /// The candidate setpoints of a step (see the module doc); one the
-    /// plant evaluated on the way goes to `evaluated` with its report.
-    fn candidates(
+    /// The candidate setpoints of a step (see the module doc), appended to
+    /// `out`; one the plant evaluated on the way goes to `evaluated` with its
+    /// report.
+    fn candidates_into(
         &self,
         m: &Measurement,
         d: &StepDemand,
         lambda: f64,
         baseline: bool,
         evaluated: &mut Option<(Setpoints, StepReport)>,
-    ) -> Vec<Setpoints> {
+        out: &mut Vec<Setpoints>,
+    ) {
         let v = self.model.vehicle();
         let p_l = m.p_l;
         let p_pt = self.model.powertrain_share(m.p_d);
@@ -609,7 +619,6 @@ impl Controller {
             p_em2,
             p_l,
         };
-        let mut out = Vec::with_capacity(64);
         let engine_off_allowed = !baseline && v.class != VehicleClass::Conventional;
         let restricted = baseline || self.bl_r_mo_only;
         match v.class {
@@ -770,7 +779,6 @@ impl Controller {
                 }
             }
         }
-        out
     }
 
     /// The cost \[g/s\] of the S/P-HEV's engine-off candidate `off` with a
