@@ -283,6 +283,20 @@ pub(crate) fn pwl_at(pts: &[(f64, f64)], x: f64) -> f64 {
     y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }
 
+/// The interval of [`locate`] for `x` (not NaN), walked to from the
+/// interval `k` (valid) of a nearby point, which it updates: `O(1)` for
+/// consecutive points near each other.
+#[inline]
+pub(crate) fn walk_to(xs: &[f64], x: f64, k: &mut usize) -> usize {
+    while *k + 2 < xs.len() && xs[*k + 1] <= x {
+        *k += 1;
+    }
+    while *k > 0 && xs[*k] > x {
+        *k -= 1;
+    }
+    *k
+}
+
 /// Interval `k` (with `xs[k] <= x < xs[k+1]`, clamped to the first and last
 /// interval) and the fraction `(x − xs[k]) / (xs[k+1] − xs[k])`, which is
 /// outside \[0, 1\] when `x` is outside the grid (linear extrapolation).

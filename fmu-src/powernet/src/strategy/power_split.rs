@@ -128,7 +128,7 @@
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
-use crate::engine::{locate, pwl_at, EngineMap, RowFloor};
+use crate::engine::{locate, pwl_at, walk_to, EngineMap, RowFloor};
 use crate::machine::ElectricMachine;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
@@ -1000,8 +1000,17 @@ impl Search<'_, '_> {
         // The other vertices: J near `τ` at their speed, where their J (in
         // `Q` within 10⁻⁵) can come near the best.
         for &(w, tau) in &s.pts {
-            match self.point_cost(tau, w, 1e-5) {
-                Some((j, _)) if j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS => {}
+            // `near(j)` rises with `j`: a floor that is not near rules J out.
+            let near = |j: f64| j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS;
+            // The least `j` that is not near (above the limit none is).
+            let limit = if best.cost.is_finite() {
+                let b = best.cost + 1e-5 * best.cost.abs() + TIE_ABS;
+                (b / (1.0 - 1e-5)).max(b / (1.0 + 1e-5))
+            } else {
+                f64::INFINITY
+            };
+            match self.point_cost_below(tau, w, 1e-5, limit) {
+                Some((j, _)) if near(j) => {}
                 _ => continue,
             }
             let d = 1e-6 * (1.0 + tau.abs());
@@ -1109,13 +1118,7 @@ impl Search<'_, '_> {
         if tau >= 0.0 {
             // The cell as `locate` finds it, walked to from the last one.
             let ts = self.m.map.torques();
-            while *cell + 2 < ts.len() && ts[*cell + 1] <= tau {
-                *cell += 1;
-            }
-            while *cell > 0 && ts[*cell] > tau {
-                *cell -= 1;
-            }
-            let j = *cell;
+            let j = walk_to(ts, tau, cell);
             let v = (tau - ts[j]) / (ts[j + 1] - ts[j]);
             (1.0 - v) * row.f[j] + v * row.f[j + 1]
         } else if tau <= row.td {
@@ -1129,6 +1132,12 @@ impl Search<'_, '_> {
     /// in `Q` within `eps` (relative to the torque, to MG1's limit, and for
     /// `P_b` to the powers it sums), else `None`.
     fn point_cost(&self, tau: f64, omega: f64, eps: f64) -> Option<(f64, f64)> {
+        self.point_cost_below(tau, omega, eps, f64::INFINITY)
+    }
+
+    /// [`Search::point_cost`], `None` also where a floor of `J` (the fuel
+    /// floor φ at `P_m = τ ω`) is above `limit` before the map is read.
+    fn point_cost_below(&self, tau: f64, omega: f64, eps: f64, limit: f64) -> Option<(f64, f64)> {
         let (c, map, mg1) = (&self.c, self.m.map, self.m.mg1);
         if !(tau.is_finite() && omega >= c.wlo && omega <= c.whi) {
             return None;
@@ -1144,9 +1153,19 @@ impl Search<'_, '_> {
         if !within(p_b, c.lo, c.hi, 1.0 + p1.abs() + p2.abs() + c.p_l.abs()) {
             return None;
         }
+        let battery = c.lambda * self.p_s(p_b);
+        if limit < f64::INFINITY {
+            let phi = map
+                .fuel_floor()
+                .at(tau * omega)
+                .unwrap_or(f64::NEG_INFINITY);
+            if phi - battery > limit {
+                return None;
+            }
+        }
         let at = map.at_speed(omega);
         within(tau, at.tau_drag, at.tau_max, 1.0)
-            .then(|| (map.fuel_rate_at(&at, tau) - c.lambda * self.p_s(p_b), p_b))
+            .then(|| (map.fuel_rate_at(&at, tau) - battery, p_b))
     }
 
     /// The speeds where the torque line `τ = p + qω` crosses the battery
@@ -1756,6 +1775,100 @@ impl Breaks {
     }
 }
 
+/// The speeds in `(lo, hi)` where the hyperbola `τ = n/(αω + β)` crosses
+/// the map's grid lines — the grid speeds and the speeds of the torques
+/// above the first — in increasing order, with repeats: the breakpoints
+/// [`Breaks`] sorts, merged from the two sorted sequences instead.
+struct GridCrossings<'m> {
+    speeds: &'m [f64],
+    /// The next grid speed.
+    a: usize,
+    /// The torques `τ_1 …` by increasing speed of their crossing.
+    torques: &'m [f64],
+    /// The next torque (in that order).
+    k: usize,
+    /// Whether the crossings' speeds fall as the torque rises.
+    falling: bool,
+    curve: (f64, f64, f64),
+    lo: f64,
+    hi: f64,
+}
+
+impl<'m> GridCrossings<'m> {
+    /// `None` where the torques' crossings are not monotone in the torque
+    /// (a map with torques `≤ 0` after its first).
+    fn new(
+        map: &'m EngineMap,
+        (n, alpha, beta): (f64, f64, f64),
+        (lo, hi): (f64, f64),
+    ) -> Option<Self> {
+        let torques = map
+            .torques()
+            .get(1..)
+            .filter(|t| t.first().is_some_and(|&t| t > 0.0))?;
+        let speeds = map.speeds();
+        Some(GridCrossings {
+            speeds,
+            a: speeds.partition_point(|&w| w <= lo),
+            torques,
+            k: 0,
+            // ω(τ) = (n/τ − β)/α for τ > 0.
+            falling: n / alpha > 0.0,
+            curve: (n, alpha, beta),
+            lo,
+            hi,
+        })
+    }
+
+    /// The speed of the `k`-th torque crossing in order.
+    fn torque_speed(&self, k: usize) -> Option<f64> {
+        let m = self.torques.len();
+        let t = *self.torques.get(if self.falling {
+            m.checked_sub(k + 1)?
+        } else {
+            k
+        })?;
+        let (n, alpha, beta) = self.curve;
+        Some((n / t - beta) / alpha)
+    }
+}
+
+impl Iterator for GridCrossings<'_> {
+    type Item = f64;
+
+    fn next(&mut self) -> Option<f64> {
+        let s = self.speeds.get(self.a).copied().filter(|&w| w < self.hi);
+        let t = loop {
+            let Some(x) = self.torque_speed(self.k) else {
+                break None;
+            };
+            if x > self.lo && x < self.hi {
+                break Some(x);
+            }
+            if x >= self.hi {
+                self.k = self.torques.len();
+                break None;
+            }
+            self.k += 1;
+        };
+        match (s, t) {
+            (Some(s), Some(t)) if s <= t => {
+                self.a += 1;
+                Some(s)
+            }
+            (_, Some(t)) => {
+                self.k += 1;
+                Some(t)
+            }
+            (Some(s), None) => {
+                self.a += 1;
+                Some(s)
+            }
+            (None, None) => None,
+        }
+    }
+}
+
 impl Search<'_, '_> {
     /// Step 3 for a battery without quadratic losses: the minima of `J`
     /// that are no vertex. At fixed `ω` `J` is linear in `τ` between the
@@ -2011,18 +2124,18 @@ impl Search<'_, '_> {
                 }
                 md = f;
             }
-            let mut fine = Breaks::new(cs, ce);
-            for &w in map.speeds() {
-                fine.push(w);
-            }
-            for &t in &map.torques()[1..] {
-                fine.push(speed_of(t));
-            }
-            for (ws, we) in fine.pieces() {
+            // The fine pieces between the map's grid lines, in order; the
+            // cell is followed from piece to piece.
+            let (mut i, mut j) = (0, 0);
+            let mut fine_piece = |(ws, we): (f64, f64)| {
                 let wm = 0.5 * (ws + we);
                 let tm = tau_of(wm);
                 if tm >= 0.0 {
-                    let q = self.cell(locate(map.speeds(), wm).0, locate(map.torques(), tm).0, md);
+                    let (i, j) = (
+                        walk_to(map.speeds(), wm, &mut i),
+                        walk_to(map.torques(), tm, &mut j),
+                    );
+                    let q = self.cell(i, j, md);
                     // dJ/dω = c + n (d β − α b)/u², u = αω + β.
                     let rhs = n * (alpha * q.b - q.d * beta) / q.c;
                     if rhs > 0.0 {
@@ -2033,6 +2146,27 @@ impl Search<'_, '_> {
                     }
                 } else {
                     self.numeric(tau_of, (ws, we), md, best);
+                }
+            };
+            match GridCrossings::new(map, (n, alpha, beta), (cs, ce)) {
+                Some(crossings) => {
+                    let mut prev = cs;
+                    for w in crossings.chain([ce]) {
+                        if w > prev {
+                            fine_piece((prev, w));
+                        }
+                        prev = w;
+                    }
+                }
+                None => {
+                    let mut fine = Breaks::new(cs, ce);
+                    for &w in map.speeds() {
+                        fine.push(w);
+                    }
+                    for &t in &map.torques()[1..] {
+                        fine.push(speed_of(t));
+                    }
+                    fine.pieces().for_each(&mut fine_piece);
                 }
             }
         }
@@ -2680,6 +2814,48 @@ mod tests {
         }
         // Within 1 % of the exact minimum at most of the speeds.
         assert!(n > 3000 && 2 * near > n, "{near} of {n}");
+    }
+
+    #[test]
+    fn grid_crossings_are_the_sorted_breakpoints() {
+        let f = Fixture::new();
+        let (ws, ts) = (f.map.speeds(), f.map.torques());
+        let (w_lo, w_hi) = (ws[0] - 50.0, ws[ws.len() - 1] + 50.0);
+        let mut rng = Rng(0x6C05);
+        let mut crossed = 0;
+        for _ in 0..3000 {
+            // τ = n/(αω + β) through (ω0, τ0), either sign of n and α.
+            let (w0, t0) = (
+                rng.range(w_lo, w_hi),
+                rng.range(-40.0, 1.5 * ts[ts.len() - 1]),
+            );
+            let alpha = rng.range(-3.0, 3.0);
+            let beta = rng.range(-500.0, 500.0);
+            let n = t0 * (alpha * w0 + beta);
+            let (a, b) = (rng.range(w_lo, w_hi), rng.range(w_lo, w_hi));
+            let (lo, hi) = (a.min(b), a.max(b));
+            let pole = -beta / alpha;
+            if n == 0.0 || alpha == 0.0 || (pole > lo && pole < hi) {
+                continue;
+            }
+            let mut br = Breaks::new(lo, hi);
+            for &w in ws {
+                br.push(w);
+            }
+            for &t in &ts[1..] {
+                br.push((n / t - beta) / alpha);
+            }
+            let n_br = br.n;
+            let sorted = &mut br.w[..n_br];
+            sorted.sort_unstable_by(f64::total_cmp);
+            let merged: Vec<f64> = std::iter::once(lo)
+                .chain(GridCrossings::new(&f.map, (n, alpha, beta), (lo, hi)).unwrap())
+                .chain([hi])
+                .collect();
+            assert_eq!(merged, sorted, "n {n} α {alpha} β {beta} on ({lo}, {hi})");
+            crossed += usize::from(merged.len() > 4);
+        }
+        assert!(crossed > 500, "{crossed}");
     }
 
     #[test]
