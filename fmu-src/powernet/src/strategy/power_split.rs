@@ -930,9 +930,7 @@ impl Search<'_, '_> {
         s.w.sort_unstable_by(f64::total_cmp);
         let n = s.w.len();
         s.js.clear();
-        s.js.resize(n, f64::INFINITY);
         s.ps.clear();
-        s.ps.resize(n, Pt::NONE);
         // With the curves searched, the best point starts at `cutoff`.
         let mut best = if self.curves && cutoff.is_finite() {
             Pt::above(cutoff)
@@ -975,6 +973,9 @@ impl Search<'_, '_> {
             }
             s.later = later;
         } else {
+            // `J*` and its point at each speed (for the refinement).
+            s.js.resize(n, f64::INFINITY);
+            s.ps.resize(n, Pt::NONE);
             let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
             for i in 0..n {
                 if i > 0 && ws[i] == ws[i - 1] {
@@ -988,8 +989,14 @@ impl Search<'_, '_> {
                 }
             }
         }
+        // The least fuel over the torque band (for the curves' floors).
+        let f_low = if deferred || self.curves {
+            self.fuel_floor()
+        } else {
+            0.0
+        };
         let floors = if deferred || self.curves {
-            self.curve_floors()
+            self.curve_floors(f_low)
         } else {
             CurveFloors::NONE
         };
@@ -1002,7 +1009,7 @@ impl Search<'_, '_> {
         for &(w, tau) in &s.pts {
             // `near(j)` rises with `j`: a floor that is not near rules J out.
             let near = |j: f64| j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS;
-            // The least `j` that is not near (above the limit none is).
+            // Every near `j` is at most `limit`.
             let limit = if best.cost.is_finite() {
                 let b = best.cost + 1e-5 * best.cost.abs() + TIE_ABS;
                 (b / (1.0 - 1e-5)).max(b / (1.0 + 1e-5))
@@ -1023,7 +1030,7 @@ impl Search<'_, '_> {
             return best;
         }
         if self.curves {
-            self.curve_minima(&mut best, &floors);
+            self.curve_minima(&mut best, &floors, f_low);
             return best;
         }
         // Refine the best local minima of the scan.
@@ -1168,25 +1175,50 @@ impl Search<'_, '_> {
             .then(|| (map.fuel_rate_at(&at, tau) - battery, p_b))
     }
 
-    /// The speeds where the torque line `τ = p + qω` crosses the battery
-    /// level `P_b = level` \[W\], per pair of machine slopes `(g1, g2)`:
-    /// the roots of `g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt) − P_L =
-    /// level` (a root outside its slopes' side is no crossing; it only
-    /// adds a speed to evaluate).
-    fn level_on_segment(&self, (p, q): (f64, f64), level: f64) -> [[Option<f64>; 2]; 4] {
+    /// The speeds in `[s0, s1]` where the torque line `τ = p + qω` crosses
+    /// the battery level `P_b = level` \[W\], to `push`: per stretch
+    /// between the kinks of `P_e1` (`ω = K`, `τ = 0`) and of `P_e2`
+    /// (`K τ = p_pt`), on which the machines' slopes `(g1, g2)` are fixed,
+    /// the roots in it of `g1 (p + qω)(ω − K) + g2 (K (p + qω) − p_pt) −
+    /// P_L = level`.
+    fn level_crossings(
+        &self,
+        (p, q): (f64, f64),
+        (s0, s1): (f64, f64),
+        level: f64,
+        mut push: impl FnMut(f64),
+    ) {
         let (c, mg1, mg2) = (&self.c, self.m.mg1, self.m.mg2);
         let k = c.k;
-        let mut roots = [[None; 2]; 4];
-        let slopes = [mg1.eta_gm, 1.0 / mg1.eta_mm]
-            .into_iter()
-            .flat_map(|g1| [(g1, mg2.eta_gm), (g1, 1.0 / mg2.eta_mm)]);
-        for ((g1, g2), r) in slopes.zip(&mut roots) {
-            let a = g1 * q;
-            let b = g1 * (p - q * k) + g2 * k * q;
-            let c0 = -g1 * p * k + g2 * (k * p - c.p_pt) - c.p_l - level;
-            *r = quadratic_roots(a, b, c0);
+        let mut cuts = [s0, s1, s1, s1, s1];
+        let mut n = 1;
+        let mut kinks = if q != 0.0 {
+            [k, -p / q, (c.p_pt / k - p) / q]
+        } else {
+            [k, f64::NAN, f64::NAN]
+        };
+        kinks.sort_unstable_by(f64::total_cmp);
+        for x in kinks {
+            if x > cuts[n - 1] && x < s1 {
+                cuts[n] = x;
+                n += 1;
+            }
         }
-        roots
+        cuts[n] = s1;
+        for w in cuts[..=n].windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let wm = 0.5 * (a + b);
+            let tm = p + q * wm;
+            let (g1, g2) = (slope(mg1, tm * (wm - k)), slope(mg2, k * tm - c.p_pt));
+            let qa = g1 * q;
+            let qb = g1 * (p - q * k) + g2 * k * q;
+            let qc = -g1 * p * k + g2 * (k * p - c.p_pt) - c.p_l - level;
+            for r in quadratic_roots(qa, qb, qc).into_iter().flatten() {
+                if r >= a && r <= b {
+                    push(r);
+                }
+            }
+        }
     }
 
     /// The speeds where `τ_drag(ω) = t` \[N·m\] (the roots of the drag
@@ -1263,9 +1295,9 @@ impl Search<'_, '_> {
                     push_in(quadratic_roots(q, p - q * k, -p * k - m));
                 }
                 for (&l, _) in levels.iter().zip(&open.levels).filter(|x| *x.1) {
-                    for r in self.level_on_segment((p, q), l) {
-                        push_in(r);
-                    }
+                    self.level_crossings((p, q), (s0, s1), l, |w| {
+                        s.push_point(w, p + q * w);
+                    });
                 }
             }
         }
@@ -1739,18 +1771,22 @@ struct Bilinear {
 /// method, [`Params::curves`]).
 const MAX_BREAKS: usize = 64;
 
-/// Sorted breakpoints of a curve within `[lo, hi]`.
-struct Breaks {
-    w: [f64; MAX_BREAKS],
+/// Most coarse breakpoints of a hyperbola (nine: its ends, the pole and
+/// six kinks and bounds' crossings, [`Search::hyperbola`]).
+const MAX_COARSE: usize = 10;
+
+/// Sorted breakpoints of a curve within `[lo, hi]`, at most `N`.
+struct Breaks<const N: usize = MAX_BREAKS> {
+    w: [f64; N],
     n: usize,
     lo: f64,
     hi: f64,
 }
 
-impl Breaks {
-    fn new(lo: f64, hi: f64) -> Breaks {
+impl<const N: usize> Breaks<N> {
+    fn new(lo: f64, hi: f64) -> Breaks<N> {
         let mut b = Breaks {
-            w: [0.0; MAX_BREAKS],
+            w: [0.0; N],
             n: 2,
             lo,
             hi,
@@ -1761,7 +1797,8 @@ impl Breaks {
 
     fn push(&mut self, w: f64) {
         if w > self.lo && w < self.hi {
-            // Room by the bound on the map's grid lines (`Search::curves`).
+            // Room by the bound on the map's grid lines (`Search::curves`)
+            // or on a hyperbola's coarse breakpoints.
             self.w[self.n] = w;
             self.n += 1;
         }
@@ -1886,7 +1923,8 @@ impl Search<'_, '_> {
     /// (the dragged engine). A stationary point whose modes are its own
     /// and which lies in `Q` is kept as the exact minimum at its speed
     /// ([`Search::best_at`]) when it improves on `best`.
-    fn curve_minima(&self, best: &mut Pt, floors: &CurveFloors) {
+    /// `f_low` is [`Search::fuel_floor`].
+    fn curve_minima(&self, best: &mut Pt, floors: &CurveFloors, f_low: f64) {
         let Some(inv_eta_minus) = self.inv_eta_minus else {
             return;
         };
@@ -1897,7 +1935,6 @@ impl Search<'_, '_> {
         let eta_plus = self.m.battery.eta_plus;
         let sigmas = [eta_plus, inv_eta_minus];
         // J ≥ f_low − λ P_s(P_b) over P_b ∈ [lo, hi].
-        let f_low = self.fuel_floor();
         let j_floor = f_low - (c.lambda * self.p_s(c.lo)).max(c.lambda * self.p_s(c.hi));
         if j_floor >= best.cost {
             return;
@@ -1959,7 +1996,8 @@ impl Search<'_, '_> {
     /// with `P_m`, and not below the band's corners) less `λ P_s(L)`; on
     /// MG1's limit `m` the floor with `P_b = e1(m) + e2(P_m − p_pt − m) −
     /// P_L` exactly.
-    fn curve_floors(&self) -> CurveFloors {
+    /// `f_low` is [`Search::fuel_floor`].
+    fn curve_floors(&self, f_low: f64) -> CurveFloors {
         let Some(inv_eta_minus) = self.inv_eta_minus else {
             return CurveFloors::NONE;
         };
@@ -1971,7 +2009,6 @@ impl Search<'_, '_> {
         } else {
             f64::INFINITY
         };
-        let f_low = self.fuel_floor();
         let levels = [c.lo, c.hi, 0.0].map(|l| {
             let p_m = c.p_pt + m.e_hat_inv(l + c.p_l);
             let sg = if l < 0.0 {
@@ -2080,7 +2117,7 @@ impl Search<'_, '_> {
         let speed_of = |t: f64| (n / t - beta) / alpha;
         let on_mg1 = matches!(kind, Hyperbola::Mg1);
         // Coarse pieces: the pole, the kinks and the bounds' crossings.
-        let mut coarse = Breaks::new(c.wlo, c.whi);
+        let mut coarse = Breaks::<MAX_COARSE>::new(c.wlo, c.whi);
         for t in [c.t2zero, c.tlo, c.thi] {
             coarse.push(speed_of(t));
         }
@@ -2159,7 +2196,7 @@ impl Search<'_, '_> {
                     }
                 }
                 None => {
-                    let mut fine = Breaks::new(cs, ce);
+                    let mut fine: Breaks = Breaks::new(cs, ce);
                     for &w in map.speeds() {
                         fine.push(w);
                     }
@@ -2199,7 +2236,7 @@ impl Search<'_, '_> {
             }
             let q = (tt[seg + 1] - tt[seg]) / (tw[seg + 1] - tw[seg]);
             let p = tt[seg] - q * tw[seg];
-            let mut br = Breaks::new(s0, s1);
+            let mut br: Breaks = Breaks::new(s0, s1);
             for &w in map.speeds() {
                 br.push(w);
             }
@@ -2209,14 +2246,7 @@ impl Search<'_, '_> {
                 }
             }
             br.push(c.k);
-            for w in self
-                .level_on_segment((p, q), 0.0)
-                .into_iter()
-                .flatten()
-                .flatten()
-            {
-                br.push(w);
-            }
+            self.level_crossings((p, q), (s0, s1), 0.0, |w| br.push(w));
             for (ws, we) in br.pieces() {
                 let wm = 0.5 * (ws + we);
                 let tm = p + q * wm;
@@ -2251,7 +2281,7 @@ impl Search<'_, '_> {
     /// where `τ_drag = t` and the kink of `P_s`.
     fn drag_line(&self, t: f64, best: &mut Pt) {
         let (c, map, mg1, mg2) = (&self.c, self.m.map, self.m.mg1, self.m.mg2);
-        let mut br = Breaks::new(c.wlo, c.whi);
+        let mut br: Breaks = Breaks::new(c.wlo, c.whi);
         for &w in map.speeds() {
             br.push(w);
         }
@@ -2838,7 +2868,7 @@ mod tests {
             if n == 0.0 || alpha == 0.0 || (pole > lo && pole < hi) {
                 continue;
             }
-            let mut br = Breaks::new(lo, hi);
+            let mut br: Breaks = Breaks::new(lo, hi);
             for &w in ws {
                 br.push(w);
             }
