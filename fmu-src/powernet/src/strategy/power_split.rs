@@ -2889,6 +2889,56 @@ mod tests {
     }
 
     #[test]
+    fn level_crossings_are_every_crossing_of_the_battery_level() {
+        let f = Fixture::new();
+        let m = f.model();
+        let mut rng = Rng(0x1EE7);
+        let (mut brackets, mut roots) = (0, 0);
+        for _ in 0..400 {
+            let c = random_case(&mut rng);
+            let Some(ctx) = m.context(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda) else {
+                continue;
+            };
+            let s = m.search(&ctx, &Params::DEFAULT);
+            // A segment τ = p + qω of positive torques around ω = K.
+            let (s0, s1) = (ctx.k * rng.range(0.2, 1.0), ctx.k * rng.range(1.0, 3.0));
+            let (t0, t1) = (rng.range(20.0, 200.0), rng.range(20.0, 200.0));
+            let q = (t1 - t0) / (s1 - s0);
+            let p = t0 - q * s0;
+            for level in [c.lo, c.hi, 0.0] {
+                let g = |w: f64| s.p_b(w - ctx.k, p + q * w) - level;
+                let mut found = Vec::new();
+                s.level_crossings((p, q), (s0, s1), level, |w| found.push(w));
+                let scale = 1.0 + level.abs() + c.p_pt.abs() + c.p_l.abs();
+                for &w in &found {
+                    assert!(w >= s0 && w <= s1, "{w} outside [{s0}, {s1}]");
+                    assert!(g(w).abs() <= 1e-6 * scale, "P_b − L = {} at {w}", g(w));
+                }
+                roots += found.len();
+                // Every sign change on a fine sampling holds a crossing.
+                let n = 2000;
+                let at = |i: usize| s0 + (s1 - s0) * i as f64 / n as f64;
+                for i in 0..n {
+                    let (a, b) = (at(i), at(i + 1));
+                    if (g(a) < 0.0) != (g(b) < 0.0) {
+                        brackets += 1;
+                        assert!(
+                            found
+                                .iter()
+                                .any(|&w| w >= a - 1e-9 * b && w <= b + 1e-9 * b),
+                            "no crossing in [{a}, {b}] of {found:?} (level {level}, {c:?})"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            brackets > 100 && roots >= brackets,
+            "{brackets} brackets, {roots} roots"
+        );
+    }
+
+    #[test]
     fn minimize_below_a_cutoff_is_the_minimum_or_none() {
         let f = Fixture::new();
         let m = f.model();
