@@ -1364,6 +1364,12 @@ impl Search<'_, '_> {
         let mut inside = std::mem::take(&mut s.tmax_inside);
         inside.clear();
         inside.extend(tt.iter().map(|&t| below_tau_max(t)));
+        // A line crosses the curve only strictly between its extremes.
+        let (in_lo, in_hi) = inside
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+                (a.min(t), b.max(t))
+            });
         let mut line = |tau: f64| {
             if !(tau >= c.tlo && tau <= c.thi) || tau.abs() <= SMALL || (tau < 0.0 && !drag) {
                 return;
@@ -1384,6 +1390,9 @@ impl Search<'_, '_> {
                 s.push_vertex(k + p1 / tau, tau);
             }
             if tau > 0.0 {
+                if !(tau > in_lo && tau < in_hi) {
+                    return;
+                }
                 for (seg, t) in inside.windows(2).enumerate() {
                     let (t0, t1) = (t[0], t[1]);
                     if (t0 - tau) * (t1 - tau) < 0.0 {
