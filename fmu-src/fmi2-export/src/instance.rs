@@ -211,6 +211,9 @@ pub struct Instance {
     args: InstantiateArgs,
     create: fn(&InstantiateArgs) -> Result<Box<dyn DynModel>, String>,
     model: Box<dyn DynModel>,
+    /// The model's description (`model.info()`, kept: the layer reads it
+    /// on every call).
+    info: &'static ModelInfo,
     /// Communication point \[s\].
     time: f64,
     start_time: f64,
@@ -257,6 +260,7 @@ impl Instance {
                 logger,
                 args,
                 create,
+                info: model.info(),
                 model,
                 time: 0.0,
                 start_time: 0.0,
@@ -273,7 +277,7 @@ impl Instance {
     }
 
     fn info(&self) -> &'static ModelInfo {
-        self.model.info()
+        self.info
     }
 
     /// `Err(Status::Error)` (and a log line naming function and state) when
@@ -405,6 +409,8 @@ impl Instance {
         }
     }
 
+    #[cold]
+    #[inline(never)]
     fn unknown(&self, function: &str, kind: VarKind, vr: u32) -> Status {
         self.fail(&format!(
             "{function}: {vr} is not the value reference of a {} variable of {}",
@@ -413,15 +419,17 @@ impl Instance {
         ))
     }
 
+    #[inline]
     fn lookup(&self, function: &str, kind: VarKind, vr: u32) -> Result<&'static VarInfo, Status> {
-        self.model
-            .index_of(kind, vr)
-            .map(|i| &self.info().variables[i])
-            .ok_or_else(|| self.unknown(function, kind, vr))
+        match self.model.index_of(kind, vr) {
+            Some(i) => Ok(&self.info.variables[i]),
+            None => Err(self.unknown(function, kind, vr)),
+        }
     }
 
     /// May the host set `v` now? (FMI 2.0 section 4.2.4 and the rules on
     /// causality and variability.)
+    #[inline]
     fn settable(&self, function: &str, v: &VarInfo) -> Result<(), Status> {
         let ok = match self.state {
             FmiState::Instantiated | FmiState::InitializationMode => {
@@ -436,8 +444,16 @@ impl Instance {
             _ => false,
         };
         if ok {
-            return Ok(());
+            Ok(())
+        } else {
+            Err(self.refuse_set(function, v))
         }
+    }
+
+    /// Why `v` cannot be set now, logged ([`Instance::settable`]).
+    #[cold]
+    #[inline(never)]
+    fn refuse_set(&self, function: &str, v: &VarInfo) -> Status {
         let what = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Fixed) => {
                 "a fixed parameter, settable only before fmi2ExitInitializationMode"
@@ -448,13 +464,14 @@ impl Instance {
             (Causality::Local, _) => "a local variable",
             (Causality::Input, _) => "an input",
         };
-        Err(self.fail(&format!(
+        self.fail(&format!(
             "{function}: cannot set `{}` in state {}: it is {what}",
             v.name,
             state_name(self.state)
-        )))
+        ))
     }
 
+    #[inline]
     fn check_range(&self, function: &str, v: &VarInfo, x: f64) -> Result<(), Status> {
         // Inputs are the model's to clamp and count; parameters are refused.
         if v.causality != Causality::Parameter {
@@ -463,15 +480,23 @@ impl Instance {
         let low = v.min.is_some_and(|lo| x < lo);
         let high = v.max.is_some_and(|hi| x > hi);
         if x.is_nan() || low || high {
-            let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
-            return Err(self.fail(&format!(
-                "{function}: {x}{unit} is not a valid value of `{}` (range [{}, {}])",
-                v.name,
-                v.min.map_or("-inf".into(), |m| m.to_string()),
-                v.max.map_or("+inf".into(), |m| m.to_string()),
-            )));
+            return Err(self.refuse_value(function, v, x));
         }
         Ok(())
+    }
+
+    /// Why `x` is no value of the parameter `v`, logged
+    /// ([`Instance::check_range`]).
+    #[cold]
+    #[inline(never)]
+    fn refuse_value(&self, function: &str, v: &VarInfo, x: f64) -> Status {
+        let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        self.fail(&format!(
+            "{function}: {x}{unit} is not a valid value of `{}` (range [{}, {}])",
+            v.name,
+            v.min.map_or("-inf".into(), |m| m.to_string()),
+            v.max.map_or("+inf".into(), |m| m.to_string()),
+        ))
     }
 
     /// Brings direct-feedthrough outputs up to date before the host reads.
