@@ -54,7 +54,8 @@
 //!    `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`, `τ_max(ω)`,
 //!    `τ_drag(ω)`, and of those curves with each other (`P_em1` limit ∩
 //!    battery level in closed form, `P_em1` limit or battery level ∩
-//!    `τ_max` by the quadratics per segment of the max-torque curve, ∩
+//!    `τ_max` by the quadratics per segment of the max-torque curve (for a
+//!    level, per stretch between the machines' kinks with its slopes), ∩
 //!    `τ_drag` by bisection between 24 uniform speeds), and the max-torque
 //!    curve's kinks; a vertex on `τ_max` or `τ_drag` is taken on the
 //!    limit as the search bounds it (10⁻⁹ inside); a vertex whose `J` (in
