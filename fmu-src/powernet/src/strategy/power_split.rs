@@ -2476,6 +2476,31 @@ mod tests {
         lambda: f64,
     }
 
+    impl Case {
+        /// The search's constants of this case (none where `Q` is empty).
+        fn context(&self, m: &PowerSplitModel) -> Option<Ctx> {
+            m.context(
+                self.p_pt,
+                self.omega_r,
+                self.p_l,
+                self.lo,
+                self.hi,
+                self.lambda,
+            )
+        }
+    }
+
+    /// `n` random cases ([`random_case`]) with their search constants,
+    /// those with an empty `Q` left out.
+    fn random_contexts(m: &PowerSplitModel, rng: &mut Rng, n: usize) -> Vec<(Case, Ctx)> {
+        (0..n)
+            .filter_map(|_| {
+                let c = random_case(rng);
+                c.context(m).map(|ctx| (c, ctx))
+            })
+            .collect()
+    }
+
     /// Traction and braking (powertrain share 0.6·P_d), 5..50 m/s,
     /// λ ∈ \[2·10⁻⁵, 2·10⁻⁴\] g/J, loose and tight battery bounds.
     fn random_case(rng: &mut Rng) -> Case {
@@ -2766,7 +2791,7 @@ mod tests {
         let (mut n, mut worse, mut worst) = (0, 0, 0.0_f64);
         for _ in 0..16_000 {
             let cs = random_case(&mut rng);
-            let Some(c) = m.context(cs.p_pt, cs.omega_r, cs.p_l, cs.lo, cs.hi, cs.lambda) else {
+            let Some(c) = cs.context(&m) else {
                 continue;
             };
             let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
@@ -2800,7 +2825,7 @@ mod tests {
         let (mut worst, mut n) = (f64::NEG_INFINITY, 0);
         for _ in 0..400 {
             let cs = random_case(&mut rng);
-            let Some(c) = m.context(cs.p_pt, cs.omega_r, cs.p_l, cs.lo, cs.hi, cs.lambda) else {
+            let Some(c) = cs.context(&m) else {
                 assert!(min(&m, &cs).is_none());
                 continue;
             };
@@ -2828,11 +2853,7 @@ mod tests {
         let m = f.model();
         let mut rng = Rng(0x20F1);
         let (mut n, mut near) = (0, 0);
-        for _ in 0..1000 {
-            let c = random_case(&mut rng);
-            let Some(ctx) = m.context(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda) else {
-                continue;
-            };
+        for (c, ctx) in random_contexts(&m, &mut rng, 1000) {
             let s = m.search(&ctx, &Params::DEFAULT);
             for (i, &w) in m.map.speeds().iter().enumerate() {
                 if w < ctx.wlo || w > ctx.whi {
@@ -2904,11 +2925,7 @@ mod tests {
         let m = f.model();
         let mut rng = Rng(0x1EE7);
         let (mut brackets, mut roots) = (0, 0);
-        for _ in 0..400 {
-            let c = random_case(&mut rng);
-            let Some(ctx) = m.context(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda) else {
-                continue;
-            };
+        for (c, ctx) in random_contexts(&m, &mut rng, 400) {
             let s = m.search(&ctx, &Params::DEFAULT);
             // A segment τ = p + qω of positive torques around ω = K.
             let (s0, s1) = (ctx.k * rng.range(0.2, 1.0), ctx.k * rng.range(1.0, 3.0));
