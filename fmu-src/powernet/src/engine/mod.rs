@@ -524,9 +524,7 @@ impl EngineMap {
             floor: FuelFloor::default(),
             row_floors: Vec::new(),
         };
-        (map.p_max, map.omega_p_max) = map.compute_p_max();
-        map.floor = map.compute_floor();
-        map.row_floors = map.compute_row_floors();
+        map.derive();
         Ok(map)
     }
 
@@ -560,9 +558,7 @@ impl EngineMap {
             torque_scale: self.torque_scale * s,
             ..self.clone()
         };
-        (map.p_max, map.omega_p_max) = map.compute_p_max();
-        map.floor = map.compute_floor();
-        map.row_floors = map.compute_row_floors();
+        map.derive();
         Ok(map)
     }
 
@@ -736,20 +732,38 @@ impl EngineMap {
         self.row_floors.get(i)
     }
 
+    /// What the map's tables give: the rated power and its speed, the
+    /// fuel floors.
+    fn derive(&mut self) {
+        (self.p_max, self.omega_p_max) = self.compute_p_max();
+        self.floor = self.compute_floor();
+        self.row_floors = self.compute_row_floors();
+    }
+
+    /// The torques of the floors' points: the grid's below the highest
+    /// max torque, and that one (where [`EngineMap::fuel_rate`]
+    /// extrapolates).
+    fn floor_torques(&self) -> Vec<f64> {
+        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let mut torques: Vec<f64> = self
+            .torques
+            .iter()
+            .copied()
+            .filter(|&t| t < t_top)
+            .collect();
+        torques.push(t_top);
+        torques
+    }
+
     /// [`EngineMap::row_floor`] of every grid speed.
     fn compute_row_floors(&self) -> Vec<RowFloor> {
-        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
+        let torques = self.floor_torques();
         self.speeds
             .iter()
             .map(|&w| {
                 let a = self.at_speed(w);
                 let mut pts = vec![(a.tau_drag, 0.0)];
-                let below = self.torques.iter().copied().filter(|&t| t < t_top);
-                pts.extend(
-                    below
-                        .chain([t_top])
-                        .map(|t| (t, self.bilinear(a.i, a.u, t))),
-                );
+                pts.extend(torques.iter().map(|&t| (t, self.bilinear(a.i, a.u, t))));
                 RowFloor {
                     hull: lower_hull(pts),
                     tau_drag: a.tau_drag,
@@ -762,14 +776,7 @@ impl EngineMap {
     /// [`EngineMap::fuel_floor`].
     fn compute_floor(&self) -> FuelFloor {
         let (lo, hi) = (self.omega_idle, self.omega_max);
-        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
-        let mut torques: Vec<f64> = self
-            .torques
-            .iter()
-            .copied()
-            .filter(|&t| t < t_top)
-            .collect();
-        torques.push(t_top);
+        let torques = self.floor_torques();
         let inner = self.speeds.iter().copied().filter(|&w| w > lo && w < hi);
         let (mut fuelled, mut dragged) = (Vec::new(), Vec::new());
         for w in std::iter::once(lo).chain(inner).chain([hi]) {
