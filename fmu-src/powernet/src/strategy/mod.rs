@@ -28,7 +28,7 @@
 //!   (3.69)–(3.79);
 //! * series/parallel HEV: the minimisation (3.102)–(3.103) of
 //!   [`power_split`], skipped where engine-off costs less than its floor
-//!   over the feasible set (`Controller::off_beats_floor`), with the decision
+//!   over the feasible set (`Controller::off_screen`), with the decision
 //!   of the full search;
 //! * conventional (PSM): the alternator outputs of its table, zero battery
 //!   power and the limits (6.36)–(6.42).
@@ -321,6 +321,22 @@ pub struct Controller {
     /// The candidates of the step being decided (a buffer kept between
     /// steps; no state).
     candidates: Vec<Setpoints>,
+}
+
+/// The S/P-HEV's engine-off candidate of a step against the engine-on
+/// search ([`Controller::off_screen`]).
+#[derive(Clone, Copy, Debug)]
+struct OffScreen {
+    /// The plant's report of engine-off.
+    report: StepReport,
+    /// Whether engine-off costs less than the floor of `J` over `Q`
+    /// ([`power_split::PowerSplitModel::cost_floor`]) and so beats every
+    /// engine-on point: the search is skipped.
+    beats_floor: bool,
+    /// The cost \[g/s\] below which an engine-on point is of use
+    /// (engine-off's with a tie's margin of 10⁻⁹, relative; +∞ where the
+    /// plant applies another load than the search assumes).
+    cutoff: f64,
 }
 
 /// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
@@ -734,24 +750,17 @@ impl Controller {
                     // baseline's point, which lies in Q) where it can beat
                     // engine-off: none where engine-off beats every point
                     // of Q, else the search prunes against engine-off's cost.
-                    let c_off = if engine_off_allowed && self.screen {
+                    let screen = if engine_off_allowed && self.screen {
                         let sp = off(0.0, regen);
-                        self.off_cost(d, &sp, lambda).map(|(c, r)| {
-                            *evaluated = Some((sp, r));
-                            c
-                        })
+                        self.off_screen(d, &model, (p_pt, hi), &sp, lambda)
+                            .inspect(|o| {
+                                *evaluated = Some((sp, o.report));
+                            })
                     } else {
                         None
                     };
-                    // The load the plant applies with these setpoints; the
-                    // search's J is the plant's where it is the load the
-                    // search assumes.
-                    let p_l_plant = self.model.load_power(p_l, &mut 0);
-                    let skip = c_off.is_some_and(|c| {
-                        self.off_beats_floor(c, &model, (p_pt, p_l_plant, hi), lambda)
-                    });
-                    let same_load = p_l_plant == p_l;
-                    let cutoff = c_off.filter(|_| same_load).unwrap_or(f64::INFINITY);
+                    let skip = screen.is_some_and(|o| o.beats_floor);
+                    let cutoff = screen.map_or(f64::INFINITY, |o| o.cutoff);
                     if !skip {
                         if let Some(c) =
                             model.minimize_below(p_pt, w_r, p_l, lo, hi, lambda, cutoff)
@@ -781,35 +790,36 @@ impl Controller {
         }
     }
 
-    /// The cost \[g/s\] of the S/P-HEV's engine-off candidate `off` with a
-    /// tie's margin (10⁻⁹, relative), against which an engine-on point is of
-    /// use only if its `J` is lower, and the plant's report of it: `None`
-    /// where the wear or the start charge, which only add to an engine-on
-    /// cost, are negative, or where an engine-on point that leaves demand
-    /// unmet (`UNMET_COST` per W) could cost less than the floor
-    /// (λ/(η_mm η⁻) ≤ 2λ per W of demand).
-    fn off_cost(&self, d: &StepDemand, off: &Setpoints, lambda: f64) -> Option<(f64, StepReport)> {
+    /// The S/P-HEV's engine-off candidate `off` against the engine-on search
+    /// ([`OffScreen`]) for the step's demand `d`, powertrain share and
+    /// battery bound `(p_pt, p_b_hi)` \[W\]: `None` where the wear or the
+    /// start charge, which only add to an engine-on cost, are negative, or
+    /// where an engine-on point that leaves demand unmet (`UNMET_COST` per
+    /// W) could cost less than the floor (λ/(η_mm η⁻) ≤ 2λ per W of demand).
+    fn off_screen(
+        &self,
+        d: &StepDemand,
+        model: &power_split::PowerSplitModel,
+        (p_pt, p_b_hi): (f64, f64),
+        off: &Setpoints,
+        lambda: f64,
+    ) -> Option<OffScreen> {
         if !(self.mu >= 0.0 && self.start_penalty >= 0.0 && 2.0 * lambda < UNMET_COST) {
             return None;
         }
-        let r = self.model.evaluate(d, off);
-        let c_off = self.cost(&r, lambda);
-        Some((c_off + 1e-9 * c_off.abs(), r))
-    }
-
-    /// Whether engine-off at cost `c_off` \[g/s\] ([`Controller::off_cost`])
-    /// beats every engine-on point: it is below the floor of `J` over `Q`
-    /// ([`power_split::PowerSplitModel::cost_floor`] for the step's
-    /// `(p_pt, p_l, p_b_hi)` \[W\], `p_l` the load the plant applies). The
-    /// engine-on search is skipped then.
-    fn off_beats_floor(
-        &self,
-        c_off: f64,
-        model: &power_split::PowerSplitModel,
-        (p_pt, p_l, p_b_hi): (f64, f64, f64),
-        lambda: f64,
-    ) -> bool {
-        c_off < model.cost_floor(p_pt, p_l, p_b_hi, lambda)
+        let report = self.model.evaluate(d, off);
+        let c = self.cost(&report, lambda);
+        // An engine-on point is of use only if its J is lower by a tie's
+        // margin.
+        let c_off = c + 1e-9 * c.abs();
+        // The load the plant applies with these setpoints; the search's J
+        // is the plant's where it is the load the search assumes.
+        let p_l = self.model.load_power(off.p_l, &mut 0);
+        Some(OffScreen {
+            report,
+            beats_floor: c_off < model.cost_floor(p_pt, p_l, p_b_hi, lambda),
+            cutoff: if p_l == off.p_l { c_off } else { f64::INFINITY },
+        })
     }
 
     /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
@@ -1022,10 +1032,9 @@ mod tests {
                     p_em2: regen,
                     p_l: m.p_l,
                 };
-                skipped += c.off_cost(&d, &off, lambda).is_some_and(|(o, _)| {
-                    let p_l = c.model.load_power(m.p_l, &mut 0);
-                    c.off_beats_floor(o, &model, (p_pt, p_l, hi), lambda)
-                }) as usize;
+                skipped += c
+                    .off_screen(&d, &model, (p_pt, hi), &off, lambda)
+                    .is_some_and(|o| o.beats_floor) as usize;
             }
         }
         (kinds, skipped)
