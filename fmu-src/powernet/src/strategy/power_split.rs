@@ -1842,29 +1842,21 @@ struct GridCrossings<'m> {
 }
 
 impl<'m> GridCrossings<'m> {
-    /// `None` where the torques' crossings are not monotone in the torque
-    /// (a map with torques `≤ 0` after its first).
-    fn new(
-        map: &'m EngineMap,
-        (n, alpha, beta): (f64, f64, f64),
-        (lo, hi): (f64, f64),
-    ) -> Option<Self> {
-        let torques = map
-            .torques()
-            .get(1..)
-            .filter(|t| t.first().is_some_and(|&t| t > 0.0))?;
+    /// The crossings are monotone in the torque: the map's torques after
+    /// its first (`τ_0 = 0`) are positive, where `ω(τ)` is monotone.
+    fn new(map: &'m EngineMap, (n, alpha, beta): (f64, f64, f64), (lo, hi): (f64, f64)) -> Self {
         let speeds = map.speeds();
-        Some(GridCrossings {
+        GridCrossings {
             speeds,
             a: speeds.partition_point(|&w| w <= lo),
-            torques,
+            torques: &map.torques()[1..],
             k: 0,
             // ω(τ) = (n/τ − β)/α for τ > 0.
             falling: n / alpha > 0.0,
             curve: (n, alpha, beta),
             lo,
             hi,
-        })
+        }
     }
 
     /// The speed of the `k`-th torque crossing in order.
@@ -2174,7 +2166,12 @@ impl Search<'_, '_> {
             // The fine pieces between the map's grid lines, in order; the
             // cell is followed from piece to piece.
             let (mut i, mut j) = (0, 0);
-            let mut fine_piece = |(ws, we): (f64, f64)| {
+            let mut ws = cs;
+            for we in GridCrossings::new(map, (n, alpha, beta), (cs, ce)).chain([ce]) {
+                if we <= ws {
+                    ws = we;
+                    continue;
+                }
                 let wm = 0.5 * (ws + we);
                 let tm = tau_of(wm);
                 if tm >= 0.0 {
@@ -2194,27 +2191,7 @@ impl Search<'_, '_> {
                 } else {
                     self.numeric(tau_of, (ws, we), md, best);
                 }
-            };
-            match GridCrossings::new(map, (n, alpha, beta), (cs, ce)) {
-                Some(crossings) => {
-                    let mut prev = cs;
-                    for w in crossings.chain([ce]) {
-                        if w > prev {
-                            fine_piece((prev, w));
-                        }
-                        prev = w;
-                    }
-                }
-                None => {
-                    let mut fine: Breaks = Breaks::new(cs, ce);
-                    for &w in map.speeds() {
-                        fine.push(w);
-                    }
-                    for &t in &map.torques()[1..] {
-                        fine.push(speed_of(t));
-                    }
-                    fine.pieces().for_each(&mut fine_piece);
-                }
+                ws = we;
             }
         }
     }
@@ -2910,7 +2887,7 @@ mod tests {
             let sorted = &mut br.w[..n_br];
             sorted.sort_unstable_by(f64::total_cmp);
             let merged: Vec<f64> = std::iter::once(lo)
-                .chain(GridCrossings::new(&f.map, (n, alpha, beta), (lo, hi)).unwrap())
+                .chain(GridCrossings::new(&f.map, (n, alpha, beta), (lo, hi)))
                 .chain([hi])
                 .collect();
             assert_eq!(merged, sorted, "n {n} α {alpha} β {beta} on ({lo}, {hi})");
