@@ -460,6 +460,11 @@ macro_rules! plant_fmu {
                 v.P_L = m.p_l;
                 v.SOE = m.soe;
                 v.distance = m.distance;
+            }
+
+            /// The totals up to now: energy, fuel, clamps and the ledger
+            /// (they change only with a step).
+            fn write_totals(&self, v: &mut $vars) {
                 if let Some(p) = &self.core.plant {
                     let l = &p.ledger;
                     v.E_s = p.e_s;
@@ -534,6 +539,7 @@ macro_rules! plant_fmu {
                 self.core
                     .initialize(vehicle, &inputs, &v.cycle_file, h, ctx)?;
                 self.write_measurements(v, ctx.time);
+                self.write_totals(v);
                 Ok(())
             }
 
@@ -542,7 +548,8 @@ macro_rules! plant_fmu {
                 v: &mut $vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::ModelError> {
-                // External inputs feed the measurements directly.
+                // External inputs feed the measurements directly (the
+                // totals stay those of the last step).
                 self.write_measurements(v, ctx.time);
                 Ok(())
             }
@@ -558,6 +565,7 @@ macro_rules! plant_fmu {
                 let r = self.core.step(t, h, &inputs, ctx)?;
                 Self::write_step(v, &r);
                 self.write_measurements(v, t + h);
+                self.write_totals(v);
                 Ok(())
             }
 
