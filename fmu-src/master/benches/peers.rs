@@ -48,6 +48,9 @@ fn in_process(class: VehicleClass) -> (f64, f64) {
     (t_ctl / n as f64 * 1e6, t_plant / n as f64 * 1e6)
 }
 
+/// Turns of ours and a peer's runs (FASTSim, fmpy), the best of each kept.
+const TURNS: usize = 5;
+
 /// µs per communication step of the S/P-HEV system through fmu-master on
 /// `cycle` (CycleKind) over `stop` s with step `h`; best of `reps`.
 fn master(ssp: &Ssp, cycle: i32, stop: f64, h: f64, reps: usize) -> (f64, f64) {
@@ -164,11 +167,12 @@ fn main() {
         "NEDC, h = 0.01 s", h001, fuel001
     );
     // Ours and FASTSim's in turns, best of each: a slow spell of the
-    // machine does not fall on one side only.
+    // machine does not fall on one side only (ours takes milliseconds, so
+    // five runs a turn).
     let (mut udds, mut fuel_udds) = (f64::INFINITY, 0.0);
     let mut peer: Option<(f64, usize)> = None;
-    for _ in 0..3 {
-        let (u, f) = master(&ssp, 4, 1369.0, 1.0, 2);
+    for _ in 0..TURNS {
+        let (u, f) = master(&ssp, 4, 1369.0, 1.0, 5);
         (udds, fuel_udds) = (udds.min(u), f);
         if let Some((fs, n)) = fastsim() {
             peer = Some((peer.map_or(fs, |(b, _)| b.min(fs)), n));
@@ -193,8 +197,8 @@ fn main() {
     }
     // fmpy and fmu-master in turns, best of each (as for FASTSim).
     let (mut inside, mut fmpy) = (h1, None::<f64>);
-    for _ in 0..3 {
-        inside = inside.min(master(&ssp, 1, 1180.0, 1.0, 1).0);
+    for _ in 0..TURNS {
+        inside = inside.min(master(&ssp, 1, 1180.0, 1.0, 5).0);
         if let Some(us) = fmpy_us() {
             fmpy = Some(fmpy.map_or(us, |b| b.min(us)));
         }
