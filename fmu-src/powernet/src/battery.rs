@@ -102,6 +102,13 @@ impl Battery {
         }
     }
 
+    /// The monotone limit of `β` \[1/W\]: the largest `β` for which the
+    /// whole allowed discharge range down to `P_b,min` lies on the monotone
+    /// branch of (2.15), `β_max = η⁻²/(4|P_b,min|)` (`+∞` for `P_b,min = 0`).
+    pub fn beta_max(&self) -> f64 {
+        self.eta_minus * self.eta_minus / (4.0 * -self.p_b_min)
+    }
+
     /// Internal power `P_s` \[W\] for terminal power `p_b` \[W\]: the exact
     /// inverse of (2.15) on its monotone branch `P_s ≥ P_s,min`.
     ///
@@ -206,15 +213,18 @@ impl Battery {
                 self.soe_min, self.soe_max
             ));
         }
-        if self.beta > 0.0 {
+        // The monotone limit, with a rounding's margin so that β set to
+        // `beta_max()` itself passes.
+        if self.beta > self.beta_max() * (1.0 + 1e-12) {
             let floor = -self.eta_minus * self.eta_minus / (4.0 * self.beta);
-            if self.p_b_min < floor {
-                return Err(format!(
-                    "battery: p_b_min = {} W is below -eta_minus^2/(4 beta) = {floor} W, \
-                     where the loss model (2.15) stops being monotone",
-                    self.p_b_min
-                ));
-            }
+            return Err(format!(
+                "battery: p_b_min = {} W is below -eta_minus^2/(4 beta) = {floor} W, \
+                 where the loss model (2.15) stops being monotone \
+                 (with eta_minus = {} and p_b_min, beta may be at most {} 1/W)",
+                self.p_b_min,
+                self.eta_minus,
+                self.beta_max()
+            ));
         }
         Ok(())
     }

@@ -284,7 +284,11 @@ impl Plant {
         let b = &self.vehicle.battery;
         let p_s_lo = (b.soe_min * b.e_cap - self.e_s) / h;
         let p_s_hi = (b.soe_max * b.e_cap - self.e_s) / h;
-        let lo = b.p_b_min.max(b.p_b_of_p_s(p_s_lo.min(0.0)));
+        // On the monotone branch of (2.15) only: below it P_b(P_s) rises
+        // again, and an SOE bound far away would read as a charging bound.
+        let lo = b
+            .p_b_min
+            .max(b.p_b_of_p_s(p_s_lo.min(0.0).max(b.p_s_min_monotone())));
         let hi = b.p_b_max.min(b.p_b_of_p_s(p_s_hi.max(0.0)));
         (lo.min(hi), hi)
     }

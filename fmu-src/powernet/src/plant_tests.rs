@@ -221,3 +221,60 @@ fn an_empty_battery_leaves_demand_unmet_but_counted() {
         assert_eq!(l.m_fuel, 0.0);
     }
 }
+
+/// With quadratic losses (2.15) the battery's bounds over a step stay on the
+/// monotone branch: far from its SOE limits the bounds are the power limits
+/// (an SOE bound beyond the branch's vertex once read as a charging bound
+/// and forced every step to charge), near them the bound stores exactly
+/// what is left, and baseline setpoints leave no more of the NEDC's demand
+/// unmet at any β up to the monotone limit than at β = 0 (none but the
+/// S/P-HEV's).
+#[test]
+fn battery_bounds_with_quadratic_losses_stay_on_the_monotone_branch() {
+    for class in VehicleClass::ALL {
+        let v0 = Vehicle::builtin(class, &data()).unwrap();
+        let limit = v0.battery.beta_max();
+        let mut unmet_at_0 = None;
+        for beta in [0.0, 1e-7, 1e-6, 5e-6, limit] {
+            if beta > limit {
+                continue;
+            }
+            let mut v = v0.clone();
+            v.battery.beta = beta;
+            let mut p = Plant::new(v.clone(), &data()).unwrap();
+            let b = &v.battery;
+            for h in [0.1, 1.0, 10.0] {
+                let (lo, hi) = p.battery_bounds(h);
+                let near = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs();
+                assert!(
+                    near(lo, b.p_b_min) && hi == b.p_b_max,
+                    "{class:?} β {beta} h {h}: ({lo}, {hi})"
+                );
+            }
+            // Near the bottom: the lower bound discharges exactly to SOE_min.
+            p.e_s = (b.soe_min + 1e-3) * b.e_cap;
+            let (lo, _) = p.battery_bounds(1.0);
+            let stored = b.p_s_of_p_b(lo);
+            let want = -1e-3 * b.e_cap;
+            assert!(
+                lo == b.p_b_min || (stored - want).abs() <= 1e-9 * want.abs(),
+                "{class:?} β {beta}: P_s {stored} for {want}"
+            );
+            let p = run(
+                Plant::new(v.clone(), &data()).unwrap(),
+                &cycle(BuiltinCycle::Nedc),
+                1.0,
+                baseline,
+            );
+            // (The S/P-HEV's zero-power setpoints of `baseline` leave some
+            // demand unmet at β = 0 already: no more with losses.)
+            let unmet = p.ledger.e_unmet;
+            let unmet_0 = *unmet_at_0.get_or_insert(unmet);
+            assert!(
+                unmet <= unmet_0 + 1e3,
+                "{class:?} β {beta}: {unmet} J unmet"
+            );
+            assert!(p.ledger.relative_residual() < 1e-9, "{class:?} β {beta}");
+        }
+    }
+}
