@@ -143,6 +143,31 @@ impl Battery {
         }
     }
 
+    /// The internal power `P_s` \[W\] on the monotone branch at which the
+    /// slope of (2.15) is `dP_b/dP_s = d` \[-\]: `(d − 1/η⁺)/(2β)` where that
+    /// is ≥ 0 (charging), else `(d − η⁻)/(2β)` where that is < 0 and not
+    /// below `P_s,min` (discharging); `None` for `β = 0` (a piecewise-linear
+    /// battery has no such point) or a slope the model does not reach
+    /// (between `η⁻` and `1/η⁺` only the kink at `P_s = 0` has it).
+    ///
+    /// Where a cost is `a·x − λ·P_s(P_b(x))` with `P_b` linear in `x` of slope
+    /// `b`, its stationary point has `dP_b/dP_s = λ·b/a`: the one interior
+    /// minimum of a piece on which the rest is linear.
+    pub fn p_s_at_slope(&self, d: f64) -> Option<f64> {
+        if !(self.beta > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let charge = (d - 1.0 / self.eta_plus) / (2.0 * self.beta);
+        let discharge = (d - self.eta_minus) / (2.0 * self.beta);
+        if charge >= 0.0 {
+            Some(charge)
+        } else if discharge < 0.0 && discharge >= self.p_s_min_monotone() {
+            Some(discharge)
+        } else {
+            None
+        }
+    }
+
     /// Power lost in the battery `P_b − P_s` \[W\] at internal power `p_s`
     /// \[W\]; ≥ 0 for valid parameters. NaN counts as 0.
     pub fn loss(&self, p_s: f64) -> f64 {
@@ -351,6 +376,22 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_point_of_a_given_slope() {
+        let b = quadratic();
+        let slope = |x: f64| (b.p_b_of_p_s(x + 1e-3) - b.p_b_of_p_s(x - 1e-3)) / 2e-3;
+        for x in [-4000.0, -100.0, 50.0, 9000.0] {
+            let d = slope(x);
+            let got = b.p_s_at_slope(d).unwrap();
+            assert!((got - x).abs() < 1e-6 * x.abs(), "{x}: {got}");
+        }
+        // Inside the kink, below the branch, and without quadratic losses: none.
+        assert_eq!(b.p_s_at_slope(0.5 * (0.93 + 1.0 / 0.95)), None);
+        assert_eq!(b.p_s_at_slope(-1.0), None);
+        assert_eq!(linear().p_s_at_slope(1.0), None);
+        assert_eq!(b.p_s_at_slope(f64::NAN), None);
     }
 
     #[test]

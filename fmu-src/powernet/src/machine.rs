@@ -592,6 +592,14 @@ impl Alternator {
         crate::largest_feasible(0.0, hi, |m| self.p_g(m, omega_engine) - p_g)
     }
 
+    /// The table's column powers `j·ΔP_e` \[W\] below `p_e_hi` \[W\]
+    /// (from 0): where [`Alternator::p_g`] has its kinks at a fixed speed.
+    pub fn columns_below(&self, p_e_hi: f64) -> impl Iterator<Item = f64> + '_ {
+        (0..MAP_POWERS)
+            .map(|j| j as f64 * self.d_p)
+            .take_while(move |&p| p < p_e_hi)
+    }
+
     /// Maximum electric output `P_e,max` \[W\] at engine speed `omega_engine`
     /// \[rad/s\]: linear in the table; 0 below cut-in. Speed handling as in
     /// [`Alternator::p_g`].

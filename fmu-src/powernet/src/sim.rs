@@ -35,6 +35,8 @@ pub struct RunResult {
     pub engine_starts: usize,
     /// Electric load energy delivered \[J\].
     pub e_loads: f64,
+    /// Setpoints and limits the plant clamped ([`Plant::clamp_count`]).
+    pub clamps: u64,
 }
 
 /// Runs `controller` on `plant` over `cycle` with step `h` \[s\] and a fixed
@@ -195,6 +197,7 @@ impl RunResult {
         self.e_unmet = l.e_unmet;
         self.e_loads = l.e_loads;
         self.ledger_residual = l.relative_residual();
+        self.clamps = plant.clamp_count;
     }
 
     /// Steps spent in `mode`.

@@ -13,28 +13,42 @@
 //! ```
 //!
 //! with the engine on (S = 1: modes BL, MA, C, PSM) against the engine-off
-//! modes (S = 0: MO, R) (3.53), (3.78), (3.113). The candidates of each class
-//! are the breakpoints of `J`, which is piecewise linear in the setpoint at a
-//! given operating point (bilinear maps, piecewise-linear machine and
-//! battery losses), so the minimum over them is exact:
+//! modes (S = 0: MO, R) (3.53), (3.78), (3.113). With the battery's linear
+//! losses (β = 0) `J` is piecewise linear in the setpoint at a given
+//! operating point (bilinear maps, piecewise-linear machine and battery
+//! losses), and the candidates of each class are its breakpoints, so the
+//! minimum over them is exact:
 //!
-//! * series HEV: every power of the tabulated e-line (the engine runs on it)
-//!   and the power of zero battery power (3.43)–(3.54); the plant evaluates
-//!   the few that can hold the minimum (`Controller::series_powers`: `J` of
-//!   a table power is known exactly until a battery bound clamps), with the
-//!   decision of all of them;
+//! * series HEV: every power of the tabulated e-line (the engine runs on it),
+//!   the power of zero battery power (3.43)–(3.54) and the powers where the
+//!   battery power reaches a bound or zero; the plant evaluates the few that
+//!   can hold the minimum (`Controller::series_powers`: `J` of a table power
+//!   is known exactly until a battery bound clamps), with the decision of
+//!   all of them;
 //! * parallel HEV: the ISG powers that put the engine torque on a torque
-//!   line of the map, zero ISG power, zero battery power and the limits
-//!   (3.69)–(3.79);
+//!   line of the map or on its limits, zero ISG power, zero battery power,
+//!   the battery's bounds and the ISG's limits (3.69)–(3.79);
 //! * series/parallel HEV: the minimisation (3.102)–(3.103) of
 //!   [`power_split`], skipped where engine-off costs less than its floor
 //!   over the feasible set (`Controller::off_screen`), with the decision
 //!   of the full search;
-//! * conventional (PSM): the alternator outputs of its table, zero battery
-//!   power and the limits (6.36)–(6.42).
+//! * conventional (PSM): the alternator outputs at the columns of its table,
+//!   at its output limit, at zero battery power and at the battery's
+//!   bounds, and those that put the engine torque on a torque line of the
+//!   map or on its limits (6.36)–(6.42).
 //!
-//! Ties go to the lowest battery activity. λ is given (ECMS) or estimated by
-//! a PI controller on the state of energy (3.55), [`PiTuning`].
+//! With quadratic losses (2.15), β > 0, `J` is convex between those
+//! breakpoints and its minimum may lie inside a piece: the stationary point
+//! on each piece that can beat the best breakpoint is evaluated too
+//! (`Controller::stationary_points`; the S/P-HEV's search has its own).
+//!
+//! Drivability first: a candidate that delivers more of the demand (traction
+//! and loads) wins over any that delivers less, whatever their costs; among
+//! those that deliver as much, the least `J` wins, ties to the lowest battery
+//! activity. The setpoints sent are the ones the control model applied, so
+//! that with plant and controller sharing their parameters the plant has
+//! nothing to clamp. λ is given (ECMS) or estimated by a PI controller on
+//! the state of energy (3.55), [`PiTuning`].
 
 pub mod power_split;
 
@@ -321,6 +335,41 @@ pub struct Controller {
     /// The candidates of the step being decided (a buffer kept between
     /// steps; no state).
     candidates: Vec<Setpoints>,
+    /// The candidates evaluated (a buffer as `candidates`).
+    evals: Vec<Evaluated>,
+}
+
+/// A candidate with the control model's report of it and its cost `J`
+/// \[g/s\].
+#[derive(Clone, Copy, Debug)]
+struct Evaluated {
+    sp: Setpoints,
+    r: StepReport,
+    cost: f64,
+}
+
+/// Unmet power \[W\] below which two candidates count as delivering the
+/// same: the rounding of the plant's clamps.
+const UNMET_TIE: f64 = 1e-6;
+
+impl Evaluated {
+    /// Drivability first: whether `self` leaves less demand (traction and
+    /// load) unmet than `other` (beyond [`UNMET_TIE`]), or as much at a
+    /// lower cost (ties to the lower battery activity, [`preferred`]).
+    fn beats(&self, other: &Evaluated) -> bool {
+        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
+        let (a, b) = (short(self), short(other));
+        if a < b - UNMET_TIE {
+            return true;
+        }
+        if a > b + UNMET_TIE {
+            return false;
+        }
+        preferred(
+            (self.cost, self.r.flows.p_b),
+            (other.cost, other.r.flows.p_b),
+        )
+    }
 }
 
 /// The S/P-HEV's engine-off candidate of a step against the engine-on
@@ -373,6 +422,7 @@ impl Controller {
             integral: 0.0,
             rec_table,
             candidates: Vec::with_capacity(64),
+            evals: Vec::with_capacity(64),
         })
     }
 
@@ -571,41 +621,158 @@ impl Controller {
         self.model.e_s = m.soe * self.model.vehicle().battery.e_cap;
         let d = self.demand(m, h);
         let p_l = m.p_l;
-        let mut best: Option<(Setpoints, StepReport, f64)> = None;
         // A candidate the search evaluated already.
         let mut evaluated = None;
-        // The candidates' buffer is kept between steps (no allocation per step).
+        // The candidates' buffers are kept between steps (no allocation per step).
         let mut candidates = std::mem::take(&mut self.candidates);
+        let mut evals = std::mem::take(&mut self.evals);
         candidates.clear();
+        evals.clear();
         self.candidates_into(m, &d, lambda, baseline, &mut evaluated, &mut candidates);
-        let mut consider = |sp: Setpoints, model: &Plant, this: &Self| {
+        for &sp in &candidates {
             let r = match evaluated {
                 Some((e, r)) if e == sp => r,
-                _ => model.evaluate(&d, &sp),
+                _ => self.model.evaluate(&d, &sp),
             };
-            let c = this.cost(&r, lambda);
-            let better = match &best {
-                None => true,
-                Some((_, br, bc)) => preferred((c, r.flows.p_b), (*bc, br.flows.p_b)),
-            };
-            if better {
-                best = Some((sp, r, c));
-            }
-        };
-        for &sp in &candidates {
-            consider(sp, &self.model, self);
+            evals.push(Evaluated {
+                sp,
+                cost: self.cost(&r, lambda),
+                r,
+            });
         }
+        if self.model.vehicle().battery.beta > 0.0 && !baseline {
+            self.stationary_points(&d, lambda, &mut evals);
+        }
+        let best = evals
+            .iter()
+            .copied()
+            .reduce(|b, e| if e.beats(&b) { e } else { b });
         self.candidates = candidates;
-        let (sp, r, c) = best.unwrap_or((
-            Setpoints {
+        self.evals = evals;
+        let Some(best) = best else {
+            let sp = Setpoints {
                 engine_on: true,
                 p_l,
                 ..Setpoints::default()
-            },
-            StepReport::default(),
-            0.0,
-        ));
-        self.decision(sp, &r, c, lambda, m.p_d)
+            };
+            return self.decision(sp, &StepReport::default(), 0.0, lambda, m.p_d);
+        };
+        let best = self.applied(&d, best, lambda);
+        self.decision(best.sp, &best.r, best.cost, lambda, m.p_d)
+    }
+
+    /// `e` with the setpoints the control model applied in place of the
+    /// ones asked for, where the model clamped them and the applied ones
+    /// give the same step unclamped: the plant then has nothing to clamp
+    /// (a candidate beyond a limit the controller knows, e.g. a charging
+    /// power above `P_b,max`, stands for the limit itself).
+    fn applied(&self, d: &StepDemand, e: Evaluated, lambda: f64) -> Evaluated {
+        if e.r.clamped == 0 {
+            return e;
+        }
+        let sp = Setpoints {
+            engine_on: e.r.engine_on,
+            p_em1: e.r.p_em1,
+            p_em2: e.r.p_em2,
+            p_l: self.model.load_power(e.sp.p_l, &mut 0),
+        };
+        let r = self.model.evaluate(d, &sp);
+        let again = Evaluated {
+            sp,
+            cost: self.cost(&r, lambda),
+            r,
+        };
+        if r.clamped.count_ones() < e.r.clamped.count_ones() && !e.beats(&again) {
+            again
+        } else {
+            e
+        }
+    }
+
+    /// With quadratic battery losses (2.15), `J` is convex, not linear,
+    /// between two neighbouring breakpoints of the candidates' linear parts
+    /// (fuel and `P_b` linear in the setpoint there): its minimum may lie
+    /// inside. For each pair of candidates that differ in `P_em1` only
+    /// (engine on, the same `P_em2` and load), unclamped and as short of
+    /// demand as the best, the stationary point of `J` on the line through
+    /// them ([`Battery::p_s_at_slope`](crate::battery::Battery::p_s_at_slope),
+    /// the wear's `½μ|P_s|` folded into the side's λ) is evaluated by the
+    /// model where that line predicts a cost below the best; appended to
+    /// `evals`.
+    fn stationary_points(&self, d: &StepDemand, lambda: f64, evals: &mut Vec<Evaluated>) {
+        let bat = &self.model.vehicle().battery;
+        let Some(best) = evals
+            .iter()
+            .copied()
+            .reduce(|b, e| if e.beats(&b) { e } else { b })
+        else {
+            return;
+        };
+        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
+        let key = |e: &Evaluated| (!e.r.engine_on, e.sp.p_l, e.sp.p_em2, e.sp.p_em1);
+        evals.sort_by(|a, b| {
+            key(a)
+                .partial_cmp(&key(b))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        let n = evals.len();
+        let mut bar = best.cost - 1e-12 * best.cost.abs().max(1e-9);
+        for i in 1..n {
+            let (a, b) = (evals[i - 1], evals[i]);
+            let dx = b.sp.p_em1 - a.sp.p_em1;
+            let usable = |e: &Evaluated| {
+                e.r.engine_on && e.r.clamped == 0 && (short(e) - short(&best)).abs() <= UNMET_TIE
+            };
+            if !(a.r.engine_on
+                && a.sp.p_l == b.sp.p_l
+                && a.sp.p_em2 == b.sp.p_em2
+                && dx > 1e-9 * a.sp.p_em1.abs().max(1.0)
+                && usable(&a)
+                && usable(&b))
+            {
+                continue;
+            }
+            let (fa, pa) = (&a.r.flows, a.r.flows.p_b);
+            let s_f = (b.r.flows.fuel_rate - fa.fuel_rate) / dx;
+            let s_b = (b.r.flows.p_b - pa) / dx;
+            if s_f == 0.0 || s_b == 0.0 {
+                continue;
+            }
+            // Each side of P_s = 0 with its λ: J = f − (λ ∓ ½μ)·P_s + const
+            // (one λ for both without wear).
+            let at_a = fa.fuel_rate - lambda * fa.p_s + 0.5 * self.mu * fa.p_s.abs();
+            for (lam, charging) in [
+                (lambda - 0.5 * self.mu, true),
+                (lambda + 0.5 * self.mu, false),
+            ] {
+                if self.mu == 0.0 && !charging {
+                    break;
+                }
+                let Some(p_s) = bat.p_s_at_slope(lam * s_b / s_f) else {
+                    continue;
+                };
+                if self.mu != 0.0 && (p_s > 0.0) != charging {
+                    continue;
+                }
+                let x = a.sp.p_em1 + (bat.p_b_of_p_s(p_s) - pa) / s_b;
+                if !(x > a.sp.p_em1 && x < b.sp.p_em1) {
+                    continue;
+                }
+                let predicted = a.cost - at_a + fa.fuel_rate + s_f * (x - a.sp.p_em1) - lam * p_s;
+                if predicted >= bar {
+                    continue;
+                }
+                let sp = Setpoints { p_em1: x, ..a.sp };
+                let r = self.model.evaluate(d, &sp);
+                let e = Evaluated {
+                    sp,
+                    cost: self.cost(&r, lambda),
+                    r,
+                };
+                bar = bar.min(e.cost);
+                evals.push(e);
+            }
+        }
     }
 
     /// The candidate setpoints of a step (see the module doc), appended to
@@ -640,8 +807,10 @@ impl Controller {
         match v.class {
             VehicleClass::Conventional => {
                 let alt = v.alternator.as_ref().expect("validated");
-                let w = self.crank_speed(d);
+                let (w, p_crank) = self.crank_load(d, p_pt);
                 let p_e_max = alt.p_e_max(w);
+                let (lo, hi) = self.model.battery_bounds(d.h);
+                let map = self.model.engine();
                 // Load powers: P_L, or with PDM the bounds (6.44), (6.46)–(6.47).
                 let loads = &v.loads;
                 let p_ls = if self.pdm_extra > 0.0 && !baseline {
@@ -655,17 +824,28 @@ impl Controller {
                     if i == 1 && pl == p_ls[0] {
                         break;
                     }
-                    let with = |p_g: f64| Setpoints {
+                    let with = |p_e: f64| Setpoints {
                         engine_on: true,
-                        p_em1: p_g,
+                        p_em1: alt.p_g(p_e.clampf(0.0, p_e_max), w),
                         p_em2: 0.0,
                         p_l: pl,
                     };
-                    out.push(with(alt.p_g(pl.min(p_e_max), w)));
+                    out.push(with(pl));
                     if !restricted {
-                        let n = 48;
-                        for k in 0..=n {
-                            out.push(with(alt.p_g(p_e_max * k as f64 / n as f64, w)));
+                        // J is piecewise linear in P_e with breakpoints at
+                        // the table's columns, the output limit, the
+                        // battery's bounds and the engine torques of the
+                        // fuel map's grid lines and limits (6.36)–(6.42).
+                        out.extend(alt.columns_below(p_e_max).map(with));
+                        out.push(with(p_e_max));
+                        out.push(with(pl + lo));
+                        out.push(with(pl + hi));
+                        let torques = map.torques().iter().copied();
+                        for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
+                            let p_g = tau * w - p_crank;
+                            if p_g > alt.p_g(0.0, w) && p_g < alt.p_g(p_e_max, w) {
+                                out.push(with(alt.p_e_of_p_g(p_g, w, p_e_max)));
+                            }
                         }
                     }
                 }
@@ -684,13 +864,13 @@ impl Controller {
                 if !restricted {
                     let p_max = gen.p_max.min(eline.p_max());
                     let n = (p_max / eline.dp()).floor() as usize;
-                    let powers = (0..=n)
-                        .map(|k| (k, k as f64 * eline.dp()))
-                        .chain(std::iter::once((n + 1, p_max)));
+                    let power_of = |k: usize| if k <= n { k as f64 * eline.dp() } else { p_max };
+                    let powers = (0..=n + 1).map(|k| (k, power_of(k)));
+                    let (lo, hi) = self.model.battery_bounds(d.h);
                     if self.screen {
-                        let (lo, hi) = self.model.battery_bounds(d.h);
                         self.series_powers(
                             powers,
+                            &power_of,
                             (p_pt, regen, p_l),
                             (lo, hi),
                             lambda,
@@ -698,6 +878,19 @@ impl Controller {
                         );
                     } else {
                         out.extend(powers.map(|(_, p)| on(p, regen)));
+                    }
+                    // The engine powers where P_b reaches a bound or 0 (with
+                    // and without MG2's regeneration), where the plant's
+                    // clamps begin: kinks of J between table powers.
+                    let mut flags = 0;
+                    let p_lm = self.model.load_power(p_l, &mut flags);
+                    let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
+                    let c = self.model.series_balance(0.0, p_em2, p_lm);
+                    let c_0 = self.model.series_balance(0.0, 0.0, p_lm);
+                    for p_g in [lo - c, -c, hi - c, hi - c_0] {
+                        if p_g > 0.0 && p_g < gen.p_g(p_max) {
+                            out.push(on(gen.p_mg_of_p_g(p_g), regen));
+                        }
                     }
                 }
                 if engine_off_allowed {
@@ -709,18 +902,19 @@ impl Controller {
                 let p_bl = isg.p_em_of_p_e(p_l).clampf(isg.p_em_min, isg.p_em_max);
                 out.push(on(p_bl, 0.0));
                 if !restricted {
-                    let w = self.crank_speed(d);
+                    let (w, p_crank) = self.crank_load(d, p_pt);
                     out.push(on(0.0, 0.0));
                     out.push(on(isg.p_em_min, 0.0));
                     out.push(on(isg.p_em_max, 0.0));
+                    // The battery's bounds (the plant's P_e = P_L + P_b).
+                    let (lo, hi) = self.model.battery_bounds(d.h);
+                    for p_b in [lo, hi] {
+                        let p_em = isg.p_em_of_p_e(p_l + p_b);
+                        out.push(on(p_em.clampf(isg.p_em_min, isg.p_em_max), 0.0));
+                    }
                     let map = self.model.engine();
-                    let gear_side = self.model.gear_speed_of(d);
-                    let p_crank = match gear_side {
-                        Some(wg) if wg >= map.omega_idle() => p_pt,
-                        Some(wg) if p_pt > 0.0 && wg > 0.0 => p_pt / wg * w,
-                        _ => 0.0,
-                    };
-                    for &tau in map.torques() {
+                    let torques = map.torques().iter().copied();
+                    for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
                         let p_em = tau * w - p_crank;
                         if p_em > isg.p_em_min && p_em < isg.p_em_max {
                             out.push(on(p_em, 0.0));
@@ -788,6 +982,11 @@ impl Controller {
                 }
             }
         }
+        // Braking without regeneration: cheaper than recovering where the
+        // wear charge ½μ exceeds λ (the value of what is stored).
+        if engine_off_allowed && p_pt < 0.0 && self.mu > 2.0 * lambda {
+            out.push(off(0.0, 0.0));
+        }
     }
 
     /// The S/P-HEV's engine-off candidate `off` against the engine-on search
@@ -838,6 +1037,7 @@ impl Controller {
     fn series_powers(
         &self,
         powers: impl Iterator<Item = (usize, f64)>,
+        power_of: &dyn Fn(usize) -> f64,
         (p_pt, regen, p_l_set): (f64, f64, f64),
         (lo, hi): (f64, f64),
         lambda: f64,
@@ -853,8 +1053,23 @@ impl Controller {
         let c = self.model.series_balance(0.0, p_em2, p_l);
         let c_0 = self.model.series_balance(0.0, 0.0, p_l);
         let gen = self.model.vehicle().generator.as_ref().expect("validated");
-        // The least model cost of the stretch so far: (cost, P_b, P).
-        let mut best = (f64::INFINITY, 0.0, f64::NAN);
+        // The least model cost of the stretch so far: (cost, P_b, P, k).
+        let none = (f64::INFINITY, 0.0, f64::NAN, 0);
+        let mut best = none;
+        // With quadratic losses J is convex between table powers: the
+        // minimum may lie next to the stretch's best, on either side.
+        let quadratic = bat.beta > 0.0;
+        let push_best = |best: (f64, f64, f64, usize), push: &mut dyn FnMut(f64)| {
+            if best.0.is_finite() {
+                push(best.2);
+                if quadratic {
+                    if best.3 > 0 {
+                        push(power_of(best.3 - 1));
+                    }
+                    push(power_of(best.3 + 1));
+                }
+            }
+        };
         // The side of each crossing the last power was on (none yet: MAX).
         let (mut prev_side, mut prev_p) = (u8::MAX, f64::NAN);
         for (k, p) in powers {
@@ -865,14 +1080,12 @@ impl Controller {
                 | u8::from(b < hi) << 2
                 | u8::from(p_g + c_0 < hi) << 3;
             if side != prev_side {
-                if best.0.is_finite() {
-                    push(best.2);
-                }
+                push_best(best, push);
                 if prev_side != u8::MAX {
                     push(prev_p);
                 }
                 push(p);
-                (best, prev_side) = ((f64::INFINITY, 0.0, f64::NAN), side);
+                (best, prev_side) = (none, side);
             }
             let fuel = if k + 1 < fuels.len() {
                 fuels[k]
@@ -883,16 +1096,29 @@ impl Controller {
             // The start charge and MG2's unmet power are the same for all.
             let cost = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
             if !best.0.is_finite() || preferred((cost, p_b), (best.0, best.1)) {
-                best = (cost, p_b, p);
+                best = (cost, p_b, p, k);
             }
             prev_p = p;
         }
-        if best.0.is_finite() {
-            push(best.2);
-        }
+        push_best(best, push);
         if prev_side != u8::MAX {
             push(prev_p);
         }
+    }
+
+    /// Engine speed `ω` \[rad/s\] of a coupled engine in the step
+    /// ([`Controller::crank_speed`]) and the power the wheels' share
+    /// `p_pt` \[W\] takes from its crank \[W\]: `p_pt` with the clutch
+    /// closed, its torque at idle speed while the clutch slips in a launch,
+    /// none with the clutch open (the plant's crank).
+    fn crank_load(&self, d: &StepDemand, p_pt: f64) -> (f64, f64) {
+        let w = self.crank_speed(d);
+        let p_crank = match self.model.gear_speed_of(d) {
+            Some(wg) if wg >= self.model.engine().omega_idle() => p_pt,
+            Some(wg) if p_pt > 0.0 && wg > 0.0 => p_pt / wg * w,
+            _ => 0.0,
+        };
+        (w, p_crank)
     }
 
     /// Engine speed of a coupled engine in the step (idle below idle speed).
@@ -1038,6 +1264,136 @@ mod tests {
             }
         }
         (kinds, skipped)
+    }
+
+    /// The least cost over a dense grid of 4001 engine-on `P_em1` between
+    /// the machine's limits (with the decision's `P_em2` and load), and
+    /// engine-off, for the step the controller `c` decided last; the
+    /// drivability rule of [`Evaluated::beats`] among them.
+    fn dense_best(c: &Controller, d: &StepDemand, sp: &Setpoints, lambda: f64) -> Evaluated {
+        let v = c.model.vehicle();
+        let (lo, hi) = match v.class {
+            VehicleClass::Conventional => {
+                let alt = v.alternator.as_ref().unwrap();
+                let w = c.crank_speed(d);
+                (alt.p_g(0.0, w), alt.p_g(alt.p_e_max(w), w))
+            }
+            VehicleClass::SeriesHev => {
+                let gen = v.generator.as_ref().unwrap();
+                (0.0, gen.p_max.min(c.model.eline().unwrap().p_max()))
+            }
+            _ => {
+                let m1 = v.machine1.as_ref().unwrap();
+                (m1.p_em_min, m1.p_em_max)
+            }
+        };
+        let n = 4000;
+        let mut best: Option<Evaluated> = None;
+        let grid = (0..=n).map(|k| Setpoints {
+            engine_on: true,
+            p_em1: lo + (hi - lo) * k as f64 / n as f64,
+            ..*sp
+        });
+        let off = (v.class != VehicleClass::Conventional).then_some(Setpoints {
+            engine_on: false,
+            ..*sp
+        });
+        for sp in grid.chain(off) {
+            let r = c.model.evaluate(d, &sp);
+            let e = Evaluated {
+                sp,
+                cost: c.cost(&r, lambda),
+                r,
+            };
+            if best.is_none_or(|b| e.beats(&b)) {
+                best = Some(e);
+            }
+        }
+        best.unwrap()
+    }
+
+    /// Random steps (as in `screened_decides_as_unscreened`) with random
+    /// β up to the monotone limit, λ and wear: the decision of the
+    /// conventional vehicle, the S-HEV and the P-HEV is no worse than the
+    /// best of a dense grid of their engine-on setpoint and engine-off.
+    /// Returns the largest gap the dense grid found below the decision
+    /// \[g/s\] (≤ 0: none).
+    fn decides_no_worse_than_a_dense_grid(class: VehicleClass, seed: u64, steps: usize) -> f64 {
+        let v0 = Vehicle::builtin(class, &data()).unwrap();
+        let mut rng = crate::testing::Rng(seed);
+        let mut worst = f64::NEG_INFINITY;
+        for i in 0..steps {
+            let mut v = v0.clone();
+            if i % 4 != 0 {
+                v.battery.beta = rng.range(0.0, v.battery.beta_max());
+            }
+            let mut c = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
+            c.lambda = rng.range(1e-6, 3e-4);
+            c.mu = if rng.next() < 0.3 {
+                rng.range(0.0, 5e-5)
+            } else {
+                0.0
+            };
+            let speed = rng.range(0.5, 40.0);
+            let m = Measurement {
+                t: 0.0,
+                v: speed,
+                p_d: rng.range(-30e3, 60e3),
+                w_d: speed * 30.0,
+                gear: 1 + (i % 3) as i32,
+                p_l: v.loads.p_l,
+                soe: rng.range(v.battery.soe_min, v.battery.soe_max),
+            };
+            let dec = c.decide(&m, 0.75, 1.0);
+            let d = c.demand(&m, 1.0);
+            let r = c.model.evaluate(&d, &dec.setpoints);
+            let ours = Evaluated {
+                sp: dec.setpoints,
+                cost: dec.cost,
+                r,
+            };
+            assert!((c.cost(&r, c.lambda) - dec.cost).abs() <= 1e-12 * dec.cost.abs().max(1.0));
+            let dense = dense_best(&c, &d, &dec.setpoints, c.lambda);
+            let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
+            assert!(
+                short(&ours) <= short(&dense) + UNMET_TIE,
+                "{class:?} step {i}: {} W unmet, the grid {} W ({m:?}, β {})",
+                short(&ours),
+                short(&dense),
+                v.battery.beta
+            );
+            if (short(&ours) - short(&dense)).abs() <= UNMET_TIE {
+                let gap = ours.cost - dense.cost;
+                assert!(
+                    gap <= 1e-9 * dense.cost.abs().max(1e-3),
+                    "{class:?} step {i}: J {} against the grid's {} at P_em1 {} (ours {}; {m:?}, β {}, λ {}, μ {})",
+                    ours.cost,
+                    dense.cost,
+                    dense.sp.p_em1,
+                    ours.sp.p_em1,
+                    v.battery.beta,
+                    c.lambda,
+                    c.mu
+                );
+                worst = worst.max(gap);
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn conventional_decisions_are_no_worse_than_a_dense_grid() {
+        decides_no_worse_than_a_dense_grid(VehicleClass::Conventional, 0xC0 + 7, 600);
+    }
+
+    #[test]
+    fn series_decisions_are_no_worse_than_a_dense_grid() {
+        decides_no_worse_than_a_dense_grid(VehicleClass::SeriesHev, 0x5E + 7, 600);
+    }
+
+    #[test]
+    fn parallel_decisions_are_no_worse_than_a_dense_grid() {
+        decides_no_worse_than_a_dense_grid(VehicleClass::ParallelHev, 0x9A + 7, 600);
     }
 
     #[test]

@@ -1672,14 +1672,7 @@ impl Search<'_, '_> {
         if fs * alpha <= 0.0 {
             return;
         }
-        let d = c.lambda * alpha / fs;
-        let ps_charge = (d - 1.0 / bat.eta_plus) / (2.0 * bat.beta);
-        let ps_dis = (d - bat.eta_minus) / (2.0 * bat.beta);
-        let ps = if ps_charge >= 0.0 {
-            ps_charge
-        } else if ps_dis < 0.0 && ps_dis >= bat.p_s_min_monotone() {
-            ps_dis
-        } else {
+        let Some(ps) = bat.p_s_at_slope(c.lambda * alpha / fs) else {
             return;
         };
         let x = s + (bat.p_b_of_p_s(ps) - pb_s) / alpha;
