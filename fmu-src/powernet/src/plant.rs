@@ -178,6 +178,10 @@ struct Ctx {
     p_b_hi: f64,
     /// Load power asked for \[W\].
     p_l: f64,
+    /// How far a battery power computed through the machines may pass a
+    /// bound before it is clamped \[W\]: [`SMALL`] relative to the bounds
+    /// (the rounding of a setpoint the controller put on the bound).
+    tol: f64,
 }
 
 const SMALL: f64 = 1e-9;
@@ -220,7 +224,9 @@ fn limit(
     let y = x
         .clampf(bat_lo.min(bat_hi), bat_hi)
         .clampf(phys_lo, phys_hi);
-    if (y - x).abs() > SMALL {
+    // Relative: the bounds come from a state of energy the controller
+    // measured, equal to the plant's up to rounding.
+    if (y - x).abs() > SMALL * (1.0 + x.abs()) {
         *clamped |= clamp::BATTERY;
     }
     y
@@ -354,6 +360,7 @@ impl Plant {
             p_b_lo,
             p_b_hi,
             p_l,
+            tol: SMALL * (1.0 + p_b_lo.abs().max(p_b_hi.abs())),
         };
         let sp = Setpoints {
             engine_on: sp.engine_on,
@@ -393,6 +400,33 @@ impl Plant {
         report.omega_d = o.omega_d;
         report.clamped = o.clamped;
         report
+    }
+
+    /// The setpoints that ask for the step `r` (a report of
+    /// [`Plant::evaluate`] over demand `d`) as it was taken, with load
+    /// setpoint `p_l` \[W\]: the machine powers applied — for the S/P-HEV
+    /// with the engine on, the MG1 power that puts the engine at the speed
+    /// it ran at (3.82) — so that a clamped step can be asked for again
+    /// without a clamp.
+    pub fn setpoints_of(&self, d: &StepDemand, r: &StepReport, p_l: f64) -> Setpoints {
+        let mut sp = Setpoints {
+            engine_on: r.engine_on,
+            p_em1: r.p_em1,
+            p_em2: r.p_em2,
+            p_l: self.load_power(p_l, &mut 0),
+        };
+        let v = &self.vehicle;
+        if let (VehicleClass::PowerSplitHev, true, Some(pg)) =
+            (v.class, r.engine_on, v.planetary.as_ref())
+        {
+            let omega_r = self.gear_speed(d).unwrap_or(0.0);
+            let z = pg.z;
+            let tau_s = (self.powertrain_share(d.p_d) + r.p_em2) / omega_r / z;
+            if omega_r > SMALL && tau_s.abs() > SMALL {
+                sp.p_em1 = tau_s * ((z + 1.0) * r.omega_m - z * omega_r);
+            }
+        }
+        sp
     }
 
     /// The share of a demand the powertrain handles \[W\]: all of a traction
@@ -614,7 +648,7 @@ impl Plant {
         let mut p_l = c.p_l;
         let balance = |p_m: f64, p_em2: f64, p_l: f64| self.series_balance(p_m, p_em2, p_l);
         let mut p_b = balance(p_m, p_em2, p_l);
-        if p_b < c.p_b_lo - SMALL {
+        if p_b < c.p_b_lo - c.tol {
             o.clamped |= clamp::BATTERY;
             // Less traction from MG2 (unmet), then less load.
             if p_em2 < 0.0 {
@@ -625,7 +659,7 @@ impl Plant {
             p_l = delivered;
             p_b = b;
             o.p_unmet_load = short;
-        } else if p_b > c.p_b_hi + SMALL {
+        } else if p_b > c.p_b_hi + c.tol {
             o.clamped |= clamp::BATTERY;
             // Less regeneration (more friction braking), then less generation.
             if p_em2 > 0.0 {
@@ -757,10 +791,12 @@ impl Plant {
                 } else {
                     map.omega_idle()
                 };
-                if omega_m < map.omega_idle() || omega_m > map.omega_max() {
+                // (A speed on a limit up to rounding is on it.)
+                let (w_lo, w_hi) = (map.omega_idle(), map.omega_max());
+                if omega_m < w_lo * (1.0 - SMALL) || omega_m > w_hi * (1.0 + SMALL) {
                     *flags |= clamp::P_EM1;
-                    omega_m = omega_m.clampf(map.omega_idle(), map.omega_max());
                 }
+                omega_m = omega_m.clampf(w_lo, w_hi);
                 let (lo, hi) = (map.tau_drag(omega_m), map.tau_max(omega_m));
                 if tau_m > hi {
                     *flags |= clamp::ENGINE;
@@ -785,7 +821,7 @@ impl Plant {
             let mut q = point(p_em2_set, &mut flags);
             let p_b_of = |q: &Outcome, p_l: f64| q.p_e1 + q.p_e2 - p_l;
             let p_b = p_b_of(&q, p_l);
-            if p_b < c.p_b_lo - SMALL || p_b > c.p_b_hi + SMALL {
+            if p_b < c.p_b_lo - c.tol || p_b > c.p_b_hi + c.tol {
                 flags |= clamp::BATTERY;
                 // MG2 generates more (or less) and the engine follows.
                 let target = if p_b < c.p_b_lo { c.p_b_lo } else { c.p_b_hi };

@@ -348,6 +348,12 @@ struct Evaluated {
     cost: f64,
 }
 
+/// MG2's shares of its motoring limit in [`Controller::most_delivery`].
+const MG2_SHARES: [f64; 5] = [1.0, 0.75, 0.5, 0.25, 0.0];
+
+/// Points of the grid of [`Controller::most_delivery`].
+const MOST_DELIVERY_GRID: usize = 64;
+
 /// Unmet power \[W\] below which two candidates count as delivering the
 /// same: the rounding of the plant's clamps.
 const UNMET_TIE: f64 = 1e-6;
@@ -643,10 +649,20 @@ impl Controller {
         if self.model.vehicle().battery.beta > 0.0 && !baseline {
             self.stationary_points(&d, lambda, &mut evals);
         }
-        let best = evals
+        let mut best = evals
             .iter()
             .copied()
             .reduce(|b, e| if e.beats(&b) { e } else { b });
+        if best.is_some_and(|b| b.r.flows.p_unmet + b.r.flows.p_unmet_load > UNMET_TIE) {
+            // Short of demand: the setpoints that deliver the most.
+            let from = evals.len();
+            self.most_delivery(&d, m, lambda, &mut evals);
+            for e in &evals[from..] {
+                if best.is_none_or(|b| e.beats(&b)) {
+                    best = Some(*e);
+                }
+            }
+        }
         self.candidates = candidates;
         self.evals = evals;
         let Some(best) = best else {
@@ -670,22 +686,117 @@ impl Controller {
         if e.r.clamped == 0 {
             return e;
         }
-        let sp = Setpoints {
-            engine_on: e.r.engine_on,
-            p_em1: e.r.p_em1,
-            p_em2: e.r.p_em2,
-            p_l: self.model.load_power(e.sp.p_l, &mut 0),
-        };
+        let sp = self.model.setpoints_of(d, &e.r, e.sp.p_l);
         let r = self.model.evaluate(d, &sp);
         let again = Evaluated {
             sp,
             cost: self.cost(&r, lambda),
             r,
         };
-        if r.clamped.count_ones() < e.r.clamped.count_ones() && !e.beats(&again) {
+        // The same step up to the rounding of the map's inversions.
+        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
+        let same = again.cost <= e.cost + 1e-9 * e.cost.abs().max(1e-3)
+            && short(&again) <= short(&e) + UNMET_TIE;
+        if r.clamped.count_ones() < e.r.clamped.count_ones() && same {
             again
         } else {
             e
+        }
+    }
+
+    /// Where every candidate leaves demand unmet (a climb or a cycle beyond
+    /// the vehicle, an empty battery): the setpoints that deliver the most
+    /// are not among the breakpoints of `J`, so a grid of the engine-on
+    /// setpoint over its range (for the S/P-HEV: the engine at full torque
+    /// at each speed of its map, MG1 holding that speed, MG2 at its motoring
+    /// limit and at shares of it) and engine-off are evaluated; appended to
+    /// `evals`, whose best by the drivability rule then wins.
+    fn most_delivery(
+        &self,
+        d: &StepDemand,
+        m: &Measurement,
+        lambda: f64,
+        evals: &mut Vec<Evaluated>,
+    ) {
+        let v = self.model.vehicle();
+        let on = |p_em1: f64, p_em2: f64| Setpoints {
+            engine_on: true,
+            p_em1,
+            p_em2,
+            p_l: m.p_l,
+        };
+        let mut sps: Vec<Setpoints> = Vec::with_capacity(80);
+        let grid = |lo: f64, hi: f64| {
+            (0..=MOST_DELIVERY_GRID)
+                .map(move |k| lo + (hi - lo) * k as f64 / MOST_DELIVERY_GRID as f64)
+        };
+        match v.class {
+            VehicleClass::Conventional => {
+                let alt = v.alternator.as_ref().expect("validated");
+                let w = self.crank_speed(d);
+                sps.extend(grid(0.0, alt.p_e_max(w)).map(|p_e| on(alt.p_g(p_e, w), 0.0)));
+            }
+            VehicleClass::SeriesHev => {
+                let gen = v.generator.as_ref().expect("validated");
+                let p_max = gen
+                    .p_max
+                    .min(self.model.eline().expect("series HEV").p_max());
+                sps.extend(grid(0.0, p_max).map(|p| on(p, 0.0)));
+            }
+            VehicleClass::ParallelHev => {
+                let isg = v.machine1.as_ref().expect("validated");
+                sps.extend(grid(isg.p_em_min, isg.p_em_max).map(|p| on(p, 0.0)));
+            }
+            VehicleClass::PowerSplitHev => {
+                let (mg1, mg2) = (
+                    v.machine1.as_ref().expect("validated"),
+                    v.machine2.as_ref().expect("validated"),
+                );
+                let z = v.planetary.as_ref().expect("validated").z;
+                let map = self.model.engine();
+                let w_r = m.w_d;
+                // Eight speeds per cell of the map: the full-torque power
+                // τ_max(ω)·ω is quadratic between the map's speeds.
+                let (lo, hi) = (map.omega_idle(), map.omega_max());
+                let speeds = map
+                    .speeds()
+                    .windows(2)
+                    .flat_map(|c| (0..8).map(move |k| c[0] + (c[1] - c[0]) * k as f64 / 8.0));
+                for w in speeds.chain([hi]) {
+                    if w < lo || w > hi {
+                        continue;
+                    }
+                    let tau_s = map.tau_max(w) / (z + 1.0);
+                    let p_em1 = tau_s * ((z + 1.0) * w - z * w_r);
+                    if p_em1 < mg1.p_em_min || p_em1 > mg1.p_em_max {
+                        continue; // MG1 cannot hold this speed
+                    }
+                    for share in MG2_SHARES {
+                        sps.push(on(p_em1, share * mg2.p_em_min));
+                    }
+                }
+            }
+        }
+        if v.class != VehicleClass::Conventional {
+            let mach = v
+                .machine2
+                .as_ref()
+                .or(v.machine1.as_ref())
+                .expect("validated");
+            let off = |p: f64| Setpoints {
+                engine_on: false,
+                ..on(p, p)
+            };
+            sps.push(off(0.0));
+            sps.push(off(mach.p_em_min));
+        }
+        for sp in sps {
+            let r = self.model.evaluate(d, &sp);
+            evals.push(Evaluated {
+                sp,
+                cost: self.cost(&r, lambda),
+                r,
+            });
         }
     }
 
