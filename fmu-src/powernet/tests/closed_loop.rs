@@ -404,7 +404,7 @@ fn closed_loop(
     o.soe_end = plant.soe();
     o.e_s = plant.e_s - e_s0;
     let res = plant.ledger.relative_residual();
-    if !(res <= 1e-9) {
+    if res.is_nan() || res > 1e-9 {
         return Err(format!("ledger residual {res}"));
     }
     Ok(o)

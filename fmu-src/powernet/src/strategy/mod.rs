@@ -658,7 +658,7 @@ impl Controller {
             let from = evals.len();
             self.most_delivery(&d, m, lambda, &mut evals);
             for e in &evals[from..] {
-                if best.is_none_or(|b| e.beats(&b)) {
+                if best.map_or(true, |b| e.beats(&b)) {
                     best = Some(*e);
                 }
             }
@@ -1416,7 +1416,7 @@ mod tests {
                 cost: c.cost(&r, lambda),
                 r,
             };
-            if best.is_none_or(|b| e.beats(&b)) {
+            if best.map_or(true, |b| e.beats(&b)) {
                 best = Some(e);
             }
         }
