@@ -804,8 +804,18 @@ impl Plant {
                 } else if tau_m < lo {
                     tau_m = lo;
                 }
-                let tau_s = tau_m / (z + 1.0);
+                // MG1 reacts the sun's torque τ_m/(Z+1) at the sun's speed
+                // (3.82): beyond its power limits it cannot hold the
+                // engine's speed, so the engine's torque is cut to what MG1
+                // can react (not below the drag torque).
                 let omega_s = (z + 1.0) * omega_m - z * omega_r;
+                let p1 = tau_m / (z + 1.0) * omega_s;
+                let p1_lim = p1.clampf(mg1.p_em_min, mg1.p_em_max);
+                if (p1 - p1_lim).abs() > SMALL * (1.0 + p1.abs()) && omega_s.abs() > SMALL {
+                    *flags |= clamp::ENGINE;
+                    tau_m = ((z + 1.0) * p1_lim / omega_s).clampf(lo, hi);
+                }
+                let tau_s = tau_m / (z + 1.0);
                 q.tau_m = tau_m;
                 q.omega_m = omega_m;
                 q.p_m = tau_m * omega_m;

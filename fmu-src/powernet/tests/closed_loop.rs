@@ -5,9 +5,9 @@
 //! invariants that would catch wrong physics even where the books balance:
 //!
 //! * the plant's ledger closes (relative residual ≤ 1e-9), no NaN, fuel ≥ 0,
-//!   the SOE within its window at every step;
-//! * drivability (asserted for all classes but the S/P-HEV, whose shortfall
-//!   is counted): at every step that leaves demand unmet, no setpoint of a
+//!   the SOE within its window and every machine within its power limits
+//!   at every step;
+//! * drivability: at every step that leaves demand unmet, no setpoint of a
 //!   dense grid within the machines' limits, evaluated on the plant in the
 //!   same state, delivers more (summed over the run, at most 1 kJ + 1 %
 //!   more);
@@ -307,21 +307,33 @@ fn least_unmet(plant: &Plant, d: &powernet::drivetrain::StepDemand, p_l: f64) ->
                     p_l,
                 };
                 let r = plant.evaluate(d, &sp);
-                // Only steps within MG1's limits: with the engine's speed
-                // clamped to idle the plant lets MG1 pass its limit.
-                let m1 = v
-                    .machine1
-                    .as_ref()
-                    .map_or((f64::MIN, f64::MAX), |m| (m.p_em_min, m.p_em_max));
-                if r.p_em1 < m1.0 * (1.0 + 1e-9) - 1e-9 || r.p_em1 > m1.1 * (1.0 + 1e-9) + 1e-9 {
-                    continue;
-                }
                 let f = r.flows;
                 least = least.min(f.p_unmet + f.p_unmet_load);
             }
         }
     }
     least
+}
+
+/// Which machine a step ran beyond its power limits (up to rounding), if
+/// any: MG1 (the ISG), MG2, the S-HEV's generator.
+fn beyond_limits(v: &Vehicle, r: &StepReport) -> Option<String> {
+    let outside = |x: f64, lo: f64, hi: f64| {
+        x < lo - 1e-9 * (1.0 + lo.abs()) || x > hi + 1e-9 * (1.0 + hi.abs())
+    };
+    let m = |m: &Option<powernet::machine::ElectricMachine>, x: f64, name: &str| {
+        m.as_ref()
+            .filter(|m| outside(x, m.p_em_min, m.p_em_max))
+            .map(|m| format!("{name} at {x} W, limits {} .. {} W", m.p_em_min, m.p_em_max))
+    };
+    match v.class {
+        VehicleClass::Conventional => None,
+        VehicleClass::SeriesHev => m(&v.machine2, r.p_em2, "MG2").or_else(|| {
+            let g = v.generator.as_ref()?;
+            outside(r.p_em1, 0.0, g.p_max).then(|| format!("generator at {} W", r.p_em1))
+        }),
+        _ => m(&v.machine1, r.p_em1, "MG1").or_else(|| m(&v.machine2, r.p_em2, "MG2")),
+    }
 }
 
 fn finite(r: &StepReport) -> bool {
@@ -377,6 +389,9 @@ fn closed_loop(
         if r.flows.fuel_rate < 0.0 {
             return Err(format!("step {i}: fuel rate {} g/s", r.flows.fuel_rate));
         }
+        if let Some(e) = beyond_limits(plant.vehicle(), &r) {
+            return Err(format!("step {i}: {e}"));
+        }
         let soe = plant.soe();
         if soe < b.soe_min - 1e-9 || soe > b.soe_max + 1e-9 {
             return Err(format!(
@@ -424,26 +439,13 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
     let o = closed_loop(plant, controller(&v, c.kind, c.lambda), &cycle, true)
         .map_err(TestCaseError::fail)?;
     // (The controller's fallback for the most delivery is a grid too: a
-    // margin of 1 % of what the vehicle cannot deliver.) The S/P-HEV's
-    // fallback falls short by more with an empty battery and a small engine:
-    // counted and printed, not yet asserted.
-    let delivered = o.e_unmet <= o.e_unmet_ref * 1.01 + 1e3;
-    if c.class == VehicleClass::PowerSplitHev {
-        if !delivered {
-            SHORT_OF_GRID.fetch_add(1, Ordering::Relaxed);
-            eprintln!(
-                "S/P-HEV: unmet {:.0} J, a dense grid at the same states {:.0} J: {c:?}",
-                o.e_unmet, o.e_unmet_ref
-            );
-        }
-    } else {
-        prop_assert!(
-            delivered,
-            "unmet {} J, a dense grid at the same states {} J",
-            o.e_unmet,
-            o.e_unmet_ref
-        );
-    }
+    // margin of 1 % of what the vehicle cannot deliver.)
+    prop_assert!(
+        o.e_unmet <= o.e_unmet_ref * 1.01 + 1e3,
+        "unmet {} J, a dense grid at the same states {} J",
+        o.e_unmet,
+        o.e_unmet_ref
+    );
     prop_assert!(
         (o.m_fuel_expected - o.m_fuel).abs() <= 0.01 * o.m_fuel + 1e-3,
         "fuel expected {} g, the plant's {} g",
@@ -496,7 +498,6 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
 static RUNS: AtomicUsize = AtomicUsize::new(0);
 static CANNOT_SUSTAIN: AtomicUsize = AtomicUsize::new(0);
 static UNSUSTAINED: AtomicUsize = AtomicUsize::new(0);
-static SHORT_OF_GRID: AtomicUsize = AtomicUsize::new(0);
 
 /// Closed loops per test run (`PROPTEST_CASES` overrides).
 const CASES: u32 = 2000;
@@ -520,9 +521,8 @@ fn closed_loops_keep_their_invariants_over_the_parameter_space() {
         check_case(&c)?;
     });
     eprintln!(
-        "closed loops: {} run; S/P-HEV short of the dense grid's delivery: {}; ECMS + PI beyond 2 % of its target: {} where ECMS at the PI's λ bounds cannot reach it, {} where it can",
+        "closed loops: {} run; ECMS + PI beyond 2 % of its target: {} where ECMS at the PI's λ bounds cannot reach it, {} where it can",
         RUNS.load(Ordering::Relaxed),
-        SHORT_OF_GRID.load(Ordering::Relaxed),
         CANNOT_SUSTAIN.load(Ordering::Relaxed),
         UNSUSTAINED.load(Ordering::Relaxed)
     );

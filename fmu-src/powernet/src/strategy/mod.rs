@@ -348,9 +348,6 @@ struct Evaluated {
     cost: f64,
 }
 
-/// MG2's shares of its motoring limit in [`Controller::most_delivery`].
-const MG2_SHARES: [f64; 5] = [1.0, 0.75, 0.5, 0.25, 0.0];
-
 /// Points of the grid of [`Controller::most_delivery`].
 const MOST_DELIVERY_GRID: usize = 64;
 
@@ -707,9 +704,9 @@ impl Controller {
     /// Where every candidate leaves demand unmet (a climb or a cycle beyond
     /// the vehicle, an empty battery): the setpoints that deliver the most
     /// are not among the breakpoints of `J`, so a grid of the engine-on
-    /// setpoint over its range (for the S/P-HEV: the engine at full torque
-    /// at each speed of its map, MG1 holding that speed, MG2 at its motoring
-    /// limit and at shares of it) and engine-off are evaluated; appended to
+    /// setpoint over its range (for the S/P-HEV: the point of the largest
+    /// feasible demand, `Controller::power_split_most`) and engine-off are
+    /// evaluated; appended to
     /// `evals`, whose best by the drivability rule then wins.
     fn most_delivery(
         &self,
@@ -748,32 +745,8 @@ impl Controller {
                 sps.extend(grid(isg.p_em_min, isg.p_em_max).map(|p| on(p, 0.0)));
             }
             VehicleClass::PowerSplitHev => {
-                let (mg1, mg2) = (
-                    v.machine1.as_ref().expect("validated"),
-                    v.machine2.as_ref().expect("validated"),
-                );
-                let z = v.planetary.as_ref().expect("validated").z;
-                let map = self.model.engine();
-                let w_r = m.w_d;
-                // Eight speeds per cell of the map: the full-torque power
-                // τ_max(ω)·ω is quadratic between the map's speeds.
-                let (lo, hi) = (map.omega_idle(), map.omega_max());
-                let speeds = map
-                    .speeds()
-                    .windows(2)
-                    .flat_map(|c| (0..8).map(move |k| c[0] + (c[1] - c[0]) * k as f64 / 8.0));
-                for w in speeds.chain([hi]) {
-                    if w < lo || w > hi {
-                        continue;
-                    }
-                    let tau_s = map.tau_max(w) / (z + 1.0);
-                    let p_em1 = tau_s * ((z + 1.0) * w - z * w_r);
-                    if p_em1 < mg1.p_em_min || p_em1 > mg1.p_em_max {
-                        continue; // MG1 cannot hold this speed
-                    }
-                    for share in MG2_SHARES {
-                        sps.push(on(p_em1, share * mg2.p_em_min));
-                    }
+                if let Some(sp) = self.power_split_most(d, m, lambda) {
+                    sps.push(sp);
                 }
             }
         }
@@ -798,6 +771,41 @@ impl Controller {
                 r,
             });
         }
+    }
+
+    /// The S/P-HEV's setpoints of the most delivery with the engine on: the
+    /// largest share of the powertrain's demand for which the feasible set
+    /// `Q` of [`power_split`] is not empty (bisection to 10⁻⁶ of the demand),
+    /// its least-cost point, asked for at the step's true demand (MG1's
+    /// power that holds that point's engine speed, (3.82); the engine then
+    /// runs at full torque and the rest stays unmet). `None` where no share
+    /// is feasible.
+    fn power_split_most(&self, d: &StepDemand, m: &Measurement, lambda: f64) -> Option<Setpoints> {
+        let v = self.model.vehicle();
+        let model = power_split::PowerSplitModel::of(v, self.model.engine())?;
+        let z = v.planetary.as_ref()?.z;
+        let (lo, hi) = self.model.battery_bounds(d.h);
+        let (w_r, p_pt) = (m.w_d, self.model.powertrain_share(m.p_d));
+        if !(w_r > 0.0 && p_pt > 0.0) {
+            return None;
+        }
+        let at = |p: f64| model.minimize(p, w_r, m.p_l, lo, hi, lambda);
+        let (mut a, mut b) = (0.0, p_pt);
+        let mut best = at(a)?;
+        while b - a > 1e-6 * p_pt {
+            let mid = 0.5 * (a + b);
+            match at(mid) {
+                Some(c) => (a, best) = (mid, c),
+                None => b = mid,
+            }
+        }
+        let tau_s = (p_pt + best.p_em2) / w_r / z;
+        Some(Setpoints {
+            engine_on: true,
+            p_em1: tau_s * ((z + 1.0) * best.omega_m - z * w_r),
+            p_em2: best.p_em2,
+            p_l: m.p_l,
+        })
     }
 
     /// With quadratic battery losses (2.15), `J` is convex, not linear,
