@@ -3,7 +3,7 @@
   fmiVersion="2.0"
   modelName="PowerSplitHevPlant"
   guid="@GUID@"
-  description="Quasi-static plant of a series/parallel (power-split, Prius-like) HEV (thesis 3.3.3, Table 4.1): 100 kW engine on the carrier of a planetary gear, MG1 on the sun, MG2 and the final drive on the ring, battery and loads. Setpoints engine_on, P_em1 (MG1) and P_em2 (MG2); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger. The thesis defines no baseline for it; with the engine on, MG1 supplying the loads and MG2 idle (examples/plant_baselines.py) it uses 587.2 g of fuel on the NEDC at a 1 s step and cannot meet 58.7 kJ of launch demand."
+  description="Quasi-static plant of a series/parallel (power-split, Prius-like) HEV (thesis 3.3.3, Table 4.1): 100 kW engine on the carrier of a planetary gear, MG1 on the sun, MG2 and the final drive on the ring, battery and loads. Setpoints engine_on, P_em1 (MG1) and P_em2 (MG2); outputs the measurements for a controller, the fuel, the engine operating point and the energy ledger. The thesis defines no baseline for it; with the engine on, MG1 supplying the loads and MG2 idle (examples/plant_baselines.py) it uses 580.2 g of fuel on the NEDC at a 1 s step and cannot meet 68.1 kJ of launch demand."
   version="0.1.0"
   generationTool="powernet-fmus"
   generationDateAndTime="@GENERATION_DATE_AND_TIME@"

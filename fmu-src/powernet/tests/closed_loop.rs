@@ -483,10 +483,6 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
         let reachable = low <= v.soe_0 + 0.02 && high >= v.soe_0 - 0.02;
         if reachable {
             UNSUSTAINED.fetch_add(1, Ordering::Relaxed);
-            eprintln!(
-                "PI ends at {:.4} for a target of {:.4} though ECMS spans {low:.4}..{high:.4}: {c:?}",
-                o.soe_end, v.soe_0
-            );
         } else {
             CANNOT_SUSTAIN.fetch_add(1, Ordering::Relaxed);
         }
