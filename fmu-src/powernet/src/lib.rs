@@ -16,6 +16,7 @@ pub mod engine;
 pub mod fit;
 pub mod ledger;
 pub mod machine;
+pub mod nimh;
 pub mod planetary;
 pub mod plant;
 pub mod qp;

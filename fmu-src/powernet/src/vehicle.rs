@@ -116,6 +116,26 @@ impl Vehicle {
         Ok(v)
     }
 
+    /// The vehicle with the battery variant `battery`: `"linear"` (the
+    /// definition's own, the thesis' linear losses (2.13)) or `"nimh"`, a
+    /// pack of ADVISOR's NiMH modules of the same energy and power limits
+    /// ([`crate::nimh`]; HEVs only, the conventional vehicle keeps its 12 V
+    /// battery).
+    pub fn with_battery(mut self, battery: &str) -> Result<Vehicle, String> {
+        match battery {
+            "linear" => Ok(self),
+            "nimh" if self.class == VehicleClass::Conventional => {
+                Err("battery = nimh: the conventional vehicle has its 12 V battery".into())
+            }
+            "nimh" => {
+                self.battery = crate::nimh::Pack::for_battery(&self.battery).battery;
+                self.validate()?;
+                Ok(self)
+            }
+            other => Err(format!("battery = {other}: expected linear or nimh")),
+        }
+    }
+
     /// The built-in definition of a class from `<data_dir>/vehicles/`.
     pub fn builtin(class: VehicleClass, data_dir: &Path) -> Result<Vehicle, String> {
         let path = data_dir
