@@ -9,8 +9,9 @@ cd "$(dirname "$0")/.."
 bash tests/setup.sh
 cargo fmu
 cargo test --workspace --quiet
-# The closed loops over the parameter space (2000 of them), in release.
-cargo test --release --quiet -p powernet --test closed_loop -- --include-ignored --nocapture
+# In release: the closed loops over the parameter space (2000 of them) and
+# the battery's quadratic losses through every tool.
+cargo test --release --quiet -p powernet --test closed_loop --test beta -- --include-ignored --nocapture
 bash tests/memcheck.sh
 # A short fuzzing run of the three readers (cargo fuzz needs the nightly
 # toolchain; `bash tests/fuzz.sh 600` fuzzes longer).
