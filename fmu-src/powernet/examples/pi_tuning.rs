@@ -6,6 +6,7 @@
 //! cargo run --release -q -p powernet --example pi_tuning            # the study
 //! cargo run --release -q -p powernet --example pi_tuning rule SPEC… # ad-hoc laws
 //! cargo run --release -q -p powernet --example pi_tuning frontier   # S/P-HEV trade-off
+//! PI_TUNING_BATTERY=nimh cargo run … pi_tuning frontier              # with the NiMH packs
 //! cargo run --release -q -p powernet --example pi_tuning check      # this loop = sim::run
 //! ```
 //!
@@ -271,7 +272,13 @@ fn cases(data: &Path, cycles: &[BuiltinCycle]) -> Vec<Case> {
         let cyc = Cycle::builtin(cycle, &data.join("cycles")).unwrap();
         for class in VehicleClass::ALL {
             let veh = Vehicle::builtin(class, data).unwrap();
-            let key = format!("{}-{}", cls(class), short(cycle));
+            // PI_TUNING_BATTERY=nimh: the HEVs with their NiMH packs.
+            let battery = std::env::var("PI_TUNING_BATTERY").unwrap_or_else(|_| "linear".into());
+            let veh = match class {
+                VehicleClass::Conventional => veh,
+                _ => veh.with_battery(&battery).unwrap(),
+            };
+            let key = format!("{battery}-{}-{}", cls(class), short(cycle));
             let (ls, fs) = match cache.get(&key) {
                 Some(&x) => x,
                 None => {
