@@ -106,4 +106,34 @@ fn main() {
             );
         }
     }
+    // The S/P-HEV's SOE(T) jump and the PI's gains on the NEDC.
+    let v = Vehicle::builtin(VehicleClass::PowerSplitHev, &data)
+        .and_then(|v| v.with_battery("nimh"))
+        .unwrap();
+    let nedc = Cycle::builtin(BuiltinCycle::Nedc, &data.join("cycles")).unwrap();
+    println!(
+        "\nS/P-HEV with its pack on the NEDC: ECMS at fixed λ, and ECMS + PI with other gains"
+    );
+    for lambda in [7.5e-5, 7.70e-5, 7.75e-5, 8.0e-5] {
+        let mut k = Controller::new(v.clone(), &data, StrategyKind::Ecms).unwrap();
+        k.lambda = lambda;
+        let r = sim::run(Plant::new(v.clone(), &data).unwrap(), k, &nedc, 1.0, 0.75);
+        println!(
+            "  ECMS λ = {lambda:.3e} g/J: SOE(T) {:.2}%, fuel corrected {:.1} g, {} engine starts",
+            r.soe_end * 100.0,
+            r.m_fuel - lambda * r.de_s,
+            r.engine_starts
+        );
+    }
+    for gain in [1.0, 0.25, 0.1] {
+        let mut k = Controller::new(v.clone(), &data, StrategyKind::EcmsPi).unwrap();
+        k.pi.k *= gain;
+        let r = sim::run(Plant::new(v.clone(), &data).unwrap(), k, &nedc, 1.0, 0.75);
+        println!(
+            "  PI k × {gain}: SOE(T) {:.2}%, fuel corrected {:.1} g, {} engine starts",
+            r.soe_end * 100.0,
+            r.m_fuel_corrected,
+            r.engine_starts
+        );
+    }
 }
