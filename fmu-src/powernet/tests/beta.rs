@@ -44,6 +44,18 @@ fn betas(class: VehicleClass) -> Vec<f64> {
     vec![0.0, 1e-7, 1e-6, 5e-6, limit]
 }
 
+/// Losses only cost: `fuel` \[g\] at `beta` is not below the fuel of the
+/// last, smaller β in `last` beyond the share `tol`; `last` moves on.
+fn not_below(last: &mut Option<(f64, f64)>, beta: f64, fuel: f64, tol: f64, what: &str) {
+    if let Some((b0, f0)) = *last {
+        assert!(
+            fuel >= f0 * (1.0 - tol),
+            "{what}: {fuel} g at β {beta:e} below {f0} g at β {b0:e}"
+        );
+    }
+    *last = Some((beta, fuel));
+}
+
 fn pi_run(v: &Vehicle) -> sim::RunResult {
     sim::run(
         Plant::new(v.clone(), &data_dir()).unwrap(),
@@ -58,7 +70,7 @@ fn pi_run(v: &Vehicle) -> sim::RunResult {
 #[cfg_attr(debug_assertions, ignore = "run in release by tests/run.sh")]
 fn every_class_runs_ecms_pi_at_every_beta() {
     for class in VehicleClass::ALL {
-        let mut last: Option<(f64, f64)> = None;
+        let mut last = None;
         for beta in betas(class) {
             let Some(v) = at_beta(class, beta) else {
                 continue;
@@ -74,14 +86,13 @@ fn every_class_runs_ecms_pi_at_every_beta() {
                 "{at}"
             );
             // Losses only cost (the PI's own variation: 0.3 %).
-            if let Some((b0, f0)) = last {
-                assert!(
-                    r.m_fuel_corrected >= f0 * (1.0 - 3e-3),
-                    "{class:?}: {} g at β {beta:e} below {f0} g at β {b0:e}",
-                    r.m_fuel_corrected
-                );
-            }
-            last = Some((beta, r.m_fuel_corrected));
+            not_below(
+                &mut last,
+                beta,
+                r.m_fuel_corrected,
+                3e-3,
+                &format!("{class:?} PI"),
+            );
         }
     }
 }
@@ -113,7 +124,7 @@ fn the_dp_and_lambda_star_with_quadratic_losses() {
         VehicleClass::ParallelHev,
         VehicleClass::PowerSplitHev,
     ] {
-        let mut last: Option<f64> = None;
+        let mut last = None;
         let limit = Vehicle::builtin(class, &data_dir())
             .unwrap()
             .battery
@@ -139,14 +150,7 @@ fn the_dp_and_lambda_star_with_quadratic_losses() {
                 r.m_fuel,
                 pi.m_fuel_corrected
             );
-            if let Some(f0) = last {
-                assert!(
-                    r.m_fuel >= f0 * (1.0 - 1e-3),
-                    "{class:?} β {beta:e}: {} < {f0}",
-                    r.m_fuel
-                );
-            }
-            last = Some(r.m_fuel);
+            not_below(&mut last, beta, r.m_fuel, 1e-3, &format!("{class:?} DP"));
             if class == VehicleClass::ParallelHev {
                 let star = sim::lambda_star(
                     || Plant::new(v.clone(), &data_dir()).unwrap(),
@@ -181,21 +185,14 @@ fn the_dp_and_lambda_star_with_quadratic_losses() {
 fn the_qp_with_quadratic_losses() {
     let v0 = Vehicle::builtin(VehicleClass::Conventional, &data_dir()).unwrap();
     let limit = v0.battery.beta_max();
-    let mut last: Option<f64> = None;
+    let mut last = None;
     for beta in [0.0, 1e-6, 0.5 * limit] {
         let v = at_beta(VehicleClass::Conventional, beta).unwrap();
         let plant = Plant::new(v.clone(), &data_dir()).unwrap();
         let r = qp::run(plant, &nedc(), 10.0, &QpOptions::default()).unwrap();
         assert_eq!(r.failures, 0, "β {beta:e}");
         assert!((r.soe_end - r.soe_0).abs() < 0.01, "β {beta:e}: {r:?}");
-        if let Some(f0) = last {
-            assert!(
-                r.m_fuel >= f0 * (1.0 - 1e-3),
-                "β {beta:e}: {} < {f0}",
-                r.m_fuel
-            );
-        }
-        last = Some(r.m_fuel);
+        not_below(&mut last, beta, r.m_fuel, 1e-3, "QP");
     }
 }
 

@@ -104,20 +104,11 @@ fn cycle_choice() -> impl Strategy<Value = CycleChoice> {
     ]
 }
 
-const BUILTIN: [BuiltinCycle; 6] = [
-    BuiltinCycle::Nedc,
-    BuiltinCycle::Wltc3b,
-    BuiltinCycle::Ftp75,
-    BuiltinCycle::Udds,
-    BuiltinCycle::Hwfet,
-    BuiltinCycle::MountainTrip,
-];
-
 impl CycleChoice {
     fn cycle(&self) -> Cycle {
         match *self {
             CycleChoice::Builtin(k, start, len) => {
-                let c = Cycle::builtin(BUILTIN[k], &data_dir().join("cycles")).unwrap();
+                let c = Cycle::builtin(BuiltinCycle::ALL[k], &data_dir().join("cycles")).unwrap();
                 if len >= c.duration() {
                     return c;
                 }
