@@ -11,6 +11,10 @@ and more on 2000 loops in process):
   1 % (of the fuel, and of the battery's capacity);
 * a clamped setpoint is rare (under 1 % of the steps that meet the demand);
 * with ECMS + PI, no more demand is unmet than with the baseline.
+
+And every plant and controller FMU takes β at its monotone limit
+eta_minus^2 / (4 |P_b_min|) and refuses one beyond it at
+fmi2ExitInitializationMode, naming the parameters.
 """
 
 import math
@@ -19,11 +23,12 @@ import sys
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
+from fmpy import extract, read_model_description
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
 import cosim  # noqa: E402
 import plant_baselines  # noqa: E402
+from conftest import Instance  # noqa: E402
 
 CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
 CYCLES = ["NEDC", "UDDS", "HWFET", "mountain_trip"]
@@ -108,3 +113,25 @@ def test_closed_loop_invariants_through_the_fmus(seed, fmu_dir):
     if strategy == "ecms_pi":
         bl, _ = run(cls, p, soe_0, "baseline", lam, cycle, fmu_dir)
         assert r["ledger.E_unmet"] <= bl["ledger.E_unmet"] + 1e3, case
+
+
+@pytest.mark.parametrize("kind", ["Plant", "Em"])
+@pytest.mark.parametrize("cls", CLASSES)
+def test_a_beta_beyond_the_monotone_limit_is_refused_by_name(fmu_dir, cls, kind):
+    path = fmu_dir / f"{cls}{kind}.fmu"
+    d = defaults(path)
+    limit = d["eta_minus"] ** 2 / (4.0 * -d["P_b_min"])
+    md = read_model_description(str(path))
+    for beta, refused in [(limit, False), (1.5 * limit, True)]:
+        inst = Instance(extract(str(path)), md, "x").instantiate()
+        try:
+            if refused:
+                with pytest.raises(Exception):
+                    inst.initialize({"beta": beta})
+                errors = " ".join(inst.messages())
+                for name in ["p_b_min", "beta", "eta_minus"]:
+                    assert name in errors, errors
+            else:
+                inst.initialize({"beta": beta})
+        finally:
+            inst.free()
