@@ -26,7 +26,7 @@ use powernet::strategy::{Controller, Measurement, StrategyKind};
 use powernet::testing::data_dir;
 use powernet::vehicle::{Vehicle, VehicleClass};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A point of the envelope: factors on the class' built-in vehicle and
@@ -456,9 +456,13 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
         o.clamped_steps,
         o.steps
     );
-    if c.kind == StrategyKind::EcmsPi && (o.soe_end - v.soe_0).abs() > 0.02 {
+    // The PI's target at the end: SOE_ref less what a stop from the end
+    // speed would recover (PiTuning::kinetic).
+    let pi_ctl = controller(&v, c.kind, 0.0);
+    let target = pi_ctl.soe_target(v.soe_0, cycle.sample(cycle.t_end()).v);
+    if c.kind == StrategyKind::EcmsPi && (o.soe_end - target).abs() > 0.02 {
         // Can the vehicle end at its target? ECMS at the PI's λ bounds.
-        let pi = controller(&v, c.kind, 0.0).pi;
+        let pi = pi_ctl.pi;
         let at = |lambda: f64| {
             let plant = Plant::new(v.clone(), &data_dir()).unwrap();
             closed_loop(
@@ -471,7 +475,7 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
             .unwrap_or(f64::NAN)
         };
         let (low, high) = (at(pi.lambda_min), at(pi.lambda_max));
-        let reachable = low <= v.soe_0 + 0.02 && high >= v.soe_0 - 0.02;
+        let reachable = low <= target + 0.02 && high >= target - 0.02;
         if reachable {
             UNSUSTAINED.fetch_add(1, Ordering::Relaxed);
         } else {
@@ -488,6 +492,8 @@ static UNSUSTAINED: AtomicUsize = AtomicUsize::new(0);
 
 /// Closed loops per test run (`PROPTEST_CASES` overrides).
 const CASES: u32 = 2000;
+/// The random cases' seed (`PROPTEST_RNG_SEED` overrides).
+const SEED: u64 = 0x2026_1218;
 
 #[test]
 #[cfg_attr(
@@ -499,8 +505,15 @@ fn closed_loops_keep_their_invariants_over_the_parameter_space() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(CASES);
+    // A fixed seed, so that every run of the test command checks the same
+    // loops (`PROPTEST_RNG_SEED` draws others).
+    let seed = std::env::var("PROPTEST_RNG_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(SEED);
     let config = Config {
         cases,
+        rng_seed: RngSeed::Fixed(seed),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
         ..Config::default()
     };
