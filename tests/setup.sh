@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh Debian machine, and
 # nothing that is already there:
-#   * libclang (the `fmi` crate's bindings are generated with bindgen) and
-#     valgrind (tests/memcheck.sh);
+#   * libclang (the `fmi` crate's bindings are generated with bindgen),
+#     valgrind (tests/memcheck.sh) and libtbb12 (ecos, an SSP master the
+#     tests run the systems in);
 #   * a Python venv in .venv with the pinned packages of
 #     tests/python/requirements.txt (fmpy, pytest, numpy).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 MISSING=""
-for pkg in libclang-dev valgrind; do
+for pkg in libclang-dev valgrind libtbb12; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
         MISSING="$MISSING $pkg"
     fi

@@ -12,7 +12,7 @@ from fmpy.ssp.ssd import read_ssd
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
 import cosim  # noqa: E402
 import plant_baselines  # noqa: E402
-from master_agreement import rust_master_final  # noqa: E402
+from master_agreement import host_final, rust_master_final  # noqa: E402
 
 CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
 
@@ -38,3 +38,20 @@ def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
     py, _ = cosim.run_system("PowerSplitHev", "ecms_pi", fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks())
     diff = delayed / py["m_fuel"] - 1.0
     assert 0.0 < abs(diff) < 0.05, (delayed, py["m_fuel"])
+
+
+@pytest.mark.parametrize("vehicle", CLASSES)
+def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
+    """fmpy's simulate_ssp, libcosim and ecos (each in a child process, so
+    that a host that aborts fails this test only) run the packaged system to
+    the end of the NEDC; the three pass values one step late (Jacobi style)
+    and give the same fuel within 0.5 %, and a plausible end SOE."""
+    ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
+    r = simulate_ssp(str(ssp), stop_time=1180.0, step_size=1.0)
+    fuels = {"simulate_ssp": r["plant.m_fuel"][-1]}
+    for host in ["libcosim", "ecos"]:
+        end = host_final(host, ssp)
+        assert 0.6 < end["SOE"] < 0.9, (host, end)
+        fuels[host] = end["m_fuel"]
+    assert min(fuels.values()) > 300.0, fuels
+    assert max(fuels.values()) <= 1.005 * min(fuels.values()), fuels

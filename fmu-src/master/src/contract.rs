@@ -2,7 +2,7 @@
 //! (docs/master.md) and the system that wires a pair by it.
 
 use crate::fmu::Value;
-use crate::ssd::{Component, Connection, SystemDescription};
+use crate::ssd::{Component, Connection, Connector, SystemDescription};
 
 /// Plant outputs the controller measures.
 pub const MEASUREMENTS: [&str; 7] = ["v", "a", "P_d", "w_d", "gear", "P_L", "SOE"];
@@ -23,8 +23,13 @@ pub fn pair(
     controller_parameters: Vec<(String, Value)>,
     stop_time: f64,
 ) -> SystemDescription {
-    let out = |n: &str| (n.to_owned(), "output".to_owned());
-    let inp = |n: &str| (n.to_owned(), "input".to_owned());
+    let connector = |n: &str, kind: &str| Connector {
+        name: n.to_owned(),
+        kind: kind.to_owned(),
+        ty: None,
+    };
+    let out = |n: &str| connector(n, "output");
+    let inp = |n: &str| connector(n, "input");
     let plant = Component {
         name: "plant".into(),
         source: plant.into(),
@@ -64,5 +69,6 @@ pub fn pair(
         connections,
         start_time: 0.0,
         stop_time: Some(stop_time),
+        units: Vec::new(),
     }
 }

@@ -14,10 +14,50 @@ pub struct Component {
     pub name: String,
     /// The FMU, relative to the SSP's root (`resources/X.fmu`).
     pub source: String,
-    /// `(name, kind)` of its connectors (`input`, `output`, `parameter`).
-    pub connectors: Vec<(String, String)>,
+    /// Its connectors.
+    pub connectors: Vec<Connector>,
     /// Start values set before initialisation.
     pub parameters: Vec<(String, Value)>,
+}
+
+/// A connector of a component: a variable of its FMU.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Connector {
+    pub name: String,
+    /// `input`, `output` or `parameter`.
+    pub kind: String,
+    /// Its type (SSP 1.0 `ssc:GTypeChoice`); `None`: untyped (SSP allows
+    /// it, but masters such as libcosim and ecos need the type).
+    pub ty: Option<ConnectorType>,
+}
+
+/// The type of a connector.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConnectorType {
+    /// `ssc:Real`, with the name of its unit (one of the system's units).
+    Real(Option<String>),
+    Integer,
+    Boolean,
+    String,
+}
+
+impl ConnectorType {
+    /// The SSP element name.
+    fn tag(&self) -> &'static str {
+        match self {
+            ConnectorType::Real(_) => "Real",
+            ConnectorType::Integer => "Integer",
+            ConnectorType::Boolean => "Boolean",
+            ConnectorType::String => "String",
+        }
+    }
+}
+
+/// A unit of the system (`ssd:Units`): its name and its SI base units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnitDef {
+    pub name: String,
+    pub base: Option<model_description::schema::BaseUnit>,
 }
 
 /// `start.connector → end.connector`.
@@ -37,6 +77,8 @@ pub struct SystemDescription {
     pub connections: Vec<Connection>,
     pub start_time: f64,
     pub stop_time: Option<f64>,
+    /// The units the connectors name.
+    pub units: Vec<UnitDef>,
 }
 
 /// The attribute `key` (by local name), unescaped.
@@ -59,6 +101,7 @@ impl SystemDescription {
         let mut r = quick_xml::Reader::from_str(xml);
         let mut sys = SystemDescription::default();
         let mut in_component = false;
+        let mut in_connector = false;
         let mut parameter: Option<String> = None;
         loop {
             let ev = r
@@ -70,6 +113,7 @@ impl SystemDescription {
                 Event::End(e) => {
                     match e.local_name().as_ref() {
                         b"Component" => in_component = false,
+                        b"Connector" => in_connector = false,
                         b"Parameter" => parameter = None,
                         _ => {}
                     }
@@ -94,12 +138,32 @@ impl SystemDescription {
                     in_component = !empty;
                 }
                 b"Connector" if in_component => {
-                    if let (Some(c), Some(n), Some(k)) = (
+                    if let (Some(c), Some(name), Some(kind)) = (
                         sys.components.last_mut(),
                         attr(&e, "name"),
                         attr(&e, "kind"),
                     ) {
-                        c.connectors.push((n, k));
+                        c.connectors.push(Connector {
+                            name,
+                            kind,
+                            ty: None,
+                        });
+                        in_connector = !empty;
+                    }
+                }
+                tag @ (b"Real" | b"Integer" | b"Boolean" | b"String") if in_connector => {
+                    let ty = match tag {
+                        b"Real" => ConnectorType::Real(attr(&e, "unit")),
+                        b"Integer" => ConnectorType::Integer,
+                        b"Boolean" => ConnectorType::Boolean,
+                        _ => ConnectorType::String,
+                    };
+                    if let Some(c) = sys
+                        .components
+                        .last_mut()
+                        .and_then(|c| c.connectors.last_mut())
+                    {
+                        c.ty = Some(ty);
                     }
                 }
                 b"Parameter" if in_component => parameter = attr(&e, "name"),
@@ -138,6 +202,29 @@ impl SystemDescription {
                         end_connector: get("endConnector")?,
                     });
                 }
+                b"Unit" => sys.units.push(UnitDef {
+                    name: attr(&e, "name").unwrap_or_default(),
+                    base: None,
+                }),
+                b"BaseUnit" => {
+                    let int = |k: &str| attr(&e, k).and_then(|v| v.parse().ok()).unwrap_or(0);
+                    let real =
+                        |k: &str, d: f64| attr(&e, k).and_then(|v| v.parse().ok()).unwrap_or(d);
+                    if let Some(u) = sys.units.last_mut() {
+                        u.base = Some(model_description::schema::BaseUnit {
+                            kg: int("kg"),
+                            m: int("m"),
+                            s: int("s"),
+                            A: int("A"),
+                            K: int("K"),
+                            mol: int("mol"),
+                            cd: int("cd"),
+                            rad: int("rad"),
+                            factor: real("factor", 1.0),
+                            offset: real("offset", 0.0),
+                        });
+                    }
+                }
                 b"DefaultExperiment" => {
                     sys.start_time = attr(&e, "startTime")
                         .and_then(|s| s.parse().ok())
@@ -175,12 +262,22 @@ impl SystemDescription {
             );
             if !c.connectors.is_empty() {
                 x += "        <ssd:Connectors>\n";
-                for (n, k) in &c.connectors {
-                    x += &format!(
-                        "          <ssd:Connector name=\"{}\" kind=\"{}\"/>\n",
-                        esc(n),
-                        esc(k)
+                for k in &c.connectors {
+                    let open = format!(
+                        "          <ssd:Connector name=\"{}\" kind=\"{}\"",
+                        esc(&k.name),
+                        esc(&k.kind)
                     );
+                    x += &match &k.ty {
+                        None => format!("{open}/>\n"),
+                        Some(t) => {
+                            let unit = match t {
+                                ConnectorType::Real(Some(u)) => format!(" unit=\"{}\"", esc(u)),
+                                _ => String::new(),
+                            };
+                            format!("{open}><ssc:{}{unit}/></ssd:Connector>\n", t.tag())
+                        }
+                    };
                 }
                 x += "        </ssd:Connectors>\n";
             }
@@ -214,6 +311,35 @@ impl SystemDescription {
             );
         }
         x += "    </ssd:Connections>\n  </ssd:System>\n";
+        if !self.units.is_empty() {
+            x += "  <ssd:Units>\n";
+            for u in &self.units {
+                x += &format!("    <ssc:Unit name=\"{}\"><ssc:BaseUnit", esc(&u.name));
+                if let Some(b) = &u.base {
+                    let exps = [
+                        ("kg", b.kg),
+                        ("m", b.m),
+                        ("s", b.s),
+                        ("A", b.A),
+                        ("K", b.K),
+                        ("mol", b.mol),
+                        ("cd", b.cd),
+                        ("rad", b.rad),
+                    ];
+                    for (k, e) in exps.iter().filter(|(_, e)| *e != 0) {
+                        x += &format!(" {k}=\"{e}\"");
+                    }
+                    if b.factor != 1.0 {
+                        x += &format!(" factor=\"{:?}\"", b.factor);
+                    }
+                    if b.offset != 0.0 {
+                        x += &format!(" offset=\"{:?}\"", b.offset);
+                    }
+                }
+                x += "/></ssc:Unit>\n";
+            }
+            x += "  </ssd:Units>\n";
+        }
         x += &format!(
             "  <ssd:DefaultExperiment startTime=\"{:?}\"",
             self.start_time
@@ -223,6 +349,69 @@ impl SystemDescription {
         }
         x += "/>\n</ssd:SystemStructureDescription>\n";
         x
+    }
+}
+
+impl SystemDescription {
+    /// Types the connectors of `component` from its FMU's model description
+    /// `md`: each takes its variable's type, a Real its unit, whose
+    /// definition joins the system's units. A connector of an Enumeration
+    /// variable is left out with its connections: SSP masters such as
+    /// libcosim cannot handle the type (the variable stays an output of the
+    /// FMU, to read or record). A connector the FMU does not have is an
+    /// error.
+    pub fn type_connectors(
+        &mut self,
+        component: &str,
+        md: &model_description::ModelDescription,
+    ) -> Result<(), MasterError> {
+        use model_description::schema::VariableKind;
+        let Some(c) = self.components.iter_mut().find(|c| c.name == component) else {
+            return Err(MasterError::new(format!("no component `{component}`")));
+        };
+        let mut dropped = Vec::new();
+        let mut units = Vec::new();
+        for k in &mut c.connectors {
+            let v = md
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| v.name == k.name)
+                .ok_or_else(|| {
+                    MasterError::new(format!("`{component}` has no variable `{}`", k.name))
+                })?;
+            k.ty = match &v.kind {
+                VariableKind::Real(r) => {
+                    units.extend(r.unit.clone());
+                    Some(ConnectorType::Real(r.unit.clone()))
+                }
+                VariableKind::Integer(_) => Some(ConnectorType::Integer),
+                VariableKind::Boolean(_) => Some(ConnectorType::Boolean),
+                VariableKind::String(_) => Some(ConnectorType::String),
+                VariableKind::Enumeration(_) => {
+                    dropped.push(k.name.clone());
+                    None
+                }
+            };
+        }
+        c.connectors.retain(|k| !dropped.contains(&k.name));
+        self.connections.retain(|l| {
+            !((l.start_element == component && dropped.contains(&l.start_connector))
+                || (l.end_element == component && dropped.contains(&l.end_connector)))
+        });
+        for name in units {
+            if self.units.iter().any(|u| u.name == name) {
+                continue;
+            }
+            let base = md
+                .unit_definitions
+                .units
+                .iter()
+                .find(|u| u.name == name)
+                .and_then(|u| u.base_unit.clone());
+            self.units.push(UnitDef { name, base });
+        }
+        Ok(())
     }
 }
 
@@ -267,4 +456,90 @@ pub fn write_ssp(
     }
     z.finish().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{g}">
+  <CoSimulation modelIdentifier="m"/>
+  <UnitDefinitions>
+    <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
+    <Unit name="g"><BaseUnit kg="1" factor="0.001"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Mode"><Enumeration><Item name="a" value="1"/></Enumeration></SimpleType>
+  </TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="P" valueReference="1" causality="output"><Real unit="W"/></ScalarVariable>
+    <ScalarVariable name="m" valueReference="2" causality="output"><Real unit="g"/></ScalarVariable>
+    <ScalarVariable name="on" valueReference="1" causality="input" variability="discrete"><Boolean start="true"/></ScalarVariable>
+    <ScalarVariable name="n" valueReference="3" causality="output" variability="discrete"><Integer/></ScalarVariable>
+    <ScalarVariable name="mode" valueReference="4" causality="output" variability="discrete"><Enumeration declaredType="Mode"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>"#;
+
+    fn system() -> SystemDescription {
+        let k = |name: &str, kind: &str| Connector {
+            name: name.into(),
+            kind: kind.into(),
+            ty: None,
+        };
+        let link = |a: &str| Connection {
+            start_element: "x".into(),
+            start_connector: a.into(),
+            end_element: "y".into(),
+            end_connector: a.into(),
+        };
+        SystemDescription {
+            name: "s".into(),
+            components: vec![Component {
+                name: "x".into(),
+                source: "resources/x.fmu".into(),
+                connectors: ["P", "m", "n", "mode"]
+                    .map(|n| k(n, "output"))
+                    .into_iter()
+                    .chain([k("on", "input")])
+                    .collect(),
+                parameters: vec![("c".into(), Value::Integer(1))],
+            }],
+            connections: vec![link("P"), link("mode")],
+            start_time: 0.0,
+            stop_time: Some(10.0),
+            units: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn connectors_take_their_types_and_units_from_the_fmu() {
+        let md = model_description::parse(MD).unwrap();
+        let mut sys = system();
+        sys.type_connectors("x", &md).unwrap();
+        let c = &sys.components[0].connectors;
+        let ty = |n: &str| c.iter().find(|k| k.name == n).map(|k| k.ty.clone());
+        assert_eq!(ty("P"), Some(Some(ConnectorType::Real(Some("W".into())))));
+        assert_eq!(ty("n"), Some(Some(ConnectorType::Integer)));
+        assert_eq!(ty("on"), Some(Some(ConnectorType::Boolean)));
+        // The Enumeration is left out, with its connection.
+        assert_eq!(ty("mode"), None);
+        assert_eq!(sys.connections.len(), 1);
+        let names: Vec<_> = sys.units.iter().map(|u| u.name.as_str()).collect();
+        assert_eq!(names, ["W", "g"]);
+        assert_eq!(sys.units[1].base.as_ref().unwrap().factor, 0.001);
+        // Written and read back: the same system.
+        let again = SystemDescription::parse(&sys.to_xml()).unwrap();
+        assert_eq!(again, sys);
+        // A connector the FMU lacks is named.
+        let mut bad = system();
+        bad.components[0].connectors.push(Connector {
+            name: "nope".into(),
+            kind: "output".into(),
+            ty: None,
+        });
+        let e = bad.type_connectors("x", &md).unwrap_err().to_string();
+        assert!(e.contains("nope"), "{e}");
+    }
 }

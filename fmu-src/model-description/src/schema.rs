@@ -70,6 +70,39 @@ pub struct UnitDefinitions {
 pub struct Unit {
     #[serde(rename = "@name")]
     pub name: String,
+    #[serde(rename = "BaseUnit", default)]
+    pub base_unit: Option<BaseUnit>,
+}
+
+/// A unit in SI base units: `factor·(kg^kg m^m s^s A^A K^K mol^mol cd^cd
+/// rad^rad) + offset` (FMI 2.0 `BaseUnit`; SSP's is the same).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[allow(non_snake_case)]
+pub struct BaseUnit {
+    #[serde(rename = "@kg", default)]
+    pub kg: i32,
+    #[serde(rename = "@m", default)]
+    pub m: i32,
+    #[serde(rename = "@s", default)]
+    pub s: i32,
+    #[serde(rename = "@A", default)]
+    pub A: i32,
+    #[serde(rename = "@K", default)]
+    pub K: i32,
+    #[serde(rename = "@mol", default)]
+    pub mol: i32,
+    #[serde(rename = "@cd", default)]
+    pub cd: i32,
+    #[serde(rename = "@rad", default)]
+    pub rad: i32,
+    #[serde(rename = "@factor", default = "one")]
+    pub factor: f64,
+    #[serde(rename = "@offset", default)]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -1,7 +1,12 @@
 //! One `.ssp` per vehicle class: the class's controller FMU driving its plant
 //! FMU with the thesis' defaults (NEDC, ECMS with the PI estimate), wired by
 //! the signal contract ([`fmu_master::contract`]). fmpy's `simulate_ssp`,
-//! the `fmu-master` CLI and other SSP-capable simulators read it.
+//! the `fmu-master` CLI and other SSP-capable simulators read it. Its
+//! connectors are typed from the FMUs' model descriptions (`ssc:Real` with
+//! the unit, whose definition is in the system's `ssd:Units`, `ssc:Integer`,
+//! `ssc:Boolean`); the controller's `mode`, an Enumeration, is not a
+//! connector (SSP masters such as libcosim cannot handle the type; it stays
+//! an output of the controller FMU).
 
 use fmu_master::contract;
 use fmu_master::fmu::Value;
@@ -35,7 +40,12 @@ pub fn write_all(out_dir: &Path) -> Result<Vec<PathBuf>, String> {
         if !(p.is_file() && c.is_file()) {
             continue;
         }
-        let sys = system(class);
+        let mut sys = system(class);
+        for (component, fmu) in [("plant", &p), ("controller", &c)] {
+            let md = model_description_of(fmu)?;
+            sys.type_connectors(component, &md)
+                .map_err(|e| format!("{}: {e}", fmu.display()))?;
+        }
         let path = out_dir.join(format!("{class}.ssp"));
         write_ssp(
             &path,
@@ -49,4 +59,18 @@ pub fn write_all(out_dir: &Path) -> Result<Vec<PathBuf>, String> {
         written.push(path);
     }
     Ok(written)
+}
+
+/// The model description packaged in the FMU at `path`.
+fn model_description_of(path: &Path) -> Result<model_description::ModelDescription, String> {
+    use std::io::Read;
+    let at = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(|e| at(&e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| at(&e))?;
+    let mut xml = String::new();
+    zip.by_name("modelDescription.xml")
+        .map_err(|e| at(&e))?
+        .read_to_string(&mut xml)
+        .map_err(|e| at(&e))?;
+    model_description::parse(&xml).map_err(|e| at(&e))
 }
