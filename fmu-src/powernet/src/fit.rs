@@ -1,44 +1,31 @@
 //! Least-squares fits shared by the reduced models: the alternator's
 //! quadratic (6.17) and the e-horizon's fuel curves (5.6).
 
-/// The least-squares quadratic `y ≈ c₂x² + c₁x + c₀` through `points`
-/// (normal equations, Cramer's rule): `[c₂, c₁, c₀]`, or `None` when the
-/// points do not determine one (fewer than three distinct `x`). Scale `x`
-/// to order one for a well-conditioned system. No allocation.
+use nalgebra::{DMatrix, DVector};
+
+/// The least-squares quadratic `y ≈ c₂x² + c₁x + c₀` through `points`:
+/// `[c₂, c₁, c₀]`, or `None` when the points do not determine one: fewer
+/// than three distinct `x`, three that are not distinct enough (the
+/// Vandermonde matrix's smallest singular value below 1e-5 of its largest:
+/// two of three points 1e-6 of their spread apart fix no curvature), or a
+/// non-finite point. Solved by the SVD of the Vandermonde matrix
+/// (nalgebra), which does not square its condition number as the normal
+/// equations do; scale `x` to order one.
 pub fn quadratic(points: impl IntoIterator<Item = (f64, f64)>) -> Option<[f64; 3]> {
-    let mut s = [0.0; 5]; // Σ x^k
-    let mut r = [0.0; 3]; // Σ x^k y
-    for (x, y) in points {
-        let mut xk = 1.0;
-        for (k, sk) in s.iter_mut().enumerate() {
-            *sk += xk;
-            if k < 3 {
-                r[k] += xk * y;
-            }
-            xk *= x;
-        }
-    }
-    // [[s4 s3 s2], [s3 s2 s1], [s2 s1 s0]]·[c2 c1 c0] = [r2 r1 r0].
-    let m = [[s[4], s[3], s[2]], [s[3], s[2], s[1]], [s[2], s[1], s[0]]];
-    let rhs = [r[2], r[1], r[0]];
-    let det3 = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det3(&m);
-    if !d.is_finite() || d.abs() <= 1e-12 * s[0].powi(3).max(f64::MIN_POSITIVE) {
+    let (xs, ys): (Vec<f64>, Vec<f64>) = points.into_iter().unzip();
+    if xs.len() < 3 || !xs.iter().chain(&ys).all(|v| v.is_finite()) {
         return None;
     }
-    let mut c = [0.0; 3];
-    for (col, out) in c.iter_mut().enumerate() {
-        let mut mc = m;
-        for row in 0..3 {
-            mc[row][col] = rhs[row];
-        }
-        *out = det3(&mc) / d;
+    let a = DMatrix::from_fn(xs.len(), 3, |i, j| xs[i].powi(2 - j as i32));
+    let b = DVector::from_vec(ys);
+    let svd = a.svd(true, true);
+    let sigma = &svd.singular_values;
+    let eps = 1e-5 * sigma.max();
+    if svd.rank(eps) < 3 {
+        return None;
     }
-    Some(c)
+    let c = svd.solve(&b, eps).ok()?;
+    Some([c[0], c[1], c[2]])
 }
 
 #[cfg(test)]
@@ -54,5 +41,31 @@ mod tests {
             assert!((a - b).abs() < 1e-12, "{c:?}");
         }
         assert!(super::quadratic([(0.0, 1.0), (1.0, 2.0), (1.0, 3.0)]).is_none());
+        assert!(super::quadratic([(0.0, 1.0), (1.0, 2.0)]).is_none());
+        assert!(super::quadratic([(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0)]).is_none());
+    }
+
+    /// Noisy points: the fit is the least-squares one (its residual is
+    /// orthogonal to the columns 1, x, x²).
+    #[test]
+    fn the_fit_is_the_least_squares_one() {
+        let mut rng = crate::testing::Rng(7);
+        for offset in [0.0, 0.5, -1.0] {
+            let pts: Vec<(f64, f64)> = (0..41)
+                .map(|k| {
+                    let x = offset + k as f64 / 40.0;
+                    (x, (x - offset).sin() + 0.01 * rng.range(-1.0, 1.0))
+                })
+                .collect();
+            let [c2, c1, c0] = super::quadratic(pts.iter().copied()).unwrap();
+            for p in 0..3 {
+                let dot: f64 = pts
+                    .iter()
+                    .map(|&(x, y)| (y - (c2 * x * x + c1 * x + c0)) * x.powi(p))
+                    .sum();
+                let scale: f64 = pts.iter().map(|&(x, _)| x.abs().powi(p)).sum();
+                assert!(dot.abs() <= 1e-9 * scale, "offset {offset}, x^{p}: {dot}");
+            }
+        }
     }
 }
