@@ -11,6 +11,7 @@ pub use model_description::schema;
 
 pub mod contract;
 pub mod fmu;
+pub mod isolate;
 pub mod ssd;
 pub mod study;
 pub mod system;

@@ -4,38 +4,133 @@
 //! last values and the wall time go to stderr.
 //!
 //! `fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC,…]
-//! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step H] [--threads N]`: every
-//! controller on every plant (wired by the signal contract, docs/master.md)
-//! on every cycle and strategy, on all cores; prints the comparison table.
+//! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step H]
+//! [--threads N] [--timeout S]`: every controller on every plant (wired by
+//! the signal contract, docs/master.md) on every cycle and strategy; prints
+//! the comparison table.
 //!
 //! `fmu-master sweep SYSTEM.ssp --param c.v=x,y,… [--param …] [--step H]
-//! [--threads N] [--out FILE.csv]`: the system for every combination of
-//! the parameter values, on all cores; prints (and writes) the table.
+//! [--threads N] [--timeout S] [--out FILE.csv]`: the system for every
+//! combination of the parameter values; prints (and writes) the table.
+//!
+//! `swap` and `sweep` run each system in a worker process of its own
+//! (`fmu_master::isolate`), `--threads` of them at a time: an FMU that
+//! crashes or hangs fails its own row. `fmu-master --help` and
+//! `fmu-master SUBCOMMAND --help` give the options; a usage error exits
+//! with status 2.
 
+use clap::{Parser, Subcommand};
 use fmu_master::fmu::Value;
+use fmu_master::isolate::{self, Job, Pool};
 use fmu_master::ssd::Ssp;
 use fmu_master::study::{self, Outcome, SwapCase};
 use fmu_master::system::RunOptions;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-fn usage() -> ExitCode {
-    eprintln!("usage: fmu-master run SYSTEM.ssp [--step 1.0] [--stop T] [--record plant.m_fuel,plant.SOE] [--out FILE.csv]");
-    eprintln!("       fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC] [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step 1.0] [--threads N]");
-    eprintln!("       fmu-master sweep SYSTEM.ssp --param component.variable=v1,v2,… [--param …] [--step 1.0] [--threads N] [--out FILE.csv]");
-    ExitCode::from(2)
+/// An FMI 2.0 co-simulation master: runs SSP systems, swap matrices and
+/// parameter sweeps.
+#[derive(Parser)]
+#[command(name = "fmu-master", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
 }
 
-/// `--step H` or `--threads N` of swap and sweep; false when the value does not parse.
-fn step_or_threads(key: &str, value: &str, step: &mut f64, threads: &mut usize) -> bool {
-    match key {
-        "--step" => value.parse().map(|x| *step = x).is_ok(),
-        _ => value.parse().map(|x| *threads = x).is_ok(),
+#[derive(Subcommand)]
+enum Command {
+    /// Runs the system of an SSP and writes the recorded variables as CSV.
+    Run {
+        /// The system (an SSP 1.0 package).
+        ssp: PathBuf,
+        /// Communication step [s].
+        #[arg(long, default_value_t = 1.0)]
+        step: f64,
+        /// Stop time [s] (default: the SSP's, else the FMUs').
+        #[arg(long)]
+        stop: Option<f64>,
+        /// Variables to record, `component.variable`, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        record: Vec<String>,
+        /// The CSV file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Every controller on every plant, cycle and strategy (wired by the
+    /// signal contract); prints the comparison table.
+    Swap {
+        /// Controller FMUs, comma-separated.
+        #[arg(long, value_delimiter = ',', required = true)]
+        controllers: Vec<PathBuf>,
+        /// Plant FMUs, comma-separated.
+        #[arg(long, value_delimiter = ',', required = true)]
+        plants: Vec<PathBuf>,
+        /// Cycles: NEDC, WLTC, FTP-75, UDDS, HWFET, mountain.
+        #[arg(long, value_delimiter = ',', default_value = "NEDC")]
+        cycles: Vec<String>,
+        /// Strategies: baseline, ecms, ecms_pi, schedule.
+        #[arg(long, value_delimiter = ',', default_value = "baseline,ecms,ecms_pi")]
+        strategies: Vec<String>,
+        /// The setpoint CSV of the strategy `schedule`.
+        #[arg(long)]
+        schedule: Option<PathBuf>,
+        #[command(flatten)]
+        many: Many,
+    },
+    /// The system of an SSP for every combination of parameter values;
+    /// prints (and writes) the table.
+    Sweep {
+        /// The system (an SSP 1.0 package).
+        ssp: PathBuf,
+        /// `component.variable=v1,v2,…`; repeat for more parameters.
+        #[arg(long = "param", required = true)]
+        params: Vec<String>,
+        /// The CSV file of the table.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        many: Many,
+    },
+    /// A worker of `swap` and `sweep`: runs the job on standard input and
+    /// writes its outcome to OUT.
+    #[command(hide = true)]
+    Cell { out: PathBuf },
+}
+
+/// The options of the runs of `swap` and `sweep`.
+#[derive(clap::Args)]
+struct Many {
+    /// Communication step [s].
+    #[arg(long, default_value_t = 1.0)]
+    step: f64,
+    /// Worker processes at once (default: the machine's cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Wall time one run may take before its worker is killed [s].
+    #[arg(long, default_value_t = isolate::DEFAULT_TIMEOUT)]
+    timeout: f64,
+}
+
+impl Many {
+    fn pool(&self, label: &str) -> Result<Pool, String> {
+        let exe = std::env::current_exe().map_err(|e| format!("the worker executable: {e}"))?;
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(format!("--step {}: must be positive", self.step));
+        }
+        if !(self.timeout.is_finite() && self.timeout > 0.0) {
+            return Err(format!("--timeout {}: must be positive", self.timeout));
+        }
+        Ok(Pool {
+            exe,
+            workers: self
+                .threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+                .max(1),
+            timeout: self.timeout,
+            step: self.step,
+            label: label.to_owned(),
+        })
     }
-}
-
-fn threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 fn opt(x: &Option<f64>, prec: usize) -> String {
@@ -60,43 +155,47 @@ fn row(o: &Outcome) -> String {
 
 const HEADER: &str = "fuel [g] corr. [g]  SOE end    ΔSOE  clamps unmet [kJ] wall [s]";
 
+/// A usage error: the message and exit status 2.
+fn usage_error(msg: &str) -> ExitCode {
+    eprintln!("fmu-master: {msg}");
+    ExitCode::from(2)
+}
+
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
-        Some("run") => run(&args[1..]),
-        Some("swap") => swap(&args[1..]),
-        Some("sweep") => sweep(&args[1..]),
-        _ => usage(),
+    match Cli::parse().command {
+        Command::Run {
+            ssp,
+            step,
+            stop,
+            record,
+            out,
+        } => run(&ssp, RunOptions { step, stop, record }, out),
+        Command::Swap {
+            controllers,
+            plants,
+            cycles,
+            strategies,
+            schedule,
+            many,
+        } => swap(&controllers, &plants, &cycles, &strategies, schedule, &many),
+        Command::Sweep {
+            ssp,
+            params,
+            out,
+            many,
+        } => sweep(&ssp, &params, out, &many),
+        Command::Cell { out } => match isolate::cell(&out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("fmu-master: {e}");
+                ExitCode::FAILURE
+            }
+        },
     }
 }
 
-fn run(args: &[String]) -> ExitCode {
-    let Some(ssp) = args.first().map(PathBuf::from) else {
-        return usage();
-    };
-    let mut opts = RunOptions {
-        step: 1.0,
-        stop: None,
-        record: Vec::new(),
-    };
-    let mut out = None;
-    let mut it = args[1..].iter();
-    while let Some(a) = it.next() {
-        match (a.as_str(), it.next()) {
-            ("--step", Some(x)) => match x.parse() {
-                Ok(x) => opts.step = x,
-                Err(_) => return usage(),
-            },
-            ("--stop", Some(x)) => match x.parse() {
-                Ok(x) => opts.stop = Some(x),
-                Err(_) => return usage(),
-            },
-            ("--record", Some(x)) => opts.record = x.split(',').map(str::to_owned).collect(),
-            ("--out", Some(x)) => out = Some(PathBuf::from(x)),
-            _ => return usage(),
-        }
-    }
-    let res = match fmu_master::run_ssp(&ssp, &opts) {
+fn run(ssp: &Path, opts: RunOptions, out: Option<PathBuf>) -> ExitCode {
+    let res = match fmu_master::run_ssp(ssp, &opts) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("fmu-master: {e}");
@@ -138,57 +237,40 @@ fn stem(p: &std::path::Path) -> String {
     )
 }
 
-fn swap(args: &[String]) -> ExitCode {
-    let (mut controllers, mut plants) = (Vec::new(), Vec::new());
-    let mut cycles = vec!["NEDC".to_owned()];
-    let mut strategies = vec![
-        "baseline".to_owned(),
-        "ecms".to_owned(),
-        "ecms_pi".to_owned(),
-    ];
-    let mut schedule: Option<PathBuf> = None;
-    let (mut step, mut n_threads) = (1.0, threads());
-    let mut it = args.iter();
-    let list = |x: &String| x.split(',').map(str::to_owned).collect::<Vec<_>>();
-    while let Some(a) = it.next() {
-        match (a.as_str(), it.next()) {
-            ("--controllers", Some(x)) => controllers = list(x),
-            ("--plants", Some(x)) => plants = list(x),
-            ("--cycles", Some(x)) => cycles = list(x),
-            ("--strategies", Some(x)) => strategies = list(x),
-            ("--schedule", Some(x)) => schedule = Some(PathBuf::from(x)),
-            (k @ ("--step" | "--threads"), Some(x)) => {
-                if !step_or_threads(k, x, &mut step, &mut n_threads) {
-                    return usage();
-                }
-            }
-            _ => return usage(),
-        }
-    }
-    if controllers.is_empty() || plants.is_empty() {
-        return usage();
-    }
+fn swap(
+    controllers: &[PathBuf],
+    plants: &[PathBuf],
+    cycles: &[String],
+    strategies: &[String],
+    schedule: Option<PathBuf>,
+    many: &Many,
+) -> ExitCode {
+    let pool = match many.pool("swap") {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
+    };
     let mut cases = Vec::new();
-    for cy in &cycles {
+    for cy in cycles {
         let Some(&(name, kind, t)) = study::CYCLES.iter().find(|c| c.0.eq_ignore_ascii_case(cy))
         else {
-            eprintln!("fmu-master: unknown cycle `{cy}` (one of NEDC, WLTC, FTP-75, UDDS, HWFET, mountain)");
-            return ExitCode::from(2);
+            return usage_error(&format!(
+                "--cycles: unknown cycle `{cy}` (one of NEDC, WLTC, FTP-75, UDDS, HWFET, mountain)"
+            ));
         };
-        for st in &strategies {
+        for st in strategies {
             let Some(&(sname, sval)) = study::STRATEGIES.iter().find(|s| s.0 == st) else {
-                eprintln!("fmu-master: unknown strategy `{st}` (one of baseline, ecms, ecms_pi, schedule)");
-                return ExitCode::from(2);
+                return usage_error(&format!(
+                    "--strategies: unknown strategy `{st}` (one of baseline, ecms, ecms_pi, schedule)"
+                ));
             };
             if sname == "schedule" && schedule.is_none() {
-                eprintln!("fmu-master: strategy schedule needs --schedule FILE.csv");
-                return ExitCode::from(2);
+                return usage_error("--strategies schedule needs --schedule FILE.csv");
             }
-            for p in &plants {
-                for c in &controllers {
+            for p in plants {
+                for c in controllers {
                     cases.push(SwapCase {
-                        controller: PathBuf::from(c),
-                        plant: PathBuf::from(p),
+                        controller: c.clone(),
+                        plant: p.clone(),
                         cycle: (name.to_owned(), kind, t),
                         strategy: (sname.to_owned(), sval),
                         schedule_file: (sname == "schedule").then(|| schedule.clone()).flatten(),
@@ -197,9 +279,14 @@ fn swap(args: &[String]) -> ExitCode {
             }
         }
     }
-    let out = study::parallel(&cases, n_threads, "swap", &|c| {
-        study::outcome(&study::swap_system(c), std::path::Path::new("/"), step)
-    });
+    let jobs: Vec<Job> = cases
+        .iter()
+        .map(|c| Job {
+            system: study::swap_system(c),
+            root: PathBuf::from("/"),
+        })
+        .collect();
+    let out = pool.run(&jobs);
     println!(
         "{:<20} {:<22} {:<7} {:<9} {HEADER}",
         "controller", "plant", "cycle", "strategy"
@@ -238,32 +325,24 @@ fn parse_value(s: &str) -> Value {
     }
 }
 
-fn sweep(args: &[String]) -> ExitCode {
-    let Some(ssp_path) = args.first().map(PathBuf::from) else {
-        return usage();
+fn sweep(ssp_path: &Path, specs: &[String], out: Option<PathBuf>, many: &Many) -> ExitCode {
+    let pool = match many.pool("sweep") {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
     };
     let mut params: Vec<(String, Vec<Value>)> = Vec::new();
-    let (mut step, mut n_threads, mut out) = (1.0, threads(), None);
-    let mut it = args[1..].iter();
-    while let Some(a) = it.next() {
-        match (a.as_str(), it.next()) {
-            ("--param", Some(x)) => match x.split_once('=') {
-                Some((n, vs)) => {
-                    params.push((n.to_owned(), vs.split(',').map(parse_value).collect()))
-                }
-                None => return usage(),
-            },
-            (k @ ("--step" | "--threads"), Some(x)) => {
-                if !step_or_threads(k, x, &mut step, &mut n_threads) {
-                    return usage();
-                }
+    for x in specs {
+        match x.split_once('=') {
+            Some((n, vs)) => params.push((n.to_owned(), vs.split(',').map(parse_value).collect())),
+            None => {
+                return usage_error(&format!(
+                    "--param `{x}`: expected component.variable=v1,v2,…"
+                ))
             }
-            ("--out", Some(x)) => out = Some(PathBuf::from(x)),
-            _ => return usage(),
         }
     }
     let dir = fmu_master::scratch_dir("sweep");
-    let ssp = match Ssp::open(&ssp_path, &dir) {
+    let ssp = match Ssp::open(ssp_path, &dir) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("fmu-master: {e}");
@@ -277,14 +356,16 @@ fn sweep(args: &[String]) -> ExitCode {
         .collect()
     {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("fmu-master: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return usage_error(&e.to_string()),
     };
-    let res = study::parallel(&systems, n_threads, "sweep", &|s| {
-        study::outcome(s, &ssp.root, step)
-    });
+    let jobs: Vec<Job> = systems
+        .into_iter()
+        .map(|system| Job {
+            system,
+            root: ssp.root.clone(),
+        })
+        .collect();
+    let res = pool.run(&jobs);
     let _ = std::fs::remove_dir_all(&dir);
     let names: Vec<&str> = params.iter().map(|p| p.0.as_str()).collect();
     let widths: Vec<usize> = names.iter().map(|n| n.len().max(10) + 1).collect();

@@ -1,7 +1,7 @@
 //! Many runs at once: the swap matrix (controllers × plants × cycles ×
 //! strategies, wired by the signal contract) and parameter sweeps of a
-//! system (the Cartesian product of parameter values), on all cores with a
-//! progress line.
+//! system (the Cartesian product of parameter values), with their
+//! progress; [`crate::isolate`] runs them in worker processes.
 
 use crate::contract;
 use crate::fmu::Value;
@@ -129,6 +129,7 @@ pub fn parallel<T: Sync, R: Send>(
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let out: Mutex<Vec<Option<R>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    let progress = Mutex::new(Progress::new(label, jobs.len()));
     std::thread::scope(|s| {
         for _ in 0..threads.max(1).min(jobs.len().max(1)) {
             s.spawn(|| loop {
@@ -141,16 +142,60 @@ pub fn parallel<T: Sync, R: Send>(
                     o[k] = Some(r);
                 }
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                eprint!("\r{label}: {d}/{} runs", jobs.len());
+                if let Ok(mut p) = progress.lock() {
+                    p.done(d);
+                }
             });
         }
     });
-    eprintln!();
+    if let Ok(p) = progress.lock() {
+        p.finish();
+    }
     out.into_inner()
         .unwrap_or_default()
         .into_iter()
         .map(|r| r.expect("every job ran"))
         .collect()
+}
+
+/// The progress of many runs on standard error: `label: k/n runs` redrawn
+/// in place on a terminal, else one line per tenth of the runs (lines that
+/// do not run together in a log).
+pub struct Progress {
+    label: String,
+    total: usize,
+    shown: usize,
+    tty: bool,
+}
+
+impl Progress {
+    pub fn new(label: &str, total: usize) -> Progress {
+        use std::io::IsTerminal;
+        Progress {
+            label: label.to_owned(),
+            total,
+            shown: 0,
+            tty: std::io::stderr().is_terminal(),
+        }
+    }
+
+    /// `done` of the runs have finished.
+    pub fn done(&mut self, done: usize) {
+        let (label, n) = (&self.label, self.total.max(1));
+        if self.tty {
+            eprint!("\r{label}: {done}/{n} runs");
+        } else if done * 10 / n > self.shown || done == n {
+            self.shown = done * 10 / n;
+            eprintln!("{label}: {done}/{n} runs");
+        }
+    }
+
+    /// Ends the line drawn on a terminal.
+    pub fn finish(&self) {
+        if self.tty {
+            eprintln!();
+        }
+    }
 }
 
 /// One cell of the swap matrix.
