@@ -31,8 +31,12 @@
 //! for plots of operating points (thesis Fig. 4.4).
 //!
 //! CLASS: conventional, series_hev, parallel_hev, power_split_hev;
-//! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file.
+//! CYCLE: NEDC, WLTC, FTP-75, UDDS, HWFET, or a CSV file. `--battery nimh`
+//! (lambda-star, dp, ehorizon) puts the HEV's NiMH pack of
+//! `powernet::nimh` in place of the thesis' linear battery. `--help` on
+//! every subcommand; a usage error exits with status 2 (clap).
 
+use clap::{Args, Parser, Subcommand};
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::dp::{self, DpOptions};
 use powernet::ehorizon;
@@ -44,92 +48,141 @@ use powernet::vehicle::{Vehicle, VehicleClass};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-fn usage() -> ExitCode {
-    eprintln!("usage: powernet lambda-star --class conventional|series_hev|parallel_hev|power_split_hev [--cycle NEDC|WLTC|FTP-75|UDDS|HWFET|FILE.csv] [--step 1.0] [--tol 0.001]");
-    eprintln!("       powernet ehorizon --class series_hev|parallel_hev|power_split_hev [--cycle mountain] [--step 1.0] [--bounds T0,T1,…|--split 6] [--out FILE]");
-    eprintln!("       powernet map --class CLASS --out DIR");
-    eprintln!("       powernet qp [--cycle NEDC] [--step 1.0] [--horizon N[,N…]] [--pdm W]");
-    eprintln!("       powernet dp --class series_hev|parallel_hev|power_split_hev [--cycle NEDC] [--step 1.0] [--dp 200[,100,…]] [--de 1000] [--start-penalty 0] [--threads N] [--schedule-out FILE]");
+/// The offline tools of powernet: λ*, dynamic programming, the QP/MPC of
+/// chapter 6, the e-horizon of chapter 5 and the engine map's export.
+#[derive(Parser)]
+#[command(name = "powernet", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The vehicle and the cycle of a tool.
+#[derive(Args)]
+struct Setting {
+    /// Vehicle class: conventional, series_hev, parallel_hev, power_split_hev.
+    #[arg(long, value_parser = class_of)]
+    class: VehicleClass,
+    /// Battery: linear (the thesis') or nimh (the NiMH pack of docs/plant.md).
+    #[arg(long, default_value = "linear")]
+    battery: String,
+    /// NEDC, WLTC, FTP-75, UDDS, HWFET, mountain, or a CSV file.
+    #[arg(long, default_value = "NEDC")]
+    cycle: String,
+    /// Step [s].
+    #[arg(long, default_value_t = 1.0)]
+    step: f64,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The constant λ for which ECMS returns the battery to its initial SOE.
+    LambdaStar {
+        #[command(flatten)]
+        setting: Setting,
+        /// Tolerance on SOE(T) − SOE(0) (fraction of E_cap).
+        #[arg(long, default_value_t = 0.001)]
+        tol: f64,
+    },
+    /// The DP optimum on input grids of W watts (a list prints the
+    /// grid-convergence table) and a state grid of J joules.
+    Dp {
+        #[command(flatten)]
+        setting: Setting,
+        /// Input grids [W], comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "200")]
+        dp: Vec<f64>,
+        /// State grid [J].
+        #[arg(long, default_value_t = 1.0e3)]
+        de: f64,
+        /// Fuel charged per engine start [g].
+        #[arg(long, default_value_t = 0.0)]
+        start_penalty: f64,
+        /// Worker threads (default: the machine's cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Writes the optimum of the last grid as a setpoint schedule (CSV).
+        #[arg(long)]
+        schedule_out: Option<PathBuf>,
+    },
+    /// The QP of chapter 6 for the conventional vehicle over the cycle, or
+    /// MPC with each horizon.
+    Qp {
+        /// NEDC, WLTC, FTP-75, UDDS, HWFET, mountain, or a CSV file.
+        #[arg(long, default_value = "NEDC")]
+        cycle: String,
+        /// Period [s].
+        #[arg(long, default_value_t = 1.0)]
+        step: f64,
+        /// MPC horizons in periods, comma-separated (default: the QP over
+        /// the whole cycle).
+        #[arg(long, value_delimiter = ',')]
+        horizon: Vec<usize>,
+        /// PDM: a flexible load of this average power above P_L,min [W].
+        #[arg(long, default_value_t = 0.0)]
+        pdm: f64,
+    },
+    /// The e-horizon of chapter 5: fuel curves per road segment, the energy
+    /// schedule and the SOE_ref trajectory.
+    Ehorizon {
+        #[command(flatten)]
+        setting: Setting,
+        /// Segment bounds [s], comma-separated (default: the thesis' six for
+        /// the mountain trip, else --split).
+        #[arg(long, value_delimiter = ',', conflicts_with = "split")]
+        bounds: Option<Vec<f64>>,
+        /// Equal segments of the cycle.
+        #[arg(long, default_value_t = 6, value_parser = clap::value_parser!(u64).range(1..))]
+        split: u64,
+        /// Writes the SOE_ref knots as CSV (time_s,SOE_ref).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The class's engine map and e-line as CSV files in a folder.
+    Map {
+        /// Vehicle class: conventional, series_hev, parallel_hev, power_split_hev.
+        #[arg(long, value_parser = class_of)]
+        class: VehicleClass,
+        /// The folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+fn class_of(s: &str) -> Result<VehicleClass, String> {
+    VehicleClass::ALL
+        .into_iter()
+        .find(|k| k.file_stem() == s)
+        .ok_or_else(|| {
+            format!("`{s}`: expected conventional, series_hev, parallel_hev or power_split_hev")
+        })
+}
+
+/// A usage error: the message and exit status 2.
+fn usage_error(msg: &str) -> ExitCode {
+    eprintln!("powernet: {msg}");
     ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let command = args.first().cloned().unwrap_or_default();
-    if !matches!(
-        command.as_str(),
-        "lambda-star" | "dp" | "qp" | "ehorizon" | "map"
-    ) {
-        return usage();
-    }
-    let (mut class, mut cycle, mut h, mut tol) = (None, "NEDC".to_owned(), 1.0, 0.001);
-    let mut opts = DpOptions::default();
-    let mut dps = vec![opts.dp];
-    let mut schedule_out: Option<PathBuf> = None;
-    let mut horizons: Vec<Option<usize>> = vec![None];
-    let mut pdm = 0.0;
-    let mut bounds: Option<Vec<f64>> = None;
-    let mut split = 6usize;
-    let mut out: Option<PathBuf> = None;
-    let mut it = args[1..].iter();
-    while let Some(a) = it.next() {
-        let v = it.next();
-        match (a.as_str(), v) {
-            ("--class", Some(c)) => {
-                class = VehicleClass::ALL.into_iter().find(|k| k.file_stem() == c)
-            }
-            ("--cycle", Some(c)) => cycle = c.clone(),
-            ("--step", Some(x)) => match x.parse() {
-                Ok(x) => h = x,
-                Err(_) => return usage(),
-            },
-            ("--tol", Some(x)) => match x.parse() {
-                Ok(x) => tol = x,
-                Err(_) => return usage(),
-            },
-            ("--dp", Some(x)) => match x.split(',').map(str::parse).collect() {
-                Ok(x) => dps = x,
-                Err(_) => return usage(),
-            },
-            ("--de", Some(x)) => match x.parse() {
-                Ok(x) => opts.de = x,
-                Err(_) => return usage(),
-            },
-            ("--start-penalty", Some(x)) => match x.parse() {
-                Ok(x) => opts.start_penalty = x,
-                Err(_) => return usage(),
-            },
-            ("--schedule-out", Some(x)) => schedule_out = Some(PathBuf::from(x)),
-            ("--horizon", Some(x)) => {
-                match x.split(',').map(|n| n.parse::<usize>().map(Some)).collect() {
-                    Ok(x) => horizons = x,
-                    Err(_) => return usage(),
-                }
-            }
-            ("--bounds", Some(x)) => match x.split(',').map(str::parse).collect() {
-                Ok(x) => bounds = Some(x),
-                Err(_) => return usage(),
-            },
-            ("--split", Some(x)) => match x.parse() {
-                Ok(n) if n > 0 => split = n,
-                _ => return usage(),
-            },
-            ("--out", Some(x)) => out = Some(PathBuf::from(x)),
-            ("--pdm", Some(x)) => match x.parse() {
-                Ok(x) => pdm = x,
-                Err(_) => return usage(),
-            },
-            ("--threads", Some(x)) => match x.parse() {
-                Ok(x) => opts.threads = x,
-                Err(_) => return usage(),
-            },
-            _ => return usage(),
+    let cli = Cli::parse();
+    let (class, battery, cycle, h) = match &cli.command {
+        Command::LambdaStar { setting: s, .. }
+        | Command::Dp { setting: s, .. }
+        | Command::Ehorizon { setting: s, .. } => {
+            (s.class, s.battery.clone(), s.cycle.clone(), s.step)
         }
+        Command::Qp { cycle, step, .. } => (
+            VehicleClass::Conventional,
+            "linear".into(),
+            cycle.clone(),
+            *step,
+        ),
+        Command::Map { class, .. } => (*class, "linear".into(), "NEDC".into(), 1.0),
+    };
+    if !(h.is_finite() && h > 0.0) {
+        return usage_error(&format!("--step {h}: must be positive"));
     }
-    if command == "qp" {
-        class = Some(VehicleClass::Conventional);
-    }
-    let Some(class) = class else { return usage() };
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data");
     let cyc = match BuiltinCycle::from_name(&cycle) {
         Some(b) => Cycle::builtin(b, &data.join("cycles")),
@@ -142,44 +195,58 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let vehicle = match Vehicle::builtin(class, &data) {
+    let vehicle = match Vehicle::builtin(class, &data).and_then(|v| v.with_battery(&battery)) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("powernet: {e}");
             return ExitCode::FAILURE;
         }
     };
-    if command == "map" {
-        let Some(dir) = out else { return usage() };
-        return write_map(&vehicle, &data, &dir);
-    }
-    if command == "ehorizon" {
-        let bounds = bounds.unwrap_or_else(|| {
-            if BuiltinCycle::from_name(&cycle) == Some(BuiltinCycle::MountainTrip) {
-                vec![0.0, 195.0, 390.0, 585.0, 756.0, 927.0, 1098.0]
+    let tol = match cli.command {
+        Command::Map { out, .. } => return write_map(&vehicle, &data, &out),
+        Command::Ehorizon {
+            bounds, split, out, ..
+        } => {
+            let bounds = bounds.unwrap_or_else(|| {
+                if BuiltinCycle::from_name(&cycle) == Some(BuiltinCycle::MountainTrip) {
+                    vec![0.0, 195.0, 390.0, 585.0, 756.0, 927.0, 1098.0]
+                } else {
+                    let (a, b) = (cyc.t_start(), cyc.t_end());
+                    (0..=split)
+                        .map(|k| a + (b - a) * k as f64 / split as f64)
+                        .collect()
+                }
+            });
+            return ehorizon_table(&vehicle, &data, &cyc, h, &bounds, out.as_deref());
+        }
+        Command::Qp { horizon, pdm, .. } => {
+            let horizons: Vec<Option<usize>> = if horizon.is_empty() {
+                vec![None]
             } else {
-                let (a, b) = (cyc.t_start(), cyc.t_end());
-                (0..=split)
-                    .map(|k| a + (b - a) * k as f64 / split as f64)
-                    .collect()
+                horizon.into_iter().map(Some).collect()
+            };
+            return qp_table(&vehicle, &data, &cyc, h, pdm, &horizons);
+        }
+        Command::Dp {
+            dp,
+            de,
+            start_penalty,
+            threads,
+            schedule_out,
+            ..
+        } => {
+            let mut opts = DpOptions {
+                de,
+                start_penalty,
+                ..DpOptions::default()
+            };
+            if let Some(n) = threads {
+                opts.threads = n;
             }
-        });
-        return ehorizon_table(&vehicle, &data, &cyc, h, &bounds, out.as_deref());
-    }
-    if command == "qp" {
-        return qp_table(&vehicle, &data, &cyc, h, pdm, &horizons);
-    }
-    if command == "dp" {
-        return dp_table(
-            &vehicle,
-            &data,
-            &cyc,
-            h,
-            opts,
-            &dps,
-            schedule_out.as_deref(),
-        );
-    }
+            return dp_table(&vehicle, &data, &cyc, h, opts, &dp, schedule_out.as_deref());
+        }
+        Command::LambdaStar { tol, .. } => tol,
+    };
     let s = sim::lambda_star(
         || Plant::new(vehicle.clone(), &data).expect("validated vehicle"),
         |l| {
