@@ -1,29 +1,30 @@
-//! `fmu-pack [--out DIR] [MODEL ...]`: builds the release binary and writes
-//! `target/fmu/<modelIdentifier>.fmu` for every model description (or the
-//! listed ones).
+//! `fmu-pack [--out DIR] [MODEL ...]` (`cargo fmu`): builds the release
+//! binary and writes `target/fmu/<modelIdentifier>.fmu` for every model
+//! description (or the listed ones), and the systems `<Class>.ssp`.
 
+use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Builds the release cdylib and writes DIR/<MODEL>.fmu for each model
+/// description in modelDescription/ (and the systems <Class>.ssp).
+#[derive(Parser)]
+#[command(name = "fmu-pack", version)]
+struct Cli {
+    /// Where the FMUs go (default: target/fmu).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Model identifiers to package (default: all).
+    models: Vec<String>,
+}
+
 fn main() -> ExitCode {
+    let cli = Cli::parse();
     let mut opts = fmu_packager::Options::new(fmu_packager::default_workspace());
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--out" => match args.next() {
-                Some(d) => opts.out_dir = PathBuf::from(d),
-                None => {
-                    eprintln!("fmu-pack: --out needs a folder");
-                    return ExitCode::from(2);
-                }
-            },
-            "-h" | "--help" => {
-                println!("usage: fmu-pack [--out DIR] [MODEL ...]\nBuilds the release cdylib and writes DIR/<MODEL>.fmu (default DIR: target/fmu) for each model description in modelDescription/.");
-                return ExitCode::SUCCESS;
-            }
-            m => opts.only.push(m.to_owned()),
-        }
+    if let Some(d) = cli.out {
+        opts.out_dir = d;
     }
+    opts.only = cli.models;
     match fmu_packager::build_and_package(&opts) {
         Ok(paths) => {
             for p in paths {
