@@ -158,42 +158,61 @@ pub fn parallel<T: Sync, R: Send>(
         .collect()
 }
 
-/// The progress of many runs on standard error: `label: k/n runs` redrawn
-/// in place on a terminal, else one line per tenth of the runs (lines that
-/// do not run together in a log).
+/// The progress of many runs on standard error: a bar (indicatif) on a
+/// terminal, else one line `label: k/n runs` per tenth of the runs (lines
+/// that do not run together in a log).
 pub struct Progress {
     label: String,
     total: usize,
     shown: usize,
-    tty: bool,
+    bar: Option<indicatif::ProgressBar>,
 }
 
 impl Progress {
     pub fn new(label: &str, total: usize) -> Progress {
         use std::io::IsTerminal;
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total as u64);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{msg}: {bar:30} {pos}/{len} runs, {elapsed}",
+            ) {
+                b.set_style(style);
+            }
+            b.set_message(label.to_owned());
+            b
+        });
         Progress {
             label: label.to_owned(),
             total,
             shown: 0,
-            tty: std::io::stderr().is_terminal(),
+            bar,
         }
     }
 
     /// `done` of the runs have finished.
     pub fn done(&mut self, done: usize) {
-        let (label, n) = (&self.label, self.total.max(1));
-        if self.tty {
-            eprint!("\r{label}: {done}/{n} runs");
-        } else if done * 10 / n > self.shown || done == n {
-            self.shown = done * 10 / n;
-            eprintln!("{label}: {done}/{n} runs");
+        let n = self.total.max(1);
+        match &self.bar {
+            Some(b) => b.set_position(done as u64),
+            None if done * 10 / n > self.shown || done == n => {
+                self.shown = done * 10 / n;
+                eprintln!("{}: {done}/{n} runs", self.label);
+            }
+            None => {}
         }
     }
 
-    /// Ends the line drawn on a terminal.
+    /// Ends the bar drawn on a terminal, leaving one line.
     pub fn finish(&self) {
-        if self.tty {
-            eprintln!();
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+            eprintln!(
+                "{}: {}/{} runs, {:.1} s",
+                self.label,
+                b.position(),
+                self.total,
+                b.elapsed().as_secs_f64()
+            );
         }
     }
 }

@@ -158,6 +158,47 @@ fn class_of(s: &str) -> Result<VehicleClass, String> {
         })
 }
 
+/// What a long run is doing, on standard error: a spinner with the elapsed
+/// time (indicatif) on a terminal, else a line per stage.
+struct Activity(Option<indicatif::ProgressBar>);
+
+impl Activity {
+    fn new() -> Activity {
+        use std::io::IsTerminal;
+        Activity(std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new_spinner();
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            {
+                b.set_style(style);
+            }
+            b.enable_steady_tick(std::time::Duration::from_millis(120));
+            b
+        }))
+    }
+
+    /// The stage now under way.
+    fn stage(&self, msg: String) {
+        match &self.0 {
+            Some(b) => b.set_message(msg),
+            None => eprintln!("powernet: {msg}"),
+        }
+    }
+
+    /// A step within the stage (the terminal's spinner only).
+    fn tick(&self, msg: String) {
+        if let Some(b) = &self.0 {
+            b.set_message(msg);
+        }
+    }
+
+    fn done(&self) {
+        if let Some(b) = &self.0 {
+            b.finish_and_clear();
+        }
+    }
+}
+
 /// A usage error: the message and exit status 2.
 fn usage_error(msg: &str) -> ExitCode {
     eprintln!("powernet: {msg}");
@@ -247,9 +288,18 @@ fn main() -> ExitCode {
         }
         Command::LambdaStar { tol, .. } => tol,
     };
+    let activity = Activity::new();
+    activity.stage(format!("λ* search on {}", cyc.name()));
+    let runs = std::cell::Cell::new(0);
     let s = sim::lambda_star(
         || Plant::new(vehicle.clone(), &data).expect("validated vehicle"),
         |l| {
+            runs.set(runs.get() + 1);
+            activity.tick(format!(
+                "λ* search on {}: run {} at λ = {l:.4e} g/J",
+                cyc.name(),
+                runs.get()
+            ));
             let mut k = Controller::new(vehicle.clone(), &data, StrategyKind::Ecms)
                 .expect("validated vehicle");
             k.lambda = l;
@@ -259,6 +309,7 @@ fn main() -> ExitCode {
         h,
         tol,
     );
+    activity.done();
     println!(
         "{} on {} (h = {h} s): {} runs",
         vehicle.name,
@@ -325,10 +376,14 @@ fn dp_table(
     for &dp_w in dps {
         let o = DpOptions { dp: dp_w, ..opts };
         let t = std::time::Instant::now();
+        let activity = Activity::new();
+        activity.stage(format!("dp {dp_w} W: the inputs of every step"));
         let solved = dp::problem(&plant, cyc, h, &o).and_then(|p| {
             let t_in = t.elapsed().as_secs_f64();
+            activity.stage(format!("dp {dp_w} W: backward and forward passes"));
             dp::solve(&p, &o).map(|r| (r, t_in))
         });
+        activity.done();
         let (r, t_in) = match solved {
             Ok(x) => x,
             Err(e) => {
