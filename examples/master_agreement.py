@@ -4,7 +4,8 @@ Rust master (fmu-master), the fmpy master of examples/cosim.py, and the SSP
 masters that pass values one step late (Jacobi style): fmpy's simulate_ssp,
 libcosim (libcosimpy) and ecos (ecospy).
 
-    .venv/bin/python examples/master_agreement.py   (after `cargo fmu`)
+    .venv/bin/python examples/master_agreement.py          (after `cargo fmu`)
+    .venv/bin/python examples/master_agreement.py --hosts  (the README's table)
 
 libcosim and ecos run in a child process each (`--host NAME SSP` prints
 the end values as JSON), so that a host that aborts fails its run only.
@@ -113,8 +114,61 @@ def main():
     sys.stdout.flush()
 
 
+def cargo_lock_version(package):
+    """The version of `package` in the workspace's Cargo.lock."""
+    lines = (ROOT / "Cargo.lock").read_text().splitlines()
+    for k, line in enumerate(lines):
+        if line == f'name = "{package}"':
+            return lines[k + 1].split('"')[1]
+    return "?"
+
+
+def fmi_crate_fuels():
+    """{class: fuel} of every system through the `fmi` crate's importer
+    (examples/fmi_crate.rs)."""
+    out = subprocess.run(["cargo", "run", "-q", "--release", "--example", "fmi_crate"], cwd=ROOT,
+                         check=True, capture_output=True, text=True).stdout
+    return {c: float(f) for c, f in (line.split() for line in out.splitlines() if line.strip())}
+
+
+def hosts():
+    """The README's table of tested hosts: each host with its version and the
+    NEDC fuel it gives for every class' system."""
+    from importlib.metadata import version
+    fmu_dir = ROOT / "target" / "fmu"
+    rows = {name: {} for name in ["fmu-master", "fmpy FMU2Slave", "fmi crate", "fmpy simulate_ssp",
+                                  "libcosim", "ecos"]}
+    fmi = fmi_crate_fuels()
+    for vehicle in NAMES:
+        ssp = fmu_dir / f"{vehicle}.ssp"
+        rows["fmu-master"][vehicle] = rust_master_final(ssp)["plant.m_fuel"]
+        py, _ = cosim.run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir,
+                                 callbacks=plant_baselines.quiet_callbacks())
+        rows["fmpy FMU2Slave"][vehicle] = py["m_fuel"]
+        rows["fmi crate"][vehicle] = fmi[vehicle]
+        rows["fmpy simulate_ssp"][vehicle] = simulate_ssp(
+            str(ssp), stop_time=1180.0, step_size=1.0)["plant.m_fuel"][-1]
+        rows["libcosim"][vehicle] = host_final("libcosim", ssp)["m_fuel"]
+        rows["ecos"][vehicle] = host_final("ecos", ssp)["m_fuel"]
+    about = {
+        "fmu-master": (cargo_lock_version("fmu-master"), "the SSP, no delay"),
+        "fmpy FMU2Slave": (version("FMPy"), "examples/cosim.py, no delay"),
+        "fmi crate": (cargo_lock_version("fmi"), "examples/fmi_crate.rs, no delay"),
+        "fmpy simulate_ssp": (version("FMPy"), "the SSP, one step late"),
+        "libcosim": (f"libcosimpy {version('libcosimpy')}", "the SSP, one step late"),
+        "ecos": (f"ecospy {version('ecospy')}", "the SSP, one step late"),
+    }
+    print("| host | version | how | " + " | ".join(NAMES.values()) + " |")
+    print("|---|---|---|" + "---|" * len(NAMES))
+    for host, fuels in rows.items():
+        v, how = about[host]
+        print(f"| {host} | {v} | {how} | " + " | ".join(f"{fuels[c]:.3f}" for c in NAMES) + " |")
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "--host":
         print(json.dumps(HOSTS[sys.argv[2]](sys.argv[3])))
+    elif sys.argv[1:] == ["--hosts"]:
+        hosts()
     else:
         main()

@@ -3,6 +3,8 @@
 //! the wrong order, an FMU-state round trip, and the messages the FMU logs.
 
 mod common;
+#[path = "../examples/fmi_crate.rs"]
+mod fmi_crate;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
@@ -60,28 +62,12 @@ const VR_DISTANCE: u32 = 3;
 const VR_T_END: u32 = 4;
 const VR_GEAR: u32 = 1;
 
-fn initialized(import: &Fmi2Import, name: &str) -> Instance<CS> {
-    let mut i = import
-        .instantiate_cs(name, false, false)
-        .expect("instantiate");
-    i.setup_experiment(None, 0.0, None).expect("setup");
-    i.enter_initialization_mode().expect("enter init");
-    i.exit_initialization_mode().expect("exit init");
-    i
-}
+use fmi_crate::initialized;
 
 fn real(i: &mut Instance<CS>, vr: u32) -> f64 {
     let mut x = [f64::NAN];
     i.get_real(&[vr], &mut x).expect("get_real");
     x[0]
-}
-
-/// Sets each `(from, to)` Real of `to` to its `from` Real of `from`.
-fn pass_reals(from: &mut Instance<CS>, to: &mut Instance<CS>, pairs: &[(u32, u32)]) {
-    for &(f, t) in pairs {
-        let x = real(from, f);
-        to.set_real(&[t], &[x]).unwrap();
-    }
 }
 
 #[test]
@@ -179,61 +165,33 @@ fn fmu_state_round_trip_continues_exactly() {
     assert_eq!(run(&mut b), uninterrupted);
 }
 
-/// The S/P-HEV system through the `fmi` crate's importer, in the no-delay
-/// order, gives the fuel of the in-process run (and so of fmu-master and
-/// the fmpy master, docs/master.md).
+/// Every class' system through the `fmi` crate's importer, in the no-delay
+/// order (`examples/fmi_crate.rs`), gives the fuel of the in-process run
+/// (and so of fmu-master and the fmpy master, docs/master.md).
 #[test]
-fn the_power_split_system_through_the_fmi_crate() {
-    use powernet_fmus::md::{power_split_hev_em as em, power_split_hev_plant as pl};
-    let dir = common::fmu_dir();
-    let pi = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevPlant.fmu")).unwrap();
-    let ci = fmi::import::from_path::<Fmi2Import>(dir.join("PowerSplitHevEm.fmu")).unwrap();
-    let mut p = initialized(&pi, "plant");
-    let mut c = initialized(&ci, "controller");
-    let reals = [
-        (pl::vr::v, em::vr::v),
-        (pl::vr::a, em::vr::a),
-        (pl::vr::P_d, em::vr::P_d),
-        (pl::vr::w_d, em::vr::w_d),
-        (pl::vr::P_L, em::vr::P_L),
-        (pl::vr::SOE, em::vr::SOE),
-    ];
-    let setpoints = [
-        (em::vr::P_em1, pl::vr::P_em1),
-        (em::vr::P_em2, pl::vr::P_em2),
-        (em::vr::P_L_set, pl::vr::P_L_set),
-    ];
-    for k in 0..1180 {
-        pass_reals(&mut p, &mut c, &reals);
-        let mut g = [0];
-        p.get_integer(&[pl::vr::gear], &mut g).unwrap();
-        c.set_integer(&[em::vr::gear], &g).unwrap();
-        pass_reals(&mut c, &mut p, &setpoints);
-        let mut on = [0];
-        c.get_boolean(&[em::vr::engine_on], &mut on).unwrap();
-        p.set_boolean(&[pl::vr::engine_on], &on).unwrap();
-        p.do_step(k as f64, 1.0, true).unwrap();
-        c.do_step(k as f64, 1.0, true).unwrap();
-    }
-    let fuel = real(&mut p, pl::vr::m_fuel);
+fn every_system_through_the_fmi_crate() {
+    use powernet::vehicle::{Vehicle, VehicleClass};
     let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu-src/powernet/data");
-    let v =
-        powernet::vehicle::Vehicle::builtin(powernet::vehicle::VehicleClass::PowerSplitHev, &data)
-            .unwrap();
     let nedc =
         powernet::cycle::Cycle::builtin(powernet::cycle::BuiltinCycle::Nedc, &data.join("cycles"))
             .unwrap();
-    let r = powernet::sim::run(
-        powernet::plant::Plant::new(v.clone(), &data).unwrap(),
-        powernet::strategy::Controller::new(v, &data, powernet::strategy::StrategyKind::EcmsPi)
-            .unwrap(),
-        &nedc,
-        1.0,
-        0.75,
-    );
-    assert!(
-        (fuel - r.m_fuel).abs() <= 1e-9 * r.m_fuel,
-        "{fuel} vs {}",
-        r.m_fuel
-    );
+    for ((name, fuel), class) in fmi_crate::fuels(common::fmu_dir())
+        .into_iter()
+        .zip(VehicleClass::ALL)
+    {
+        let v = Vehicle::builtin(class, &data).unwrap();
+        let r = powernet::sim::run(
+            powernet::plant::Plant::new(v.clone(), &data).unwrap(),
+            powernet::strategy::Controller::new(v, &data, powernet::strategy::StrategyKind::EcmsPi)
+                .unwrap(),
+            &nedc,
+            1.0,
+            0.75,
+        );
+        assert!(
+            (fuel - r.m_fuel).abs() <= 1e-9 * r.m_fuel,
+            "{name}: {fuel} vs {}",
+            r.m_fuel
+        );
+    }
 }
