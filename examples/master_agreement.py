@@ -7,8 +7,8 @@ libcosim (libcosimpy) and ecos (ecospy).
     .venv/bin/python examples/master_agreement.py          (after `cargo fmu`)
     .venv/bin/python examples/master_agreement.py --hosts  (the README's table)
 
-libcosim and ecos run in a child process each (`--host NAME SSP` prints
-the end values as JSON), so that a host that aborts fails its run only.
+The SSP masters run in a child process each (`--host NAME SSP` prints the
+end values as JSON), so that a host that aborts fails its run only.
 """
 
 import json
@@ -77,7 +77,14 @@ def ecos_run(ssp, stop=1180.0):
     return r
 
 
-HOSTS = {"libcosim": libcosim_run, "ecos": ecos_run}
+def simulate_ssp_run(ssp, stop=1180.0):
+    """The plant's fuel and SOE at `stop` [s] of the SSP in fmpy's
+    simulate_ssp (h = 1 s)."""
+    r = simulate_ssp(str(ssp), stop_time=stop, step_size=1.0)
+    return {"m_fuel": float(r["plant.m_fuel"][-1]), "SOE": float(r["plant.SOE"][-1])}
+
+
+HOSTS = {"simulate_ssp": simulate_ssp_run, "libcosim": libcosim_run, "ecos": ecos_run}
 
 
 def host_final(host, ssp, timeout=600):

@@ -47,9 +47,8 @@ def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
     the end of the NEDC; the three pass values one step late (Jacobi style)
     and give the same fuel within 0.5 %, and a plausible end SOE."""
     ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
-    r = simulate_ssp(str(ssp), stop_time=1180.0, step_size=1.0)
-    fuels = {"simulate_ssp": r["plant.m_fuel"][-1]}
-    for host in ["libcosim", "ecos"]:
+    fuels = {}
+    for host in ["simulate_ssp", "libcosim", "ecos"]:
         end = host_final(host, ssp)
         assert 0.6 < end["SOE"] < 0.9, (host, end)
         fuels[host] = end["m_fuel"]
