@@ -15,7 +15,10 @@ fn every_subcommand_has_help_and_usage_errors_exit_2() {
     for sub in ["lambda-star", "dp", "qp", "ehorizon", "map"] {
         let o = powernet(&[sub, "--help"]);
         assert!(o.status.success(), "{sub} --help");
-        assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"), "{sub}");
+        assert!(
+            String::from_utf8_lossy(&o.stdout).contains("Usage"),
+            "{sub}"
+        );
     }
     assert!(powernet(&["--help"]).status.success());
     let o = powernet(&["dp", "--class", "boat"]);
@@ -32,7 +35,13 @@ fn every_subcommand_has_help_and_usage_errors_exit_2() {
 #[test]
 fn a_map_is_written() {
     let dir = std::env::temp_dir().join(format!("powernet-cli-map-{}", std::process::id()));
-    let o = powernet(&["map", "--class", "series_hev", "--out", dir.to_str().unwrap()]);
+    let o = powernet(&[
+        "map",
+        "--class",
+        "series_hev",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let grid = std::fs::read_to_string(dir.join("engine_map.csv")).unwrap();
     assert!(grid.starts_with("omega_rad_s,tau_nm") && grid.lines().count() > 100);
