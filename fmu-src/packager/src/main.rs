@@ -6,8 +6,8 @@ use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Builds the release cdylib and writes DIR/<MODEL>.fmu for each model
-/// description in modelDescription/ (and the systems <Class>.ssp).
+/// Builds the release cdylib and writes DIR/MODEL.fmu for each model
+/// description in modelDescription/ (and the systems CLASS.ssp).
 #[derive(Parser)]
 #[command(name = "fmu-pack", version)]
 struct Cli {
