@@ -15,8 +15,10 @@
 //!   1 %, and setpoints are clamped on under 1 % of the steps where the
 //!   demand could be met;
 //! * ECMS + PI ends within 2 % of its target where the vehicle can sustain
-//!   its charge (checked by ECMS at the PI's λ bounds); the others are
-//!   counted and printed.
+//!   its charge (checked by ECMS at the PI's λ bounds): counted, not yet
+//!   asserted; each run beyond it, and why (cannot charge enough, cannot
+//!   spend what it recovers, or the PI misses a reachable target), goes to
+//!   `target/closed_loop_pi.txt`.
 //!
 //! Failures are shrunk by proptest and kept in `proptest-regressions/`.
 
@@ -476,10 +478,24 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
         };
         let (low, high) = (at(pi.lambda_min), at(pi.lambda_max));
         let reachable = low <= target + 0.02 && high >= target - 0.02;
-        if reachable {
+        let why = if reachable {
             UNSUSTAINED.fetch_add(1, Ordering::Relaxed);
+            format!("the PI misses it: ECMS at its λ bounds spans {low:.4} … {high:.4}")
+        } else if high < target - 0.02 {
+            CANNOT_SUSTAIN.fetch_add(1, Ordering::Relaxed);
+            format!(
+                "cannot charge enough: ECMS at λ_max = {} g/J ends at {high:.4}",
+                pi.lambda_max
+            )
         } else {
             CANNOT_SUSTAIN.fetch_add(1, Ordering::Relaxed);
+            format!("cannot spend what it recovers: ECMS at λ = 0 ends at {low:.4}")
+        };
+        if let Ok(mut r) = PI_REPORT.lock() {
+            r.push(format!(
+                "{:?} {:?} {:?}: SOE {:.4}, target {:.4}; {why}",
+                c.class, c.kind, c.cycle, o.soe_end, target
+            ));
         }
     }
     RUNS.fetch_add(1, Ordering::Relaxed);
@@ -489,6 +505,8 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
 static RUNS: AtomicUsize = AtomicUsize::new(0);
 static CANNOT_SUSTAIN: AtomicUsize = AtomicUsize::new(0);
 static UNSUSTAINED: AtomicUsize = AtomicUsize::new(0);
+/// A line per ECMS + PI run beyond 2 % of its target: which, and why.
+static PI_REPORT: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 /// Closed loops per test run (`PROPTEST_CASES` overrides).
 const CASES: u32 = 2000;
@@ -520,10 +538,16 @@ fn closed_loops_keep_their_invariants_over_the_parameter_space() {
     proptest!(config, |(c in case())| {
         check_case(&c)?;
     });
+    // The runs that end beyond 2 % of their target, and why, in a file.
+    let report = PI_REPORT.lock().map(|r| r.join("\n")).unwrap_or_default();
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/closed_loop_pi.txt");
+    let written = std::fs::write(&path, report + "\n").is_ok();
     eprintln!(
-        "closed loops: {} run; ECMS + PI beyond 2 % of its target: {} where ECMS at the PI's λ bounds cannot reach it, {} where it can",
+        "closed loops: {} run; ECMS + PI beyond 2 % of its target: {} where ECMS at the PI's λ bounds cannot reach it, {} where it can{}",
         RUNS.load(Ordering::Relaxed),
         CANNOT_SUSTAIN.load(Ordering::Relaxed),
-        UNSUSTAINED.load(Ordering::Relaxed)
+        UNSUSTAINED.load(Ordering::Relaxed),
+        if written { format!(" (each, and why: {})", path.display()) } else { String::new() }
     );
 }
