@@ -17,6 +17,7 @@ pub mod fit;
 pub mod ledger;
 pub mod machine;
 pub mod nimh;
+pub(crate) mod numeric;
 pub mod planetary;
 pub mod plant;
 pub mod qp;

@@ -1,0 +1,101 @@
+//! Numerical utilities at the bottom of the crate: the real roots of a
+//! quadratic and Brent's minimisation in one variable (used by the S/P-HEV
+//! search, `strategy::power_split`).
+
+/// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
+/// `a` is negligible).
+pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64) -> [Option<f64>; 2] {
+    let scale = b.abs().max(c.abs()).max(1e-300);
+    if a.abs() <= 1e-14 * scale {
+        if b.abs() > 0.0 {
+            return [Some(-c / b), None];
+        }
+        return [None, None];
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return [None, None];
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    if q == 0.0 {
+        return [Some(0.0), None];
+    }
+    [Some(q / a), Some(c / q)]
+}
+
+/// Brent's minimisation of `f` over `[a, b]` from `x` (with `fx = f(x)`
+/// no worse than at `a` and `b`): parabolic steps through the three best
+/// points where `f` is smooth, golden sections elsewhere (Brent 1973,
+/// ch. 5), until the bracket is about `tol` wide. Returns the best point
+/// and its value.
+pub(crate) fn brent_min(
+    mut f: impl FnMut(f64) -> f64,
+    (mut a, mut b): (f64, f64),
+    (x, fx): (f64, f64),
+    tol: f64,
+) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // 2 − φ
+    let tol1 = 0.25 * tol;
+    let tol2 = 2.0 * tol1;
+    let (mut x, mut w, mut v) = (x, x, x);
+    let (mut fx, mut fw, mut fv) = (fx, fx, fx);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..200 {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut parabolic = false;
+        if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_old = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                parabolic = d.is_finite();
+            }
+        }
+        if !parabolic {
+            e = if x >= xm { a - x } else { b - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, fx)
+}

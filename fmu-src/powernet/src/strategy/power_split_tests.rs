@@ -1,0 +1,649 @@
+//! Tests of the S/P-HEV minimisation (`strategy::power_split`).
+
+use super::*;
+use crate::drivetrain::Segment;
+use crate::plant::{Plant, Setpoints};
+use crate::vehicle::{Vehicle, VehicleClass};
+
+use crate::testing::data_dir as data;
+
+/// The thesis' S/P-HEV (Table 4.1) and its 100 kW engine map.
+struct Fixture {
+    v: Vehicle,
+    map: EngineMap,
+}
+
+impl Fixture {
+    fn new() -> Fixture {
+        let v = Vehicle::builtin(VehicleClass::PowerSplitHev, &data()).unwrap();
+        let map = EngineMap::saturn_1_9(&data())
+            .unwrap()
+            .scaled_to_power(v.engine.p_max);
+        Fixture { v, map }
+    }
+
+    fn model(&self) -> PowerSplitModel<'_> {
+        PowerSplitModel::of(&self.v, &self.map).unwrap()
+    }
+}
+
+pub(super) use crate::testing::Rng;
+
+/// One step's arguments of (3.102).
+#[derive(Clone, Copy, Debug)]
+struct Case {
+    p_pt: f64,
+    omega_r: f64,
+    p_l: f64,
+    lo: f64,
+    hi: f64,
+    lambda: f64,
+}
+
+impl Case {
+    /// The search's constants of this case (none where `Q` is empty).
+    fn context(&self, m: &PowerSplitModel) -> Option<Ctx> {
+        m.context(
+            self.p_pt,
+            self.omega_r,
+            self.p_l,
+            self.lo,
+            self.hi,
+            self.lambda,
+        )
+    }
+}
+
+/// `n` random cases ([`random_case`]) with their search constants,
+/// those with an empty `Q` left out.
+fn random_contexts(m: &PowerSplitModel, rng: &mut Rng, n: usize) -> Vec<(Case, Ctx)> {
+    (0..n)
+        .filter_map(|_| {
+            let c = random_case(rng);
+            c.context(m).map(|ctx| (c, ctx))
+        })
+        .collect()
+}
+
+/// Traction and braking (powertrain share 0.6·P_d), 5..50 m/s,
+/// λ ∈ \[2·10⁻⁵, 2·10⁻⁴\] g/J, loose and tight battery bounds.
+fn random_case(rng: &mut Rng) -> Case {
+    let v = rng.range(5.0, 50.0);
+    let omega_r = 4.0 / 0.3 * v;
+    let r = rng.next();
+    let p_d = if r < 0.40 {
+        rng.range(0.0, 50e3)
+    } else if r < 0.55 {
+        rng.range(40e3, 110e3)
+    } else if r < 0.65 {
+        rng.range(-500.0, 500.0)
+    } else {
+        rng.range(-40e3, 0.0)
+    };
+    let p_pt = if p_d < 0.0 { 0.6 * p_d } else { p_d };
+    let p_l = if rng.next() < 0.5 {
+        645.0
+    } else {
+        rng.range(0.0, 3000.0)
+    };
+    let lambda = rng.range(2e-5, 2e-4);
+    let r = rng.next();
+    let (lo, hi) = if r < 0.3 {
+        (-25e3, 25e3)
+    } else if r < 0.45 {
+        (-25e3, 0.0)
+    } else if r < 0.6 {
+        (0.0, 25e3)
+    } else if r < 0.75 {
+        let x = rng.range(-2000.0, 2000.0);
+        (x, x)
+    } else if r < 0.9 {
+        let x = rng.range(-5000.0, 5000.0);
+        (x, x + rng.range(0.0, 1000.0))
+    } else {
+        (rng.range(-25e3, 0.0), rng.range(0.0, 25e3))
+    };
+    Case {
+        p_pt,
+        omega_r,
+        p_l,
+        lo,
+        hi,
+        lambda,
+    }
+}
+
+fn min(m: &PowerSplitModel, c: &Case) -> Option<PsCandidate> {
+    m.minimize(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda)
+}
+
+fn grid(m: &PowerSplitModel, c: &Case, dp: f64) -> Option<PsCandidate> {
+    m.minimize_grid(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, dp)
+}
+
+/// How much worse `a` is than the reference `g`, relative to
+/// `max(|J_g|, f_g, λ|P_s,g|, 1 mg/s)`: the fuel rate keeps the measure
+/// meaningful where `J` is near 0; the floor of 10⁻³ g/s (0.7 % of the
+/// idle fuel rate) where both are (engine dragged at fuel cut-off with
+/// the battery idle), so that differences of 10⁻⁷ g/s there do not
+/// count as large relative gaps.
+fn gap(a: &PsCandidate, g: &PsCandidate, lambda: f64) -> f64 {
+    let scale = g
+        .cost
+        .abs()
+        .max(g.fuel_rate)
+        .max(lambda * g.p_s.abs())
+        .max(1e-3);
+    (a.cost - g.cost) / scale
+}
+
+/// The returned candidate is in Q and evaluate() gives its cost.
+fn check_feasible(m: &PowerSplitModel, c: &Case, a: &PsCandidate) {
+    let e = m
+        .evaluate(
+            c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, a.p_em1, a.p_em2,
+        )
+        .unwrap_or_else(|| panic!("minimize returned an infeasible point {a:?} for {c:?}"));
+    assert!(
+        (e.cost - a.cost).abs() <= 1e-12 * a.cost.abs().max(1e-9),
+        "{e:?} vs {a:?}"
+    );
+    assert!(
+        a.p_b >= c.lo - SMALL && a.p_b <= c.hi + SMALL,
+        "{a:?} {c:?}"
+    );
+}
+
+struct Stats {
+    worst: f64,
+    /// Median gap and share of points where minimize is better by more
+    /// than 10⁻⁶.
+    median: f64,
+    better: f64,
+    worst_case: Option<Case>,
+    both: usize,
+    none: usize,
+    grid_missed: usize,
+}
+
+/// minimize vs minimize_grid(dp) on `n` random cases; asserts the gap.
+fn compare(n: usize, seed: u64, dp: f64, tol: f64, model: &PowerSplitModel) -> Stats {
+    let mut rng = Rng(seed);
+    let mut gaps = Vec::with_capacity(n);
+    let mut st = Stats {
+        worst: f64::NEG_INFINITY,
+        median: f64::NAN,
+        better: 0.0,
+        worst_case: None,
+        both: 0,
+        none: 0,
+        grid_missed: 0,
+    };
+    for _ in 0..n {
+        let c = random_case(&mut rng);
+        let a = min(model, &c);
+        let g = grid(model, &c, dp);
+        match (a, g) {
+            (Some(a), Some(g)) => {
+                check_feasible(model, &c, &a);
+                let d = gap(&a, &g, c.lambda);
+                gaps.push(d);
+                if d > st.worst {
+                    st.worst = d;
+                    st.worst_case = Some(c);
+                }
+                assert!(
+                    d <= tol,
+                    "minimize worse than the {dp} W grid by {d:.3e}: {c:?}\n{a:?}\n{g:?}"
+                );
+                st.both += 1;
+            }
+            (None, None) => st.none += 1,
+            (None, Some(g)) => panic!("minimize found nothing, the grid {g:?}: {c:?}"),
+            (Some(a), None) => {
+                // A sliver of Q between the grid points; the point is
+                // checked to be feasible.
+                check_feasible(model, &c, &a);
+                st.grid_missed += 1;
+            }
+        }
+    }
+    gaps.sort_by(f64::total_cmp);
+    if !gaps.is_empty() {
+        st.median = gaps[gaps.len() / 2];
+        st.better = gaps.iter().filter(|d| **d < -1e-6).count() as f64 / gaps.len() as f64;
+    }
+    eprintln!(
+        "power split vs {dp} W grid, {n} points: worst relative gap {:.3e} \
+         (negative: minimize better), median {:.3e}, minimize better on {:.1} %; \
+         {} feasible, {} infeasible, {} feasible only for minimize; worst at {:?}",
+        st.worst,
+        st.median,
+        100.0 * st.better,
+        st.both,
+        st.none,
+        st.grid_missed,
+        st.worst_case
+    );
+    assert!(st.both > n / 2, "too few feasible cases: {}", st.both);
+    assert!(st.none > 0, "no infeasible cases");
+    assert!(st.grid_missed * 100 <= n, "{} grid misses", st.grid_missed);
+    st
+}
+
+#[test]
+fn power_split_min_matches_a_coarse_grid_on_2000_points() {
+    // A 250 W grid keeps this fast in a debug build (`cargo test` of the
+    // package stays at ≈ 10 s); the 10 W grid is below on a sample and in
+    // the ignored test on 2000 points.
+    let f = Fixture::new();
+    compare(2000, 0x5EED_0001, 250.0, 1e-3, &f.model());
+}
+
+#[test]
+fn power_split_min_matches_the_10_w_grid_on_a_sample() {
+    let f = Fixture::new();
+    compare(12, 0x5EED_0002, 10.0, 1e-3, &f.model());
+}
+
+/// The acceptance test: 2000 points against the 10 W grid (about 70 ms
+/// per point in release, on two threads 85 s; far longer in debug):
+/// `cargo test --release -p powernet power_split -- --ignored`.
+/// Measured: worst gap 3.4·10⁻⁹ on 1607 feasible points, minimize
+/// better by more than 10⁻⁶ on 1068 of them, feasibility always agreed.
+#[test]
+#[ignore]
+fn power_split_min_matches_the_10_w_grid_on_2000_points() {
+    let f = Fixture::new();
+    let m = f.model();
+    let stats: Vec<Stats> = std::thread::scope(|s| {
+        let hs: Vec<_> = (0..2)
+            .map(|k| s.spawn(move || compare(1000, 0x5EED_1000 + k, 10.0, 1e-3, &m)))
+            .collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let worst = stats
+        .iter()
+        .map(|s| s.worst)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let better = stats.iter().map(|s| s.better * s.both as f64).sum::<f64>();
+    let (both, none, missed) = stats.iter().fold((0, 0, 0), |acc, s| {
+        (acc.0 + s.both, acc.1 + s.none, acc.2 + s.grid_missed)
+    });
+    eprintln!(
+        "2000 points vs 10 W grid: worst gap {worst:.3e}; {both} feasible ({:.0} with \
+         minimize better by > 1e-6), {none} infeasible, {missed} feasible only for minimize",
+        better
+    );
+}
+
+#[test]
+fn power_split_min_with_quadratic_battery_losses() {
+    let mut f = Fixture::new();
+    f.v.battery.beta = 4e-6;
+    f.v.battery.validate().unwrap();
+    compare(300, 0x5EED_0003, 250.0, 1e-3, &f.model());
+}
+
+#[test]
+fn power_split_evaluate_is_the_plant() {
+    // The plant, fed the minimiser's setpoints, applies them unclamped
+    // and gets the fuel rate and battery power evaluate() predicted.
+    let f = Fixture::new();
+    let m = f.model();
+    let base = Plant::new(f.v.clone(), &data()).unwrap();
+    let mut rng = Rng(0x5EED_0004);
+    let mut checked = 0;
+    for _ in 0..300 {
+        let v = rng.range(5.0, 45.0);
+        let a = if rng.next() < 0.6 {
+            rng.range(0.0, 1.5)
+        } else {
+            rng.range(-2.5, 0.0)
+        };
+        let segs = [Segment {
+            dt: 1.0,
+            v0: v - 0.5 * a,
+            v1: v + 0.5 * a,
+            alpha: 0.0,
+            gear: 0,
+        }];
+        let pre = base.preview(&segs);
+        let p_pt = if pre.p_d < 0.0 {
+            f.v.regen_fraction * pre.p_d
+        } else {
+            pre.p_d
+        };
+        // SOE 0.75 of 4 MJ and a 1 s step: the power limits bind.
+        let (lo, hi) = (f.v.battery.p_b_min, f.v.battery.p_b_max);
+        let p_l = f.v.loads.p_l;
+        let lambda = rng.range(2e-5, 2e-4);
+        let Some(c) = m.minimize(p_pt, pre.omega_d, p_l, lo, hi, lambda) else {
+            continue;
+        };
+        let mut plant = base.clone();
+        let r = plant.step(
+            &segs,
+            &Setpoints {
+                engine_on: true,
+                p_em1: c.p_em1,
+                p_em2: c.p_em2,
+                p_l,
+            },
+        );
+        assert_eq!(r.clamped, 0, "plant clamped {c:?} (P_d {})", pre.p_d);
+        let fl = &r.flows;
+        assert!((fl.fuel_rate - c.fuel_rate).abs() <= 1e-9, "{fl:?} {c:?}");
+        assert!((fl.p_b - c.p_b).abs() <= 1e-6, "{fl:?} {c:?}");
+        assert!((r.tau_m - c.tau_m).abs() <= 1e-9 * (1.0 + c.tau_m.abs()));
+        assert!((r.omega_m - c.omega_m).abs() <= 1e-9 * c.omega_m);
+        assert!((fl.p_unmet).abs() <= 1e-6, "{fl:?}");
+        checked += 1;
+    }
+    assert!(checked > 200, "{checked}");
+}
+
+/// The module documentation's comparison with the dense search:
+/// `cargo test --release -p powernet power_split_min_against -- --ignored`
+/// (≈ 2 s in release).
+#[test]
+#[ignore]
+fn power_split_min_against_the_dense_search_on_16000_points() {
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0x5EED_0777);
+    let (mut n, mut worse, mut worst) = (0, 0, 0.0_f64);
+    for _ in 0..16_000 {
+        let cs = random_case(&mut rng);
+        let Some(c) = cs.context(&m) else {
+            continue;
+        };
+        let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
+        let r = m.minimize_with(&c, &Params::DENSE, f64::INFINITY);
+        if let (Some(a), Some(r)) = (a, r) {
+            let d = gap(&a, &r, cs.lambda);
+            worst = worst.max(d);
+            worse += usize::from(d > 1e-7);
+            n += 1;
+        }
+    }
+    let share = 100.0 * worse as f64 / n as f64;
+    eprintln!(
+        "power split vs the dense search, {n} feasible points: worse by > 1e-7 on \
+         {worse} ({share:.1} %), worst gap {worst:.2e}"
+    );
+    assert!(
+        n > 12_000 && share < 3.0 && worst < 1e-2,
+        "{n} {share} {worst}"
+    );
+}
+
+#[test]
+fn power_split_min_matches_a_dense_speed_scan() {
+    // The same method with 400 uniform speeds, 12 refined minima, a
+    // wider local scan and a 20 times finer tolerance:
+    // finds what the default search might miss between its speeds.
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0x5EED_0005);
+    let (mut worst, mut n) = (f64::NEG_INFINITY, 0);
+    for _ in 0..400 {
+        let cs = random_case(&mut rng);
+        let Some(c) = cs.context(&m) else {
+            assert!(min(&m, &cs).is_none());
+            continue;
+        };
+        let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
+        let r = m.minimize_with(&c, &Params::DENSE, f64::INFINITY);
+        match (a, r) {
+            (Some(a), Some(r)) => {
+                check_feasible(&m, &cs, &a);
+                let d = gap(&a, &r, cs.lambda);
+                assert!(d <= 1e-4, "{d:.3e} {cs:?}\n{a:?}\n{r:?}");
+                worst = worst.max(d);
+                n += 1;
+            }
+            (None, None) => {}
+            _ => panic!("feasibility differs: {cs:?}"),
+        }
+    }
+    eprintln!("power split vs dense speed scan, {n} feasible points: worst gap {worst:.3e}");
+    assert!(n > 200);
+}
+
+#[test]
+fn a_grid_speeds_floor_is_below_its_exact_minimum_and_near_it() {
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0x20F1);
+    let (mut n, mut near) = (0, 0);
+    for (c, ctx) in random_contexts(&m, &mut rng, 1000) {
+        let s = m.search(&ctx, &Params::DEFAULT);
+        for (i, &w) in m.map.speeds().iter().enumerate() {
+            if w < ctx.wlo || w > ctx.whi {
+                continue;
+            }
+            let floor = s.row_floor_cost(m.map.row_floor(i).unwrap(), w);
+            let exact = s.best_at(w).cost;
+            if !exact.is_finite() {
+                continue;
+            }
+            let scale = exact.abs().max(1e-3);
+            assert!(
+                floor <= exact + 1e-12 * scale,
+                "{c:?} at {w}: {floor} > {exact}"
+            );
+            n += 1;
+            near += usize::from(floor >= exact - 0.01 * scale);
+        }
+    }
+    // Within 1 % of the exact minimum at most of the speeds.
+    assert!(n > 3000 && 2 * near > n, "{near} of {n}");
+}
+
+#[test]
+fn grid_crossings_are_the_sorted_breakpoints() {
+    let f = Fixture::new();
+    let (ws, ts) = (f.map.speeds(), f.map.torques());
+    let (w_lo, w_hi) = (ws[0] - 50.0, ws[ws.len() - 1] + 50.0);
+    let mut rng = Rng(0x6C05);
+    let mut crossed = 0;
+    for _ in 0..3000 {
+        // τ = n/(αω + β) through (ω0, τ0), either sign of n and α.
+        let (w0, t0) = (
+            rng.range(w_lo, w_hi),
+            rng.range(-40.0, 1.5 * ts[ts.len() - 1]),
+        );
+        let alpha = rng.range(-3.0, 3.0);
+        let beta = rng.range(-500.0, 500.0);
+        let n = t0 * (alpha * w0 + beta);
+        let (a, b) = (rng.range(w_lo, w_hi), rng.range(w_lo, w_hi));
+        let (lo, hi) = (a.min(b), a.max(b));
+        let pole = -beta / alpha;
+        if n == 0.0 || alpha == 0.0 || (pole > lo && pole < hi) {
+            continue;
+        }
+        let mut br: Breaks = Breaks::new(lo, hi);
+        for &w in ws {
+            br.push(w);
+        }
+        for &t in &ts[1..] {
+            br.push((n / t - beta) / alpha);
+        }
+        let n_br = br.n;
+        let sorted = &mut br.w[..n_br];
+        sorted.sort_unstable_by(f64::total_cmp);
+        let merged: Vec<f64> = std::iter::once(lo)
+            .chain(GridCrossings::new(&f.map, (n, alpha, beta), (lo, hi)))
+            .chain([hi])
+            .collect();
+        assert_eq!(merged, sorted, "n {n} α {alpha} β {beta} on ({lo}, {hi})");
+        crossed += usize::from(merged.len() > 4);
+    }
+    assert!(crossed > 500, "{crossed}");
+}
+
+#[test]
+fn level_crossings_are_every_crossing_of_the_battery_level() {
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0x1EE7);
+    let (mut brackets, mut roots) = (0, 0);
+    for (c, ctx) in random_contexts(&m, &mut rng, 400) {
+        let s = m.search(&ctx, &Params::DEFAULT);
+        // A segment τ = p + qω of positive torques around ω = K.
+        let (s0, s1) = (ctx.k * rng.range(0.2, 1.0), ctx.k * rng.range(1.0, 3.0));
+        let (t0, t1) = (rng.range(20.0, 200.0), rng.range(20.0, 200.0));
+        let q = (t1 - t0) / (s1 - s0);
+        let p = t0 - q * s0;
+        for level in [c.lo, c.hi, 0.0] {
+            let g = |w: f64| s.p_b(w - ctx.k, p + q * w) - level;
+            let mut found = Vec::new();
+            s.level_crossings((p, q), (s0, s1), level, |w| found.push(w));
+            let scale = 1.0 + level.abs() + c.p_pt.abs() + c.p_l.abs();
+            for &w in &found {
+                assert!(w >= s0 && w <= s1, "{w} outside [{s0}, {s1}]");
+                assert!(g(w).abs() <= 1e-6 * scale, "P_b − L = {} at {w}", g(w));
+            }
+            roots += found.len();
+            // Every sign change on a fine sampling holds a crossing.
+            let n = 2000;
+            let at = |i: usize| s0 + (s1 - s0) * i as f64 / n as f64;
+            for i in 0..n {
+                let (a, b) = (at(i), at(i + 1));
+                if (g(a) < 0.0) != (g(b) < 0.0) {
+                    brackets += 1;
+                    assert!(
+                        found
+                            .iter()
+                            .any(|&w| w >= a - 1e-9 * b && w <= b + 1e-9 * b),
+                        "no crossing in [{a}, {b}] of {found:?} (level {level}, {c:?})"
+                    );
+                }
+            }
+        }
+    }
+    assert!(
+        brackets > 100 && roots >= brackets,
+        "{brackets} brackets, {roots} roots"
+    );
+}
+
+#[test]
+fn minimize_below_a_cutoff_is_the_minimum_or_none() {
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0xC07F);
+    let mut n = 0;
+    for _ in 0..1500 {
+        let c = random_case(&mut rng);
+        let below_at =
+            |cut: f64| m.minimize_below(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, cut);
+        let Some(a) = min(&m, &c) else {
+            assert_eq!(below_at(1e9), None, "{c:?}");
+            continue;
+        };
+        // A cutoff above the minimum, or none: the minimum itself.
+        let margin = 1e-3 * a.cost.abs().max(1e-3);
+        for cut in [
+            a.cost + margin,
+            a.cost + 10.0 * margin,
+            f64::INFINITY,
+            f64::NAN,
+            f64::NEG_INFINITY,
+        ] {
+            assert_eq!(below_at(cut), Some(a), "{c:?}, cutoff {cut}");
+        }
+        // Below the minimum: nothing of use.
+        assert_eq!(below_at(a.cost - margin), None, "{c:?}");
+        n += 1;
+    }
+    assert!(n > 1000, "{n} feasible cases");
+}
+
+#[test]
+fn the_cost_floor_is_below_the_minimum_and_close_to_it() {
+    let f = Fixture::new();
+    let m = f.model();
+    let mut rng = Rng(0xF1002);
+    let mut gaps = Vec::new();
+    for _ in 0..3000 {
+        let c = random_case(&mut rng);
+        let floor = m.cost_floor(c.p_pt, c.p_l, c.hi, c.lambda);
+        assert!(floor.is_finite(), "{c:?}");
+        let Some(a) = min(&m, &c) else { continue };
+        let scale = a.cost.abs().max(a.fuel_rate).max(1e-3);
+        assert!(
+            floor <= a.cost + 1e-12 * scale,
+            "{c:?}: floor {floor} > J {}",
+            a.cost
+        );
+        gaps.push((a.cost - floor) / scale);
+    }
+    gaps.sort_by(f64::total_cmp);
+    let q = |x: f64| gaps[(x * (gaps.len() - 1) as f64) as usize];
+    // (Quartiles measured: 0.009, 0.13, 0.33 of the scale.)
+    assert!(
+        gaps.len() > 2000 && q(0.25) < 0.02 && q(0.5) < 0.2,
+        "gap quartiles {} {}",
+        q(0.25),
+        q(0.5)
+    );
+    // Nothing derived for λ ≤ 0, NaN or a battery with quadratic losses.
+    assert_eq!(m.cost_floor(1e4, 645.0, 25e3, 0.0), f64::NEG_INFINITY);
+    assert_eq!(m.cost_floor(f64::NAN, 645.0, 25e3, 1e-4), f64::NEG_INFINITY);
+    let mut bat = f.v.battery.clone();
+    bat.beta = 1e-6;
+    let quad = PowerSplitModel { battery: &bat, ..m };
+    assert_eq!(quad.cost_floor(1e4, 645.0, 25e3, 1e-4), f64::NEG_INFINITY);
+}
+
+#[test]
+fn power_split_empty_q_and_bad_arguments() {
+    let f = Fixture::new();
+    let m = f.model();
+    // More than engine and MG2 together can deliver.
+    assert!(m.minimize(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4).is_none());
+    assert!(m
+        .minimize_grid(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 100.0)
+        .is_none());
+    assert!(m.minimize(10e3, 0.0, 645.0, -25e3, 25e3, 1e-4).is_none());
+    assert!(m.minimize(10e3, 200.0, 645.0, 10.0, -10.0, 1e-4).is_none());
+    assert!(m
+        .minimize(f64::NAN, 200.0, 645.0, -1.0, 1.0, 1e-4)
+        .is_none());
+    assert!(m
+        .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 0.0, 1e6)
+        .is_none());
+    // A feasible point is found and is in Q.
+    let c = m.minimize(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4).unwrap();
+    let e = m
+        .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, c.p_em1, c.p_em2)
+        .unwrap();
+    assert_eq!(e, c);
+}
+
+#[test]
+fn power_split_ties_go_to_the_lowest_battery_activity() {
+    assert!(better((1.0, 5.0, 0.0), (1.0 + 1e-14, 10.0, 0.0)));
+    assert!(!better((1.0, 10.0, 0.0), (1.0 + 1e-14, -5.0, 0.0)));
+    assert!(better((1.0, 5.0, 1.0), (1.0, -5.0, 2.0)));
+    assert!(better((1.0 - 1e-8, 100.0, 0.0), (1.0, 0.0, 0.0)));
+    assert!(better((1e-10, 1.0, 0.0), (5e-10, 100.0, 0.0)));
+    assert!(better((5e-10, 1.0, 0.0), (1e-10, 100.0, 0.0)));
+    assert!(!better((f64::INFINITY, 0.0, 0.0), (1.0, 0.0, 0.0)));
+    assert!(better((1.0, 0.0, 0.0), (f64::INFINITY, 0.0, 0.0)));
+    // Braking with λ = 0: every point with the engine at fuel cut-off
+    // costs J = 0; the tie goes to the one with P_b = 0.
+    let f = Fixture::new();
+    let m = f.model();
+    for (p_pt, omega_r) in [(-10e3, 300.0), (-6e3, 200.0), (-15e3, 500.0)] {
+        let c = m.minimize(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0).unwrap();
+        assert!(c.cost.abs() <= 1e-8 && c.p_b.abs() <= 1e-3, "{c:?}");
+        assert!(c.tau_m < 0.0, "{c:?}");
+        let g = m
+            .minimize_grid(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0, 100.0)
+            .unwrap();
+        assert!(c.p_b.abs() <= g.p_b.abs() + 1e-3, "{c:?} {g:?}");
+    }
+}
