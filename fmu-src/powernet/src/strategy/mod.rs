@@ -348,6 +348,10 @@ struct Evaluated {
     cost: f64,
 }
 
+/// Intervals of the P-HEV's grid of ISG powers between its limits, on top of
+/// the breakpoints (docs/controller.md: a 41-point grid).
+const ISG_GRID: usize = 40;
+
 /// Points of the grid of [`Controller::most_delivery`].
 const MOST_DELIVERY_GRID: usize = 64;
 
@@ -1039,10 +1043,10 @@ impl Controller {
                             out.push(on(p_em, 0.0));
                         }
                     }
-                    let n = 40;
-                    for k in 0..=n {
+                    let n = ISG_GRID as f64;
+                    for k in 0..=ISG_GRID {
                         out.push(on(
-                            isg.p_em_min + (isg.p_em_max - isg.p_em_min) * k as f64 / n as f64,
+                            isg.p_em_min + (isg.p_em_max - isg.p_em_min) * k as f64 / n,
                             0.0,
                         ));
                     }
