@@ -178,9 +178,8 @@ struct Ctx {
     p_b_hi: f64,
     /// Load power asked for \[W\].
     p_l: f64,
-    /// How far a battery power computed through the machines may pass a
-    /// bound before it is clamped \[W\]: [`SMALL`] relative to the bounds
-    /// (the rounding of a setpoint the controller put on the bound).
+    /// How far a battery power may pass a bound before it is clamped \[W\]
+    /// ([`tol_at`] of the bounds).
     tol: f64,
 }
 
@@ -207,6 +206,13 @@ fn clamp_to(x: f64, lo: f64, hi: f64, flag: u32, clamped: &mut u32) -> f64 {
     }
 }
 
+/// How far a power computed through the machines' maps may pass a bound of
+/// magnitude `x` \[W\] before it is clamped: [`SMALL`] relative (the
+/// rounding of a setpoint a controller put on the bound).
+fn tol_at(x: f64) -> f64 {
+    SMALL * (1.0 + x.abs())
+}
+
 /// `target` within what the machine can physically do now
 /// (`[phys_lo, phys_hi]`) and, as far as that allows, within what the
 /// battery takes (`[bat_lo, bat_hi]`); a battery limit that cuts the target
@@ -226,7 +232,7 @@ fn limit(
         .clampf(phys_lo, phys_hi);
     // Relative: the bounds come from a state of energy the controller
     // measured, equal to the plant's up to rounding.
-    if (y - x).abs() > SMALL * (1.0 + x.abs()) {
+    if (y - x).abs() > tol_at(x) {
         *clamped |= clamp::BATTERY;
     }
     y
@@ -360,7 +366,7 @@ impl Plant {
             p_b_lo,
             p_b_hi,
             p_l,
-            tol: SMALL * (1.0 + p_b_lo.abs().max(p_b_hi.abs())),
+            tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
         };
         let sp = Setpoints {
             engine_on: sp.engine_on,
@@ -415,18 +421,25 @@ impl Plant {
             p_em2: r.p_em2,
             p_l: self.load_power(p_l, &mut 0),
         };
-        let v = &self.vehicle;
-        if let (VehicleClass::PowerSplitHev, true, Some(pg)) =
-            (v.class, r.engine_on, v.planetary.as_ref())
-        {
-            let omega_r = self.gear_speed(d).unwrap_or(0.0);
-            let z = pg.z;
-            let tau_s = (self.powertrain_share(d.p_d) + r.p_em2) / omega_r / z;
-            if omega_r > SMALL && tau_s.abs() > SMALL {
-                sp.p_em1 = tau_s * ((z + 1.0) * r.omega_m - z * omega_r);
+        if self.vehicle.class == VehicleClass::PowerSplitHev && r.engine_on {
+            if let Some(p) = self.mg1_setpoint_at(d, r.p_em2, r.omega_m) {
+                sp.p_em1 = p;
             }
         }
         sp
+    }
+
+    /// The S/P-HEV's MG1 setpoint \[W\] that puts the engine at `omega_m`
+    /// \[rad/s\] in a step over demand `d` with MG2 at `p_em2` \[W\]: the
+    /// inverse of the plant's reading of a setpoint (3.82), `P_em1 =
+    /// τ_s·((Z + 1)·ω_m − Z·ω_r)` with the sun's torque of the demand;
+    /// `None` without a planetary gear, at standstill or with no sun torque.
+    pub fn mg1_setpoint_at(&self, d: &StepDemand, p_em2: f64, omega_m: f64) -> Option<f64> {
+        let z = self.vehicle.planetary.as_ref()?.z;
+        let omega_r = self.gear_speed(d).unwrap_or(0.0);
+        let tau_s = (self.powertrain_share(d.p_d) + p_em2) / omega_r / z;
+        (omega_r > SMALL && tau_s.abs() > SMALL)
+            .then(|| tau_s * ((z + 1.0) * omega_m - z * omega_r))
     }
 
     /// The share of a demand the powertrain handles \[W\]: all of a traction
@@ -811,7 +824,7 @@ impl Plant {
                 let omega_s = (z + 1.0) * omega_m - z * omega_r;
                 let p1 = tau_m / (z + 1.0) * omega_s;
                 let p1_lim = p1.clampf(mg1.p_em_min, mg1.p_em_max);
-                if (p1 - p1_lim).abs() > SMALL * (1.0 + p1.abs()) && omega_s.abs() > SMALL {
+                if (p1 - p1_lim).abs() > tol_at(p1) && omega_s.abs() > SMALL {
                     *flags |= clamp::ENGINE;
                     tau_m = ((z + 1.0) * p1_lim / omega_s).clampf(lo, hi);
                 }

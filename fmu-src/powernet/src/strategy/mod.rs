@@ -360,12 +360,16 @@ const MOST_DELIVERY_GRID: usize = 64;
 const UNMET_TIE: f64 = 1e-6;
 
 impl Evaluated {
+    /// Demand it leaves unmet, traction and loads \[W\].
+    fn short(&self) -> f64 {
+        self.r.flows.p_unmet + self.r.flows.p_unmet_load
+    }
+
     /// Drivability first: whether `self` leaves less demand (traction and
     /// load) unmet than `other` (beyond [`UNMET_TIE`]), or as much at a
     /// lower cost (ties to the lower battery activity, [`preferred`]).
     fn beats(&self, other: &Evaluated) -> bool {
-        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
-        let (a, b) = (short(self), short(other));
+        let (a, b) = (self.short(), other.short());
         if a < b - UNMET_TIE {
             return true;
         }
@@ -654,7 +658,7 @@ impl Controller {
             .iter()
             .copied()
             .reduce(|b, e| if e.beats(&b) { e } else { b });
-        if best.is_some_and(|b| b.r.flows.p_unmet + b.r.flows.p_unmet_load > UNMET_TIE) {
+        if best.is_some_and(|b| b.short() > UNMET_TIE) {
             // Short of demand: the setpoints that deliver the most.
             let from = evals.len();
             self.most_delivery(&d, m, lambda, &mut evals);
@@ -695,9 +699,8 @@ impl Controller {
             r,
         };
         // The same step up to the rounding of the map's inversions.
-        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
         let same = again.cost <= e.cost + 1e-9 * e.cost.abs().max(1e-3)
-            && short(&again) <= short(&e) + UNMET_TIE;
+            && again.short() <= e.short() + UNMET_TIE;
         if r.clamped.count_ones() < e.r.clamped.count_ones() && same {
             again
         } else {
@@ -787,7 +790,6 @@ impl Controller {
     fn power_split_most(&self, d: &StepDemand, m: &Measurement, lambda: f64) -> Option<Setpoints> {
         let v = self.model.vehicle();
         let model = power_split::PowerSplitModel::of(v, self.model.engine())?;
-        let z = v.planetary.as_ref()?.z;
         let (lo, hi) = self.model.battery_bounds(d.h);
         let (w_r, p_pt) = (m.w_d, self.model.powertrain_share(m.p_d));
         if !(w_r > 0.0 && p_pt > 0.0) {
@@ -803,10 +805,9 @@ impl Controller {
                 None => b = mid,
             }
         }
-        let tau_s = (p_pt + best.p_em2) / w_r / z;
         Some(Setpoints {
             engine_on: true,
-            p_em1: tau_s * ((z + 1.0) * best.omega_m - z * w_r),
+            p_em1: self.model.mg1_setpoint_at(d, best.p_em2, best.omega_m)?,
             p_em2: best.p_em2,
             p_l: m.p_l,
         })
@@ -831,7 +832,6 @@ impl Controller {
         else {
             return;
         };
-        let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
         let key = |e: &Evaluated| (!e.r.engine_on, e.sp.p_l, e.sp.p_em2, e.sp.p_em1);
         evals.sort_by(|a, b| {
             key(a)
@@ -844,7 +844,7 @@ impl Controller {
             let (a, b) = (evals[i - 1], evals[i]);
             let dx = b.sp.p_em1 - a.sp.p_em1;
             let usable = |e: &Evaluated| {
-                e.r.engine_on && e.r.clamped == 0 && (short(e) - short(&best)).abs() <= UNMET_TIE
+                e.r.engine_on && e.r.clamped == 0 && (e.short() - best.short()).abs() <= UNMET_TIE
             };
             if !(a.r.engine_on
                 && a.sp.p_l == b.sp.p_l
@@ -965,9 +965,13 @@ impl Controller {
                         out.push(with(pl + hi));
                         let torques = map.torques().iter().copied();
                         for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
+                            // The alternator's input there is the setpoint itself.
                             let p_g = tau * w - p_crank;
                             if p_g > alt.p_g(0.0, w) && p_g < alt.p_g(p_e_max, w) {
-                                out.push(with(alt.p_e_of_p_g(p_g, w, p_e_max)));
+                                out.push(Setpoints {
+                                    p_em1: p_g,
+                                    ..with(0.0)
+                                });
                             }
                         }
                     }
@@ -990,11 +994,18 @@ impl Controller {
                     let power_of = |k: usize| if k <= n { k as f64 * eline.dp() } else { p_max };
                     let powers = (0..=n + 1).map(|k| (k, power_of(k)));
                     let (lo, hi) = self.model.battery_bounds(d.h);
+                    // P_b = P_g(P) + c, and with MG2's regeneration cut,
+                    // P_g(P) + c_0.
+                    let mut flags = 0;
+                    let p_lm = self.model.load_power(p_l, &mut flags);
+                    let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
+                    let c = self.model.series_balance(0.0, p_em2, p_lm);
+                    let c_0 = self.model.series_balance(0.0, 0.0, p_lm);
                     if self.screen {
                         self.series_powers(
                             powers,
                             &power_of,
-                            (p_pt, regen, p_l),
+                            (c, c_0),
                             (lo, hi),
                             lambda,
                             &mut |p| out.push(on(p, regen)),
@@ -1005,11 +1016,6 @@ impl Controller {
                     // The engine powers where P_b reaches a bound or 0 (with
                     // and without MG2's regeneration), where the plant's
                     // clamps begin: kinks of J between table powers.
-                    let mut flags = 0;
-                    let p_lm = self.model.load_power(p_l, &mut flags);
-                    let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
-                    let c = self.model.series_balance(0.0, p_em2, p_lm);
-                    let c_0 = self.model.series_balance(0.0, 0.0, p_lm);
                     for p_g in [lo - c, -c, hi - c, hi - c_0] {
                         if p_g > 0.0 && p_g < gen.p_g(p_max) {
                             out.push(on(gen.p_mg_of_p_g(p_g), regen));
@@ -1146,8 +1152,8 @@ impl Controller {
 
     /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
     /// their index, and the last) that can hold the least cost, for the
-    /// step's powertrain share, MG2 regeneration setpoint and load setpoint
-    /// `(p_pt, regen, p_l)` \[W\] and battery bounds `(lo, hi)` \[W\]. At a
+    /// step's battery power without generation `(c, c_0)` \[W\] (with and
+    /// without MG2's regeneration) and battery bounds `(lo, hi)` \[W\]. At a
     /// table power the plant's fuel rate is the table's and its battery
     /// power is `P_b = P_g(P) + c`, so its cost is computed here exactly —
     /// until a bound clamps `P_b` and the plant cuts traction, load,
@@ -1161,7 +1167,7 @@ impl Controller {
         &self,
         powers: impl Iterator<Item = (usize, f64)>,
         power_of: &dyn Fn(usize) -> f64,
-        (p_pt, regen, p_l_set): (f64, f64, f64),
+        (c, c_0): (f64, f64),
         (lo, hi): (f64, f64),
         lambda: f64,
         push: &mut dyn FnMut(f64),
@@ -1169,12 +1175,6 @@ impl Controller {
         let eline = self.model.eline().expect("series HEV");
         let fuels = eline.fuel_rates();
         let bat = &self.model.vehicle().battery;
-        let mut flags = 0;
-        let p_l = self.model.load_power(p_l_set, &mut flags);
-        let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
-        // P_b = P_g(P) + c, and with MG2's regeneration cut, P_g(P) + c_0.
-        let c = self.model.series_balance(0.0, p_em2, p_l);
-        let c_0 = self.model.series_balance(0.0, 0.0, p_l);
         let gen = self.model.vehicle().generator.as_ref().expect("validated");
         // The least model cost of the stretch so far: (cost, P_b, P, k).
         let none = (f64::INFINITY, 0.0, f64::NAN, 0);
@@ -1477,7 +1477,7 @@ mod tests {
             };
             assert!((c.cost(&r, c.lambda) - dec.cost).abs() <= 1e-12 * dec.cost.abs().max(1.0));
             let dense = dense_best(&c, &d, &dec.setpoints, c.lambda);
-            let short = |e: &Evaluated| e.r.flows.p_unmet + e.r.flows.p_unmet_load;
+            let short = Evaluated::short;
             assert!(
                 short(&ours) <= short(&dense) + UNMET_TIE,
                 "{class:?} step {i}: {} W unmet, the grid {} W ({m:?}, β {})",
