@@ -439,7 +439,7 @@ impl Plant {
         let omega_r = self.gear_speed(d).unwrap_or(0.0);
         let tau_s = (self.powertrain_share(d.p_d) + p_em2) / omega_r / z;
         (omega_r > SMALL && tau_s.abs() > SMALL)
-            .then(|| tau_s * ((z + 1.0) * omega_m - z * omega_r))
+            .then_some(tau_s * ((z + 1.0) * omega_m - z * omega_r))
     }
 
     /// The share of a demand the powertrain handles \[W\]: all of a traction
