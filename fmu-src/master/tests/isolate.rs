@@ -119,6 +119,29 @@ fn a_crashing_or_hanging_fmu_fails_only_its_own_cell() {
 fn an_fmu_not_safe_twice_in_a_process_runs_on_two_workers() {
     let dir = scratch("global-state");
     let fmu = misbehaving(&dir, "shares_a_global", 4);
+    // Two instances of it in one process free its buffer twice: the worker
+    // of such a cell dies (SIGABRT) and says so.
+    let twice = fmu_master::ssd::SystemDescription {
+        name: "twice".into(),
+        components: ["a", "b"]
+            .map(|n| fmu_master::ssd::Component {
+                name: n.into(),
+                source: fmu.display().to_string(),
+                ..Default::default()
+            })
+            .to_vec(),
+        stop_time: Some(10.0),
+        ..Default::default()
+    };
+    let o = &pool(1, 60.0).run(&[Job {
+        system: twice,
+        root: PathBuf::from("/"),
+    }])[0];
+    assert!(
+        o.error.as_deref().unwrap_or("").contains("signal 6"),
+        "{o:?}"
+    );
+    // One instance per cell, two cells on two workers: both complete.
     let out = pool(2, 60.0).run(&[job(fmu.clone()), job(fmu)]);
     for o in &out {
         assert!(o.error.is_none(), "{o:?}");

@@ -2,9 +2,11 @@
  * pool (tests/isolate.rs): it answers every get with zeros (engine off, no
  * machine power) and, by MODE, at t >= 5 s
  *   1: aborts (SIGABRT),   2: dereferences NULL (SIGSEGV),
- *   3: hangs,              4: nothing: it shares one global buffer among
- *      its instances and frees it with each (a double free where two
- *      instances live in one process; harmless alone).
+ *   3: hangs,              4: nothing: it shares one buffer among all its
+ *      instances in the process (found through the process' environment,
+ *      as an embedded interpreter is shared by every copy of a library)
+ *      and frees it with each: a double free where two instances live in
+ *      one process, harmless alone.
  * The fmi2 types are spelled out (no headers needed). */
 #include <stdlib.h>
 #include <string.h>
@@ -15,22 +17,31 @@ typedef int fmi2Status;
 typedef int fmi2Boolean;
 typedef unsigned int fmi2ValueReference;
 
-static char *shared = 0;
+#include <stdio.h>
+
+/* The process-wide buffer of MODE 4 (shared by every loaded copy). */
+static char *shared_buffer(void) {
+    const char *at = getenv("MISBEHAVING_SHARED");
+    if (at) return (char *)(size_t)strtoull(at, 0, 16);
+    char *p = malloc(64);
+    char text[32];
+    snprintf(text, sizeof text, "%zx", (size_t)p);
+    setenv("MISBEHAVING_SHARED", text, 1);
+    return p;
+}
 
 fmi2Component fmi2Instantiate(const char *name, int type, const char *guid, const char *res,
                               const void *functions, fmi2Boolean visible, fmi2Boolean logging) {
     (void)name; (void)type; (void)guid; (void)res; (void)functions; (void)visible; (void)logging;
 #if MODE == 4
-    if (!shared) shared = malloc(64);
-    return shared;
+    return shared_buffer();
 #else
     return malloc(8);
 #endif
 }
 void fmi2FreeInstance(fmi2Component c) {
 #if MODE == 4
-    (void)c;
-    free(shared); /* every instance frees the one buffer */
+    free(c); /* every instance frees the one buffer */
 #else
     free(c);
 #endif
