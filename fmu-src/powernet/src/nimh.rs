@@ -207,14 +207,28 @@ mod tests {
         }
     }
 
+    /// Each HEV's battery, and 500 more of each with E_cap 0.25–4× and the
+    /// power limits 0.5–2× of the class': a minimal pack of that energy and
+    /// power on the monotone branch.
     #[test]
     fn each_hev_gets_a_pack_of_its_energy_and_power_on_the_monotone_branch() {
-        for class in [
+        let mut rng = crate::testing::Rng(0x417);
+        for (i, class) in [
             VehicleClass::SeriesHev,
             VehicleClass::ParallelHev,
             VehicleClass::PowerSplitHev,
-        ] {
-            let v = Vehicle::builtin(class, &data_dir()).unwrap();
+        ]
+        .into_iter()
+        .cycle()
+        .take(3 * 501)
+        .enumerate()
+        {
+            let mut v = Vehicle::builtin(class, &data_dir()).unwrap();
+            if i >= 3 {
+                v.battery.e_cap *= rng.range(0.25, 4.0);
+                v.battery.p_b_min *= rng.range(0.5, 2.0);
+                v.battery.p_b_max *= rng.range(0.5, 2.0);
+            }
             let pack = Pack::for_battery(&v.battery);
             let b = &pack.battery;
             assert_eq!(b.validate(), Ok(()), "{class:?}");
