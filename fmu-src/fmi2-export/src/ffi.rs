@@ -1,63 +1,23 @@
-//! The C side: FMI 2.0 types, and one safe implementation per fmi2 function,
+//! The C side: the FMI 2.0 types, and one safe implementation per fmi2 function,
 //! which [`crate::export_fmi2!`] exports under the standard's names.
 //!
 //! Every implementation checks its pointers, runs under `catch_unwind`
 //! (a panic becomes `fmi2Fatal`, logged, and the instance refuses everything
 //! but `fmi2FreeInstance` from then on), and checks the state machine.
 
+use crate::instance::FmiState;
 use crate::instance::{create, mask, DynModel, Instance, INSTANCE_MAGIC};
 use crate::logger::Logger;
-use crate::{FmiState, InstantiateArgs, Model, ModelInfo};
+use crate::model::{InstantiateArgs, Model, ModelInfo, Variables};
 use std::ffi::{c_char, c_int, c_void, CStr};
+
+pub use crate::types::{
+    CallbackFunctions, Fmi2Boolean, Fmi2Component, Fmi2FmuState, Fmi2Status, Fmi2ValueReference,
+    LoggerFn, Status, FMI2_COSIMULATION, FMI2_DO_STEP_STATUS, FMI2_LAST_SUCCESSFUL_TIME,
+    FMI2_PENDING_STATUS, FMI2_TERMINATED,
+};
 use std::marker::PhantomData;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// `fmi2Status`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-#[repr(i32)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-    Pending = 5,
-}
-
-pub type Fmi2Status = c_int;
-pub type Fmi2Component = *mut c_void;
-pub type Fmi2Boolean = c_int;
-pub type Fmi2ValueReference = u32;
-pub type Fmi2FmuState = *mut c_void;
-
-/// `fmi2CallbackLogger`.
-pub type LoggerFn = unsafe extern "C" fn(
-    component_environment: *mut c_void,
-    instance_name: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-    ...
-);
-
-/// `fmi2CallbackFunctions`.
-#[repr(C)]
-pub struct CallbackFunctions {
-    pub logger: Option<LoggerFn>,
-    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    pub component_environment: *mut c_void,
-}
-
-/// `fmi2Type`: only co-simulation is provided.
-pub const FMI2_COSIMULATION: c_int = 1;
-
-/// `fmi2StatusKind`.
-pub const FMI2_DO_STEP_STATUS: c_int = 0;
-pub const FMI2_PENDING_STATUS: c_int = 1;
-pub const FMI2_LAST_SUCCESSFUL_TIME: c_int = 2;
-pub const FMI2_TERMINATED: c_int = 3;
 
 /// Makes instances of one model; the registry of a binary is a list of them.
 pub trait Factory: Sync {
@@ -75,7 +35,7 @@ impl<M> ModelFactory<M> {
 
 impl<M: Model> Factory for ModelFactory<M> {
     fn info(&self) -> &'static ModelInfo {
-        <M::Vars as crate::Variables>::model_info()
+        <M::Vars as Variables>::model_info()
     }
     fn creator(&self) -> fn(&InstantiateArgs) -> Result<Box<dyn DynModel>, String> {
         create::<M>

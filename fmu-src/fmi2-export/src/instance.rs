@@ -1,12 +1,12 @@
 //! One FMU instance: the FMI 2.0 co-simulation state machine around a model.
 
-use crate::ffi::Status;
 use crate::logger::{to_cstring, Logger};
-use crate::state::{seal, unseal, StateError, StateReader, StateWriter};
-use crate::{
+use crate::model::{
     Causality, Context, InstantiateArgs, Model, ModelError, ModelInfo, VarInfo, VarKind,
     Variability, Variables,
 };
+use crate::state::{seal, unseal, StateError, StateReader, StateWriter};
+use crate::types::Status;
 use std::ffi::CString;
 
 /// States of the FMI 2.0 co-simulation state machine (section 4.2.4).

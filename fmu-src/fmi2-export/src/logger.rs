@@ -11,7 +11,7 @@
 //!   are delivered; `fmi2SetDebugLogging(c, fmi2False, n, categories)`
 //!   turns the listed categories off and leaves the others as they are.
 
-use crate::ffi::{LoggerFn, Status};
+use crate::types::{LoggerFn, Status};
 use std::ffi::{c_void, CString};
 
 /// The host's logger of one instance and its category switches.
