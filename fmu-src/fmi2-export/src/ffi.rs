@@ -5,9 +5,9 @@
 //! (a panic becomes `fmi2Fatal`, logged, and the instance refuses everything
 //! but `fmi2FreeInstance` from then on), and checks the state machine.
 
-use crate::instance::FmiState;
-use crate::instance::{create, mask, DynModel, Instance, INSTANCE_MAGIC};
+use crate::instance::{create, DynModel, Instance, INSTANCE_MAGIC};
 use crate::logger::Logger;
+use crate::machine::{FmiState, Function};
 use crate::model::{InstantiateArgs, Model, ModelInfo, Variables};
 use std::ffi::{c_char, c_int, c_void, CStr};
 
@@ -91,16 +91,15 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     }
 }
 
-/// Runs `body` on the instance behind `c` with the state check `allowed`,
-/// catching panics. A null or foreign `c` gives `fmi2Error` (nothing to log
+/// Runs `body` on the instance behind `c` after checking that the state
+/// allows `function`, catching panics. A null or foreign `c` gives `fmi2Error` (nothing to log
 /// through).
 ///
 /// # Safety
 /// `c` is null or a pointer returned by `fmi2Instantiate` and not yet freed.
 unsafe fn with_instance(
     c: Fmi2Component,
-    function: &str,
-    allowed: u16,
+    function: Function,
     body: impl FnOnce(&mut Instance) -> Status,
 ) -> Fmi2Status {
     if c.is_null() {
@@ -114,8 +113,8 @@ unsafe fn with_instance(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: live instance; the host calls one instance from one thread at a time.
         let i = unsafe { &mut *inst };
-        i.log_call(|| function.to_owned());
-        match i.allow(function, allowed) {
+        i.log_call(|| function.name().to_owned());
+        match i.allow(function) {
             Ok(()) => body(i),
             Err(s) => s,
         }
@@ -167,6 +166,7 @@ pub unsafe fn instantiate(
     visible: Fmi2Boolean,
     logging_on: Fmi2Boolean,
 ) -> Fmi2Component {
+    let f = Function::Instantiate;
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: per the contract.
         let (callback, env) = match unsafe { functions.as_ref() } {
@@ -187,19 +187,19 @@ pub unsafe fn instantiate(
                 .map(|m| format!("{} {}", m.info().model_identifier, m.info().guid))
                 .collect();
             logger.error(&format!(
-                "fmi2Instantiate: GUID {} does not match this binary's model description ({})",
+                "{f}: GUID {} does not match this binary's model description ({})",
                 guid.unwrap_or("(null)"),
                 known.join(", ")
             ));
             return std::ptr::null_mut();
         };
         let Some(name) = name.filter(|n| !n.is_empty()) else {
-            logger.error("fmi2Instantiate: instanceName is null or empty");
+            logger.error(&format!("{f}: instanceName is null or empty"));
             return std::ptr::null_mut();
         };
         if fmu_type != FMI2_COSIMULATION {
             logger.error(&format!(
-                "fmi2Instantiate: {} is a co-simulation FMU; fmuType {fmu_type} is not supported",
+                "{f}: {} is a co-simulation FMU; fmuType {fmu_type} is not supported",
                 model.info().model_identifier
             ));
             return std::ptr::null_mut();
@@ -211,7 +211,7 @@ pub unsafe fn instantiate(
             None => None,
             Some(Ok(p)) => Some(p),
             Some(Err(e)) => {
-                logger.error(&format!("fmi2Instantiate: {e}"));
+                logger.error(&format!("{f}: {e}"));
                 return std::ptr::null_mut();
             }
         };
@@ -223,7 +223,7 @@ pub unsafe fn instantiate(
         match Instance::new(args, logger, model.creator()) {
             Ok(i) => Box::into_raw(Box::new(i)).cast::<c_void>(),
             Err((e, logger)) => {
-                logger.error(&format!("fmi2Instantiate: {e}"));
+                logger.error(&format!("{f}: {e}"));
                 std::ptr::null_mut()
             }
         }
@@ -237,8 +237,7 @@ pub unsafe fn instantiate(
 /// `c` is null or a live instance; it is invalid afterwards.
 pub unsafe fn free_instance(c: Fmi2Component) {
     // SAFETY: per the contract.
-    let status =
-        unsafe { with_instance(c, "fmi2FreeInstance", mask::FREE_INSTANCE, |_| Status::Ok) };
+    let status = unsafe { with_instance(c, Function::FreeInstance, |_| Status::Ok) };
     if status == Status::Ok as c_int {
         let inst = c.cast::<Instance>();
         // SAFETY: allocated by Box::into_raw in instantiate; freed once.
@@ -259,10 +258,10 @@ pub unsafe fn set_debug_logging(
     n: usize,
     categories: *const *const c_char,
 ) -> Fmi2Status {
-    let f = "fmi2SetDebugLogging";
+    let f = Function::SetDebugLogging;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, f, mask::SET_DEBUG_LOGGING, |i| {
+        with_instance(c, f, |i| {
             let Some(ptrs) = slice(categories, n) else {
                 return i.fail(&format!("{f}: categories[] is null"));
             };
@@ -292,7 +291,7 @@ pub unsafe fn setup_experiment(
 ) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |i| {
+        with_instance(c, Function::SetupExperiment, |i| {
             i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
         })
     }
@@ -308,35 +307,33 @@ pub unsafe fn transition(c: Fmi2Component, function: &str) -> Fmi2Status {
         match function {
             "fmi2EnterInitializationMode" => with_instance(
                 c,
-                function,
-                mask::ENTER_INITIALIZATION_MODE,
+                Function::EnterInitializationMode,
                 Instance::enter_initialization_mode,
             ),
             "fmi2ExitInitializationMode" => with_instance(
                 c,
-                function,
-                mask::EXIT_INITIALIZATION_MODE,
+                Function::ExitInitializationMode,
                 Instance::exit_initialization_mode,
             ),
-            "fmi2Terminate" => with_instance(c, function, mask::TERMINATE, Instance::terminate),
-            "fmi2Reset" => with_instance(c, function, mask::RESET, Instance::reset),
+            "fmi2Terminate" => with_instance(c, Function::Terminate, Instance::terminate),
+            "fmi2Reset" => with_instance(c, Function::Reset, Instance::reset),
             _ => Status::Error as c_int,
         }
     }
 }
 
 macro_rules! getter {
-    ($(#[$doc:meta])* $name:ident, $fname:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $f:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
         /// # Safety
         /// `vr` and `value` hold `nvr` elements.
         pub unsafe fn $name(c: Fmi2Component, vr: *const u32, nvr: usize, value: *mut $t) -> Fmi2Status {
             // SAFETY: per the contract.
             unsafe {
-                with_instance(c, $fname, mask::GET, |i| {
+                with_instance(c, Function::$f, |i| {
                     match (slice(vr, nvr), slice_mut(value, nvr)) {
                         (Some(vr), Some(out)) => i.$method(vr, out),
-                        _ => i.fail(concat!($fname, ": vr[] or value[] is null")),
+                        _ => i.fail(&format!("{}: vr[] or value[] is null", Function::$f)),
                     }
                 })
             }
@@ -345,17 +342,17 @@ macro_rules! getter {
 }
 
 macro_rules! setter {
-    ($(#[$doc:meta])* $name:ident, $fname:literal, $t:ty, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $f:ident, $t:ty, $method:ident) => {
         $(#[$doc])*
         /// # Safety
         /// `vr` and `value` hold `nvr` elements.
         pub unsafe fn $name(c: Fmi2Component, vr: *const u32, nvr: usize, value: *const $t) -> Fmi2Status {
             // SAFETY: per the contract.
             unsafe {
-                with_instance(c, $fname, mask::SET, |i| {
+                with_instance(c, Function::$f, |i| {
                     match (slice(vr, nvr), slice(value, nvr)) {
                         (Some(vr), Some(v)) => i.$method(vr, v),
-                        _ => i.fail(concat!($fname, ": vr[] or value[] is null")),
+                        _ => i.fail(&format!("{}: vr[] or value[] is null", Function::$f)),
                     }
                 })
             }
@@ -364,19 +361,19 @@ macro_rules! setter {
 }
 
 getter!(/// `fmi2GetReal`.
-    get_real, "fmi2GetReal", f64, get_real);
+    get_real, GetReal, f64, get_real);
 getter!(/// `fmi2GetInteger`.
-    get_integer, "fmi2GetInteger", c_int, get_integer);
+    get_integer, GetInteger, c_int, get_integer);
 getter!(/// `fmi2GetBoolean`.
-    get_boolean, "fmi2GetBoolean", Fmi2Boolean, get_boolean);
+    get_boolean, GetBoolean, Fmi2Boolean, get_boolean);
 getter!(/// `fmi2GetString`.
-    get_string, "fmi2GetString", *const c_char, get_string);
+    get_string, GetString, *const c_char, get_string);
 setter!(/// `fmi2SetReal`.
-    set_real, "fmi2SetReal", f64, set_real);
+    set_real, SetReal, f64, set_real);
 setter!(/// `fmi2SetInteger`.
-    set_integer, "fmi2SetInteger", c_int, set_integer);
+    set_integer, SetInteger, c_int, set_integer);
 setter!(/// `fmi2SetBoolean`.
-    set_boolean, "fmi2SetBoolean", Fmi2Boolean, set_boolean);
+    set_boolean, SetBoolean, Fmi2Boolean, set_boolean);
 
 /// `fmi2SetString`.
 ///
@@ -388,10 +385,10 @@ pub unsafe fn set_string(
     nvr: usize,
     value: *const *const c_char,
 ) -> Fmi2Status {
-    let f = "fmi2SetString";
+    let f = Function::SetString;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, f, mask::SET, |i| {
+        with_instance(c, f, |i| {
             let (Some(vr), Some(ptrs)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return i.fail(&format!("{f}: vr[] or value[] is null"));
             };
@@ -446,9 +443,9 @@ fn new_state(out: *mut Fmi2FmuState, bytes: Vec<u8>) {
 pub unsafe fn get_fmu_state(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, "fmi2GetFMUstate", mask::FMU_STATE, |i| {
+        with_instance(c, Function::GetFMUstate, |i| {
             if state.is_null() {
-                return i.fail("fmi2GetFMUstate: FMUstate is null");
+                return i.fail(&format!("{}: FMUstate is null", Function::GetFMUstate));
             }
             new_state(state, i.save());
             Status::Ok
@@ -461,16 +458,15 @@ pub unsafe fn get_fmu_state(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2S
 /// # Safety
 /// `state` is null or a state of this FMU.
 pub unsafe fn set_fmu_state(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
+    let f = Function::SetFMUstate;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, "fmi2SetFMUstate", mask::FMU_STATE, |i| {
-            match saved(state) {
-                None => i.fail("fmi2SetFMUstate: FMUstate is null or not an FMU state"),
-                Some(s) => match i.restore(&s.bytes) {
-                    Ok(()) => Status::Ok,
-                    Err(e) => i.fail(&format!("fmi2SetFMUstate: {e}")),
-                },
-            }
+        with_instance(c, f, |i| match saved(state) {
+            None => i.fail(&format!("{f}: FMUstate is null or not an FMU state")),
+            Some(s) => match i.restore(&s.bytes) {
+                Ok(()) => Status::Ok,
+                Err(e) => i.fail(&format!("{f}: {e}")),
+            },
         })
     }
 }
@@ -480,17 +476,18 @@ pub unsafe fn set_fmu_state(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status
 /// # Safety
 /// `state` points to a null or previously returned state.
 pub unsafe fn free_fmu_state(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
+    let f = Function::FreeFMUstate;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, "fmi2FreeFMUstate", mask::FMU_STATE, |i| {
+        with_instance(c, f, |i| {
             if state.is_null() {
-                return i.fail("fmi2FreeFMUstate: FMUstate is null");
+                return i.fail(&format!("{f}: FMUstate is null"));
             }
             if (*state).is_null() {
                 return Status::Ok;
             }
             match saved(*state) {
-                None => i.fail("fmi2FreeFMUstate: not an FMU state"),
+                None => i.fail(&format!("{f}: not an FMU state")),
                 Some(s) => {
                     s.magic = 0;
                     drop(Box::from_raw((s as *mut SavedState).cast::<SavedState>()));
@@ -513,18 +510,18 @@ pub unsafe fn serialized_fmu_state_size(
 ) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        with_instance(
-            c,
-            "fmi2SerializedFMUstateSize",
-            mask::FMU_STATE,
-            |i| match (saved(state), size.as_mut()) {
+        with_instance(c, Function::SerializedFMUstateSize, |i| {
+            match (saved(state), size.as_mut()) {
                 (Some(s), Some(size)) => {
                     *size = s.bytes.len();
                     Status::Ok
                 }
-                _ => i.fail("fmi2SerializedFMUstateSize: FMUstate or size is null"),
-            },
-        )
+                _ => i.fail(&format!(
+                    "{}: FMUstate or size is null",
+                    Function::SerializedFMUstateSize
+                )),
+            }
+        })
     }
 }
 
@@ -538,10 +535,10 @@ pub unsafe fn serialize_fmu_state(
     out: *mut u8,
     size: usize,
 ) -> Fmi2Status {
-    let f = "fmi2SerializeFMUstate";
+    let f = Function::SerializeFMUstate;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, f, mask::FMU_STATE, |i| {
+        with_instance(c, f, |i| {
             let Some(s) = saved(state) else {
                 return i.fail(&format!("{f}: FMUstate is null or not an FMU state"));
             };
@@ -572,10 +569,10 @@ pub unsafe fn de_serialize_fmu_state(
     size: usize,
     state: *mut Fmi2FmuState,
 ) -> Fmi2Status {
-    let f = "fmi2DeSerializeFMUstate";
+    let f = Function::DeSerializeFMUstate;
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, f, mask::FMU_STATE, |i| {
+        with_instance(c, f, |i| {
             let Some(b) = slice(bytes, size) else {
                 return i.fail(&format!("{f}: serializedState is null"));
             };
@@ -598,20 +595,14 @@ pub unsafe fn de_serialize_fmu_state(
 ///
 /// # Safety
 /// `c` is null or a live instance.
-pub unsafe fn unsupported(c: Fmi2Component, function: &str, allowed: u16, why: &str) -> Fmi2Status {
+pub unsafe fn unsupported(c: Fmi2Component, function: Function, why: &str) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, function, allowed, |i| {
+        with_instance(c, function, |i| {
             i.fail(&format!("{function}: not supported: {why}"))
         })
     }
 }
-
-pub use mask::{
-    CANCEL_STEP as MASK_CANCEL_STEP, DIRECTIONAL_DERIVATIVE as MASK_DIRECTIONAL_DERIVATIVE,
-    GET_REAL_OUTPUT_DERIVATIVES as MASK_GET_REAL_OUTPUT_DERIVATIVES,
-    SET_REAL_INPUT_DERIVATIVES as MASK_SET_REAL_INPUT_DERIVATIVES,
-};
 
 /// `fmi2DoStep`.
 ///
@@ -619,7 +610,7 @@ pub use mask::{
 /// `c` is null or a live instance.
 pub unsafe fn do_step(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
     // SAFETY: per the contract.
-    unsafe { with_instance(c, "fmi2DoStep", mask::DO_STEP, |i| i.do_step(t, h)) }
+    unsafe { with_instance(c, Function::DoStep, |i| i.do_step(t, h)) }
 }
 
 /// `fmi2GetStatus`, `fmi2GetRealStatus`, …: steps are synchronous, so only
@@ -631,14 +622,14 @@ pub unsafe fn do_step(c: Fmi2Component, t: f64, h: f64, _no_set_prior: Fmi2Boole
 /// `value` is writable.
 pub unsafe fn get_status<T>(
     c: Fmi2Component,
-    function: &str,
+    function: Function,
     kind: c_int,
     value: *mut T,
     answer: impl FnOnce(&Instance, c_int) -> Option<T>,
 ) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        with_instance(c, function, mask::GET_STATUS, |i| {
+        with_instance(c, function, |i| {
             let Some(out) = value.as_mut() else {
                 return i.fail(&format!("{function}: value is null"));
             };
@@ -873,8 +864,7 @@ macro_rules! __export_fmi2_symbols {
                 unsafe {
                     f::unsupported(
                         c,
-                        "fmi2GetDirectionalDerivative",
-                        f::MASK_DIRECTIONAL_DERIVATIVE,
+                        $crate::Function::GetDirectionalDerivative,
                         "providesDirectionalDerivative is false",
                     )
                 }
@@ -890,8 +880,7 @@ macro_rules! __export_fmi2_symbols {
                 unsafe {
                     f::unsupported(
                         c,
-                        "fmi2SetRealInputDerivatives",
-                        f::MASK_SET_REAL_INPUT_DERIVATIVES,
+                        $crate::Function::SetRealInputDerivatives,
                         "canInterpolateInputs is false; inputs are held over a step",
                     )
                 }
@@ -907,8 +896,7 @@ macro_rules! __export_fmi2_symbols {
                 unsafe {
                     f::unsupported(
                         c,
-                        "fmi2GetRealOutputDerivatives",
-                        f::MASK_GET_REAL_OUTPUT_DERIVATIVES,
+                        $crate::Function::GetRealOutputDerivatives,
                         "maxOutputDerivativeOrder is 0",
                     )
                 }
@@ -924,14 +912,7 @@ macro_rules! __export_fmi2_symbols {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-                unsafe {
-                    f::unsupported(
-                        c,
-                        "fmi2CancelStep",
-                        f::MASK_CANCEL_STEP,
-                        "steps are synchronous",
-                    )
-                }
+                unsafe { f::unsupported(c, $crate::Function::CancelStep, "steps are synchronous") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
@@ -939,7 +920,7 @@ macro_rules! __export_fmi2_symbols {
                 k: c_int,
                 v: *mut c_int,
             ) -> Fmi2Status {
-                unsafe { f::get_status(c, "fmi2GetStatus", k, v, |_, _| None) }
+                unsafe { f::get_status(c, $crate::Function::GetStatus, k, v, |_, _| None) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -947,7 +928,7 @@ macro_rules! __export_fmi2_symbols {
                 k: c_int,
                 v: *mut f64,
             ) -> Fmi2Status {
-                unsafe { f::get_status(c, "fmi2GetRealStatus", k, v, f::real_status) }
+                unsafe { f::get_status(c, $crate::Function::GetRealStatus, k, v, f::real_status) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
@@ -955,7 +936,7 @@ macro_rules! __export_fmi2_symbols {
                 k: c_int,
                 v: *mut c_int,
             ) -> Fmi2Status {
-                unsafe { f::get_status(c, "fmi2GetIntegerStatus", k, v, |_, _| None) }
+                unsafe { f::get_status(c, $crate::Function::GetIntegerStatus, k, v, |_, _| None) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -963,7 +944,15 @@ macro_rules! __export_fmi2_symbols {
                 k: c_int,
                 v: *mut Fmi2Boolean,
             ) -> Fmi2Status {
-                unsafe { f::get_status(c, "fmi2GetBooleanStatus", k, v, f::boolean_status) }
+                unsafe {
+                    f::get_status(
+                        c,
+                        $crate::Function::GetBooleanStatus,
+                        k,
+                        v,
+                        f::boolean_status,
+                    )
+                }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
@@ -971,7 +960,7 @@ macro_rules! __export_fmi2_symbols {
                 k: c_int,
                 v: *mut *const c_char,
             ) -> Fmi2Status {
-                unsafe { f::get_status(c, "fmi2GetStringStatus", k, v, |_, _| None) }
+                unsafe { f::get_status(c, $crate::Function::GetStringStatus, k, v, |_, _| None) }
             }
             // Keep the unused-import lint quiet when no function needs c_void.
             #[allow(dead_code)]

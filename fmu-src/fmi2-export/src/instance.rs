@@ -1,6 +1,7 @@
 //! One FMU instance: the FMI 2.0 co-simulation state machine around a model.
 
 use crate::logger::{to_cstring, Logger};
+use crate::machine::{FmiState, Function};
 use crate::model::{
     Causality, Context, InstantiateArgs, Model, ModelError, ModelInfo, VarInfo, VarKind,
     Variability, Variables,
@@ -8,110 +9,6 @@ use crate::model::{
 use crate::state::{seal, unseal, StateError, StateReader, StateWriter};
 use crate::types::Status;
 use std::ffi::CString;
-
-/// States of the FMI 2.0 co-simulation state machine (section 4.2.4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-pub enum FmiState {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepComplete = 3,
-    StepInProgress = 4,
-    StepFailed = 5,
-    StepCanceled = 6,
-    Terminated = 7,
-    Error = 8,
-    Fatal = 9,
-}
-
-impl FmiState {
-    pub(crate) const fn bit(self) -> u16 {
-        1 << (self as u8)
-    }
-    fn from_u8(b: u8) -> Option<Self> {
-        use FmiState::*;
-        [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepInProgress,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-        ]
-        .into_iter()
-        .find(|s| *s as u8 == b)
-    }
-}
-
-/// Allowed states per function: the state table of FMI 2.0 section 4.2.4.
-pub(crate) mod mask {
-    use super::FmiState::*;
-    const fn m(states: &[super::FmiState]) -> u16 {
-        let mut r = 0;
-        let mut i = 0;
-        while i < states.len() {
-            r |= states[i].bit();
-            i += 1;
-        }
-        r
-    }
-    pub const SET_DEBUG_LOGGING: u16 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    /// The standard leaves a `Fatal` instance nothing; freeing it is still
-    /// allowed so that a host can release its memory.
-    pub const FREE_INSTANCE: u16 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-        Fatal,
-    ]);
-    pub const SETUP_EXPERIMENT: u16 = m(&[Instantiated]);
-    pub const ENTER_INITIALIZATION_MODE: u16 = m(&[Instantiated]);
-    pub const EXIT_INITIALIZATION_MODE: u16 = m(&[InitializationMode]);
-    pub const TERMINATE: u16 = m(&[StepComplete, StepFailed, StepCanceled]);
-    pub const RESET: u16 = m(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    pub const GET: u16 = m(&[
-        InitializationMode,
-        StepComplete,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
-    pub const SET: u16 = m(&[Instantiated, InitializationMode, StepComplete]);
-    pub const FMU_STATE: u16 = RESET;
-    pub const DIRECTIONAL_DERIVATIVE: u16 = GET;
-    pub const SET_REAL_INPUT_DERIVATIVES: u16 =
-        m(&[Instantiated, InitializationMode, StepComplete]);
-    pub const GET_REAL_OUTPUT_DERIVATIVES: u16 =
-        m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
-    pub const DO_STEP: u16 = m(&[StepComplete]);
-    pub const CANCEL_STEP: u16 = m(&[StepInProgress]);
-    pub const GET_STATUS: u16 = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
-}
 
 /// A model behind its variable table, as the layer sees it.
 #[doc(hidden)]
@@ -282,8 +179,8 @@ impl Instance {
 
     /// `Err(Status::Error)` (and a log line naming function and state) when
     /// `function` is not allowed now.
-    pub(crate) fn allow(&self, function: &str, allowed: u16) -> Result<(), Status> {
-        if allowed & self.state.bit() != 0 {
+    pub(crate) fn allow(&self, function: Function) -> Result<(), Status> {
+        if function.allows(self.state) {
             Ok(())
         } else {
             self.logger.error(&format!(
@@ -313,7 +210,7 @@ impl Instance {
     /// `fmi2Error` moves the instance to the `Error` state.
     fn run_model(
         &mut self,
-        function: &str,
+        function: Function,
         f: impl FnOnce(&mut dyn DynModel, &mut Context) -> Result<(), ModelError>,
     ) -> Status {
         let mut ctx = Context::new(self.args.resources.as_deref(), self.time, &self.logger);
@@ -344,20 +241,19 @@ impl Instance {
     pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Status {
         match self.logger.set_debug_logging(on, categories) {
             Ok(()) => Status::Ok,
-            Err(e) => self.fail(&format!("fmi2SetDebugLogging: {e}")),
+            Err(e) => self.fail(&format!("{}: {e}", Function::SetDebugLogging)),
         }
     }
 
     pub(crate) fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Status {
+        let f = Function::SetupExperiment;
         if !start_time.is_finite() {
-            return self.fail(&format!(
-                "fmi2SetupExperiment: startTime {start_time} is not finite"
-            ));
+            return self.fail(&format!("{f}: startTime {start_time} is not finite"));
         }
         if let Some(stop) = stop_time {
             if stop.is_nan() || stop < start_time {
                 return self.fail(&format!(
-                    "fmi2SetupExperiment: stopTime {stop} is before startTime {start_time}"
+                    "{f}: stopTime {stop} is before startTime {start_time}"
                 ));
             }
         }
@@ -374,7 +270,7 @@ impl Instance {
 
     pub(crate) fn exit_initialization_mode(&mut self) -> Status {
         self.time = self.start_time;
-        let s = self.run_model("fmi2ExitInitializationMode", |m, ctx| {
+        let s = self.run_model(Function::ExitInitializationMode, |m, ctx| {
             m.exit_initialization(ctx)
         });
         if s <= Status::Warning {
@@ -404,14 +300,14 @@ impl Instance {
             }
             Err(e) => {
                 self.state = FmiState::Error;
-                self.fail(&format!("fmi2Reset: {e}"))
+                self.fail(&format!("{}: {e}", Function::Reset))
             }
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn unknown(&self, function: &str, kind: VarKind, vr: u32) -> Status {
+    fn unknown(&self, function: Function, kind: VarKind, vr: u32) -> Status {
         self.fail(&format!(
             "{function}: {vr} is not the value reference of a {} variable of {}",
             kind_name(kind),
@@ -420,7 +316,12 @@ impl Instance {
     }
 
     #[inline]
-    fn lookup(&self, function: &str, kind: VarKind, vr: u32) -> Result<&'static VarInfo, Status> {
+    fn lookup(
+        &self,
+        function: Function,
+        kind: VarKind,
+        vr: u32,
+    ) -> Result<&'static VarInfo, Status> {
         match self.model.index_of(kind, vr) {
             Some(i) => Ok(&self.info.variables[i]),
             None => Err(self.unknown(function, kind, vr)),
@@ -430,7 +331,7 @@ impl Instance {
     /// May the host set `v` now? (FMI 2.0 section 4.2.4 and the rules on
     /// causality and variability.)
     #[inline]
-    fn settable(&self, function: &str, v: &VarInfo) -> Result<(), Status> {
+    fn settable(&self, function: Function, v: &VarInfo) -> Result<(), Status> {
         let ok = match self.state {
             FmiState::Instantiated | FmiState::InitializationMode => {
                 matches!(v.causality, Causality::Parameter | Causality::Input)
@@ -453,7 +354,7 @@ impl Instance {
     /// Why `v` cannot be set now, logged ([`Instance::settable`]).
     #[cold]
     #[inline(never)]
-    fn refuse_set(&self, function: &str, v: &VarInfo) -> Status {
+    fn refuse_set(&self, function: Function, v: &VarInfo) -> Status {
         let what = match (v.causality, v.variability) {
             (Causality::Parameter, Variability::Fixed) => {
                 "a fixed parameter, settable only before fmi2ExitInitializationMode"
@@ -472,7 +373,7 @@ impl Instance {
     }
 
     #[inline]
-    fn check_range(&self, function: &str, v: &VarInfo, x: f64) -> Result<(), Status> {
+    fn check_range(&self, function: Function, v: &VarInfo, x: f64) -> Result<(), Status> {
         // Inputs are the model's to clamp and count; parameters are refused.
         if v.causality != Causality::Parameter {
             return Ok(());
@@ -489,7 +390,7 @@ impl Instance {
     /// ([`Instance::check_range`]).
     #[cold]
     #[inline(never)]
-    fn refuse_value(&self, function: &str, v: &VarInfo, x: f64) -> Status {
+    fn refuse_value(&self, function: Function, v: &VarInfo, x: f64) -> Status {
         let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
         self.fail(&format!(
             "{function}: {x}{unit} is not a valid value of `{}` (range [{}, {}])",
@@ -500,7 +401,7 @@ impl Instance {
     }
 
     /// Brings direct-feedthrough outputs up to date before the host reads.
-    fn refresh(&mut self, function: &str) -> Result<(), Status> {
+    fn refresh(&mut self, function: Function) -> Result<(), Status> {
         // In InitializationMode the outputs are computed at its exit.
         if !self.inputs_dirty || self.state != FmiState::StepComplete {
             return Ok(());
@@ -514,7 +415,7 @@ impl Instance {
 
     fn get_each<T>(
         &mut self,
-        function: &str,
+        function: Function,
         kind: VarKind,
         vrs: &[u32],
         out: &mut [T],
@@ -533,19 +434,19 @@ impl Instance {
     }
 
     pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_each("fmi2GetReal", VarKind::Real, vrs, out, |m, vr| {
+        self.get_each(Function::GetReal, VarKind::Real, vrs, out, |m, vr| {
             m.get_real(vr)
         })
     }
 
     pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_each("fmi2GetInteger", VarKind::Integer, vrs, out, |m, vr| {
+        self.get_each(Function::GetInteger, VarKind::Integer, vrs, out, |m, vr| {
             m.get_integer(vr)
         })
     }
 
     pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_each("fmi2GetBoolean", VarKind::Boolean, vrs, out, |m, vr| {
+        self.get_each(Function::GetBoolean, VarKind::Boolean, vrs, out, |m, vr| {
             m.get_boolean(vr).map(i32::from)
         })
     }
@@ -558,7 +459,7 @@ impl Instance {
     ) -> Status {
         let mut strings = vec![CString::default(); vrs.len()];
         let s = self.get_each(
-            "fmi2GetString",
+            Function::GetString,
             VarKind::String,
             vrs,
             &mut strings,
@@ -575,7 +476,7 @@ impl Instance {
 
     fn set_each<T: Copy>(
         &mut self,
-        function: &str,
+        function: Function,
         kind: VarKind,
         vrs: &[u32],
         values: &[T],
@@ -609,7 +510,7 @@ impl Instance {
 
     pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         self.set_each(
-            "fmi2SetReal",
+            Function::SetReal,
             VarKind::Real,
             vrs,
             values,
@@ -620,7 +521,7 @@ impl Instance {
 
     pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         self.set_each(
-            "fmi2SetInteger",
+            Function::SetInteger,
             VarKind::Integer,
             vrs,
             values,
@@ -631,7 +532,7 @@ impl Instance {
 
     pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Status {
         self.set_each(
-            "fmi2SetBoolean",
+            Function::SetBoolean,
             VarKind::Boolean,
             vrs,
             values,
@@ -643,7 +544,7 @@ impl Instance {
     pub(crate) fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Status {
         let idx: Vec<usize> = (0..values.len()).collect();
         self.set_each(
-            "fmi2SetString",
+            Function::SetString,
             VarKind::String,
             vrs,
             &idx,
@@ -653,22 +554,23 @@ impl Instance {
     }
 
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Status {
+        let f = Function::DoStep;
         if h.is_nan() || h <= 0.0 || !h.is_finite() {
             return self.fail(&format!(
-                "fmi2DoStep: communicationStepSize {h} must be a finite number > 0"
+                "{f}: communicationStepSize {h} must be a finite number > 0"
             ));
         }
         let tolerance = 1e-9 * t.abs().max(h).max(1.0);
         if !t.is_finite() || (t - self.time).abs() > tolerance {
             return self.fail(&format!(
-                "fmi2DoStep: currentCommunicationPoint {t} s is not the FMU's time {} s (restore an FMU state to go back)",
+                "{f}: currentCommunicationPoint {t} s is not the FMU's time {} s (restore an FMU state to go back)",
                 self.time
             ));
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop + tolerance {
                 return self.fail(&format!(
-                    "fmi2DoStep: the step to {} s goes past the stopTime {stop} s given to fmi2SetupExperiment",
+                    "{f}: the step to {} s goes past the stopTime {stop} s given to fmi2SetupExperiment",
                     t + h
                 ));
             }
@@ -676,12 +578,12 @@ impl Instance {
         self.time = t;
         if self.inputs_dirty {
             self.inputs_dirty = false;
-            let s = self.run_model("fmi2DoStep", |m, ctx| m.update_outputs(ctx));
+            let s = self.run_model(f, |m, ctx| m.update_outputs(ctx));
             if s > Status::Warning {
                 return s;
             }
         }
-        let s = self.run_model("fmi2DoStep", |m, ctx| m.do_step(ctx, h));
+        let s = self.run_model(f, |m, ctx| m.do_step(ctx, h));
         match s {
             Status::Ok | Status::Warning => self.time = t + h,
             Status::Discard => self.state = FmiState::StepFailed,

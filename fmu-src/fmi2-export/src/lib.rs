@@ -6,8 +6,8 @@
 //! resolve. The layer owns what the standard prescribes and no model should
 //! write again:
 //!
-//! * the co-simulation state machine ([`FmiState`], one table of allowed
-//!   states per function): a call in the wrong state returns `fmi2Error` and
+//! * the co-simulation state machine ([`FmiState`]; one table, [`Function`],
+//!   gives every function its name and allowed states): a call in the wrong state returns `fmi2Error` and
 //!   logs the function and the state; a `Fatal` instance refuses everything
 //!   but `fmi2FreeInstance`;
 //! * who may set what when (causality and variability), value-reference and
@@ -27,13 +27,14 @@
 pub mod ffi;
 mod instance;
 pub mod logger;
+mod machine;
 mod model;
 pub mod state;
 mod types;
 pub mod uri;
 
-pub use instance::FmiState;
 pub use logger::Logger;
+pub use machine::{FmiState, Function};
 pub use model::{
     Causality, Context, InstantiateArgs, Model, ModelError, ModelInfo, VarInfo, VarKind,
     Variability, Variables,

@@ -3,8 +3,8 @@
 
 use fmi2_export::ffi::{self, Factory, ModelFactory, Status};
 use fmi2_export::{
-    Causality, Context, InstantiateArgs, Model, ModelError, ModelInfo, StateError, StateReader,
-    StateWriter, VarInfo, VarKind, Variability, Variables,
+    Causality, Context, Function, InstantiateArgs, Model, ModelError, ModelInfo, StateError,
+    StateReader, StateWriter, VarInfo, VarKind, Variability, Variables,
 };
 use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
@@ -419,19 +419,14 @@ fn unsupported_functions_return_error() {
     // SAFETY: c is live.
     unsafe {
         assert_eq!(
-            ffi::unsupported(
-                c,
-                "fmi2GetDirectionalDerivative",
-                ffi::MASK_DIRECTIONAL_DERIVATIVE,
-                "no"
-            ),
+            ffi::unsupported(c, Function::GetDirectionalDerivative, "no"),
             ERROR
         );
         let mut x = 0.0;
         assert_eq!(
             ffi::get_status(
                 c,
-                "fmi2GetRealStatus",
+                Function::GetRealStatus,
                 ffi::FMI2_LAST_SUCCESSFUL_TIME,
                 &mut x,
                 ffi::real_status
@@ -443,7 +438,7 @@ fn unsupported_functions_return_error() {
         assert_eq!(
             ffi::get_status(
                 c,
-                "fmi2GetBooleanStatus",
+                Function::GetBooleanStatus,
                 ffi::FMI2_TERMINATED,
                 &mut b,
                 ffi::boolean_status
@@ -455,7 +450,7 @@ fn unsupported_functions_return_error() {
         assert_eq!(
             ffi::get_status(
                 c,
-                "fmi2GetStatus",
+                Function::GetStatus,
                 ffi::FMI2_DO_STEP_STATUS,
                 &mut i,
                 |_, _| None
