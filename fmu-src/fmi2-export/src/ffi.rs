@@ -297,29 +297,52 @@ pub unsafe fn setup_experiment(
     }
 }
 
-/// A state-machine transition without arguments.
+/// `fmi2EnterInitializationMode`.
 ///
 /// # Safety
 /// `c` is null or a live instance.
-pub unsafe fn transition(c: Fmi2Component, function: &str) -> Fmi2Status {
+pub unsafe fn enter_initialization_mode(c: Fmi2Component) -> Fmi2Status {
     // SAFETY: per the contract.
     unsafe {
-        match function {
-            "fmi2EnterInitializationMode" => with_instance(
-                c,
-                Function::EnterInitializationMode,
-                Instance::enter_initialization_mode,
-            ),
-            "fmi2ExitInitializationMode" => with_instance(
-                c,
-                Function::ExitInitializationMode,
-                Instance::exit_initialization_mode,
-            ),
-            "fmi2Terminate" => with_instance(c, Function::Terminate, Instance::terminate),
-            "fmi2Reset" => with_instance(c, Function::Reset, Instance::reset),
-            _ => Status::Error as c_int,
-        }
+        with_instance(
+            c,
+            Function::EnterInitializationMode,
+            Instance::enter_initialization_mode,
+        )
     }
+}
+
+/// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// `c` is null or a live instance.
+pub unsafe fn exit_initialization_mode(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: per the contract.
+    unsafe {
+        with_instance(
+            c,
+            Function::ExitInitializationMode,
+            Instance::exit_initialization_mode,
+        )
+    }
+}
+
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// `c` is null or a live instance.
+pub unsafe fn terminate(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: per the contract.
+    unsafe { with_instance(c, Function::Terminate, Instance::terminate) }
+}
+
+/// `fmi2Reset`.
+///
+/// # Safety
+/// `c` is null or a live instance.
+pub unsafe fn reset(c: Fmi2Component) -> Fmi2Status {
+    // SAFETY: per the contract.
+    unsafe { with_instance(c, Function::Reset, Instance::reset) }
 }
 
 macro_rules! getter {
@@ -718,19 +741,19 @@ macro_rules! __export_fmi2_symbols {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { f::transition(c, "fmi2EnterInitializationMode") }
+                unsafe { f::enter_initialization_mode(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-                unsafe { f::transition(c, "fmi2ExitInitializationMode") }
+                unsafe { f::exit_initialization_mode(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-                unsafe { f::transition(c, "fmi2Terminate") }
+                unsafe { f::terminate(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-                unsafe { f::transition(c, "fmi2Reset") }
+                unsafe { f::reset(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(

@@ -222,9 +222,10 @@ fn step(c: *mut c_void, t: f64, h: f64) -> i32 {
     unsafe { ffi::do_step(c, t, h, 1) }
 }
 
-fn t(c: *mut c_void, f: &str) -> i32 {
+/// A state transition: `ffi::enter_initialization_mode`, `ffi::reset`, …
+fn t(c: *mut c_void, f: unsafe fn(*mut c_void) -> i32) -> i32 {
     // SAFETY: c is live.
-    unsafe { ffi::transition(c, f) }
+    unsafe { f(c) }
 }
 
 fn initialized() -> *mut c_void {
@@ -232,8 +233,8 @@ fn initialized() -> *mut c_void {
     assert!(!c.is_null());
     // SAFETY: c is live.
     assert_eq!(unsafe { ffi::setup_experiment(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
-    assert_eq!(t(c, "fmi2EnterInitializationMode"), OK);
-    assert_eq!(t(c, "fmi2ExitInitializationMode"), OK);
+    assert_eq!(t(c, ffi::enter_initialization_mode), OK);
+    assert_eq!(t(c, ffi::exit_initialization_mode), OK);
     c
 }
 
@@ -281,10 +282,10 @@ fn the_state_table_is_enforced() {
     let c = instantiate("{test}");
     assert_eq!(get(c, 2).0, ERROR, "GetReal in Instantiated");
     assert_eq!(step(c, 0.0, 1.0), ERROR, "DoStep in Instantiated");
-    assert_eq!(t(c, "fmi2ExitInitializationMode"), ERROR);
-    assert_eq!(t(c, "fmi2Terminate"), ERROR);
+    assert_eq!(t(c, ffi::exit_initialization_mode), ERROR);
+    assert_eq!(t(c, ffi::terminate), ERROR);
     assert_eq!(set(c, 0, 3.0), OK, "a fixed parameter before init");
-    assert_eq!(t(c, "fmi2EnterInitializationMode"), OK);
+    assert_eq!(t(c, ffi::enter_initialization_mode), OK);
     // SAFETY: c is live.
     assert_eq!(
         unsafe { ffi::setup_experiment(c, 0, 0.0, 0.0, 0, 0.0) },
@@ -292,9 +293,9 @@ fn the_state_table_is_enforced() {
         "SetupExperiment after Instantiated"
     );
     assert_eq!(set(c, 1, 1.5), OK);
-    assert_eq!(t(c, "fmi2ExitInitializationMode"), OK);
+    assert_eq!(t(c, ffi::exit_initialization_mode), OK);
     assert_eq!(get(c, 2), (OK, 4.5), "y = k u at init");
-    assert_eq!(t(c, "fmi2EnterInitializationMode"), ERROR);
+    assert_eq!(t(c, ffi::enter_initialization_mode), ERROR);
     assert_eq!(set(c, 0, 1.0), ERROR, "fixed parameter after init");
     assert_eq!(set(c, 2, 1.0), ERROR, "an output");
     assert_eq!(set(c, 99, 1.0), ERROR, "unknown value reference");
@@ -308,13 +309,13 @@ fn the_state_table_is_enforced() {
     assert_eq!(step(c, 0.5, -1.0), ERROR);
     assert_eq!(step(c, 0.5, f64::NAN), ERROR);
     assert_eq!(get(c, 3), (OK, 3.0), "refused calls change nothing");
-    assert_eq!(t(c, "fmi2Terminate"), OK);
+    assert_eq!(t(c, ffi::terminate), OK);
     assert_eq!(step(c, 0.5, 0.5), ERROR, "DoStep after Terminate");
     assert_eq!(get(c, 3), (OK, 3.0), "outputs readable after Terminate");
-    assert_eq!(t(c, "fmi2Reset"), OK);
+    assert_eq!(t(c, ffi::reset), OK);
     assert_eq!(get(c, 3).0, ERROR, "Reset goes back to Instantiated");
-    assert_eq!(t(c, "fmi2EnterInitializationMode"), OK);
-    assert_eq!(t(c, "fmi2ExitInitializationMode"), OK);
+    assert_eq!(t(c, ffi::enter_initialization_mode), OK);
+    assert_eq!(t(c, ffi::exit_initialization_mode), OK);
     assert_eq!(
         get(c, 2),
         (OK, 0.0),
@@ -409,7 +410,7 @@ fn a_panic_becomes_fatal_and_only_free_is_allowed() {
     }
     assert_eq!(step(c, 0.0, 1.0), FATAL);
     assert_eq!(get(c, 2).0, ERROR, "Fatal refuses GetReal");
-    assert_eq!(t(c, "fmi2Reset"), ERROR, "Fatal refuses Reset");
+    assert_eq!(t(c, ffi::reset), ERROR, "Fatal refuses Reset");
     free(c);
 }
 
