@@ -690,7 +690,7 @@ pub fn boolean_status(_: &Instance, kind: c_int) -> Option<Fmi2Boolean> {
 macro_rules! __export_fmi2_symbols {
     ($models:ident) => {
         const _: () = {
-            use ::std::ffi::{c_char, c_int, c_void};
+            use ::std::ffi::{c_char, c_int};
             use $crate::ffi::{
                 self as f, CallbackFunctions, Fmi2Boolean, Fmi2Component, Fmi2FmuState, Fmi2Status,
             };
@@ -985,9 +985,6 @@ macro_rules! __export_fmi2_symbols {
             ) -> Fmi2Status {
                 unsafe { f::get_status(c, $crate::Function::GetStringStatus, k, v, |_, _| None) }
             }
-            // Keep the unused-import lint quiet when no function needs c_void.
-            #[allow(dead_code)]
-            type _Unused = *mut c_void;
         };
     };
 }

@@ -121,29 +121,6 @@ pub struct Instance {
     strings: Vec<CString>,
 }
 
-fn state_name(s: FmiState) -> &'static str {
-    match s {
-        FmiState::Instantiated => "Instantiated",
-        FmiState::InitializationMode => "InitializationMode",
-        FmiState::StepComplete => "StepComplete",
-        FmiState::StepInProgress => "StepInProgress",
-        FmiState::StepFailed => "StepFailed",
-        FmiState::StepCanceled => "StepCanceled",
-        FmiState::Terminated => "Terminated",
-        FmiState::Error => "Error",
-        FmiState::Fatal => "Fatal",
-    }
-}
-
-fn kind_name(k: VarKind) -> &'static str {
-    match k {
-        VarKind::Real => "Real",
-        VarKind::Integer => "Integer",
-        VarKind::Boolean => "Boolean",
-        VarKind::String => "String",
-    }
-}
-
 impl Instance {
     pub(crate) fn new(
         args: InstantiateArgs,
@@ -184,8 +161,8 @@ impl Instance {
             Ok(())
         } else {
             self.logger.error(&format!(
-                "{function}: not allowed in state {} (illegal call sequence)",
-                state_name(self.state)
+                "{function}: not allowed in state {:?} (illegal call sequence)",
+                self.state
             ));
             Err(Status::Error)
         }
@@ -309,8 +286,7 @@ impl Instance {
     #[inline(never)]
     fn unknown(&self, function: Function, kind: VarKind, vr: u32) -> Status {
         self.fail(&format!(
-            "{function}: {vr} is not the value reference of a {} variable of {}",
-            kind_name(kind),
+            "{function}: {vr} is not the value reference of a {kind:?} variable of {}",
             self.info().model_identifier
         ))
     }
@@ -366,9 +342,8 @@ impl Instance {
             (Causality::Input, _) => "an input",
         };
         self.fail(&format!(
-            "{function}: cannot set `{}` in state {}: it is {what}",
-            v.name,
-            state_name(self.state)
+            "{function}: cannot set `{}` in state {:?}: it is {what}",
+            v.name, self.state
         ))
     }
 
