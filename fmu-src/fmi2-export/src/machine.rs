@@ -73,11 +73,12 @@ macro_rules! functions {
                 }
             }
 
-            /// The states in which the function may be called.
+            /// The states in which the function may be called, as a bit
+            /// mask (each computed at compile time).
             const fn allowed(self) -> u16 {
                 use FmiState::*;
                 match self {
-                    $(Function::$f => mask(&[$($s),*]),)+
+                    $(Function::$f => const { mask(&[$($s),*]) },)+
                 }
             }
         }
@@ -175,5 +176,29 @@ impl Function {
 impl fmt::Display for Function {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_allowed_states_come_from_the_table() {
+        assert_eq!(Function::DoStep.name(), "fmi2DoStep");
+        assert_eq!(
+            Function::DeSerializeFMUstate.to_string(),
+            "fmi2DeSerializeFMUstate"
+        );
+        assert!(Function::DoStep.allows(FmiState::StepComplete));
+        assert!(!Function::DoStep.allows(FmiState::Instantiated));
+        assert!(Function::FreeInstance.allows(FmiState::Fatal));
+        assert!(!Function::Reset.allows(FmiState::Fatal));
+        assert!(!Function::SetDebugLogging.allows(FmiState::Fatal));
+        for b in 1..=9 {
+            assert_eq!(FmiState::from_u8(b).map(|s| s as u8), Some(b));
+        }
+        assert_eq!(FmiState::from_u8(0), None);
+        assert_eq!(FmiState::from_u8(10), None);
     }
 }
