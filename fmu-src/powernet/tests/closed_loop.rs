@@ -14,13 +14,15 @@
 //! * the controller's expected fuel and `∫P_s dt` match the plant's within
 //!   1 %, and setpoints are clamped on under 1 % of the steps where the
 //!   demand could be met;
-//! * ECMS + PI ends within 2 % of its target where the vehicle can sustain
-//!   its charge (checked by ECMS at the PI's λ bounds): counted, not yet
-//!   asserted; each run beyond it, and why (cannot charge enough, cannot
-//!   spend what it recovers, or the PI misses a reachable target), goes to
-//!   `target/closed_loop_pi.txt`.
+//! * ECMS + PI ends within 2 % of its target: counted and classified, each
+//!   run beyond it and why (the demand left unmet, ECMS at the PI's λ bounds
+//!   cannot reach the target, or the PI misses a reachable target, with λ*
+//!   inside or outside its integral band) in `target/closed_loop_pi.txt`;
+//!   docs/controller.md gives the counts for other PI laws
+//!   (`CLOSED_LOOP_PI_GAIN`, `CLOSED_LOOP_PI_BAND`,
+//!   `CLOSED_LOOP_PI_LAMBDA0=oracle`).
 //!
-//! Failures are shrunk by proptest and kept in `proptest-regressions/`.
+//! Failures are shrunk by proptest and kept in `closed_loop.regressions`.
 
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::plant::{clamp, Plant, Setpoints, StepReport};
@@ -421,6 +423,17 @@ fn closed_loop(
 fn controller(v: &Vehicle, kind: StrategyKind, lambda: f64) -> Controller {
     let mut k = Controller::new(v.clone(), &data_dir(), kind).unwrap();
     k.lambda = lambda;
+    // Other PI laws for the study of docs/controller.md: the gain as a
+    // factor on the default's, the integral band as a share of λ₀ ("inf":
+    // none); `CLOSED_LOOP_PI_LAMBDA0=oracle` starts each PI at the λ* of
+    // its own run (`check_case`).
+    let knob = |name: &str| std::env::var(name).ok().and_then(|s| s.parse::<f64>().ok());
+    if let Some(f) = knob("CLOSED_LOOP_PI_GAIN") {
+        k.pi.k *= f;
+    }
+    if let Some(b) = knob("CLOSED_LOOP_PI_BAND") {
+        k.pi.integral_max = b * k.pi.lambda_0;
+    }
     k
 }
 
@@ -429,8 +442,14 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
     let v = c.vehicle();
     let cycle = c.cycle.cycle();
     let plant = Plant::new(v.clone(), &data_dir()).unwrap();
-    let o = closed_loop(plant, controller(&v, c.kind, c.lambda), &cycle, true)
-        .map_err(TestCaseError::fail)?;
+    let mut k = controller(&v, c.kind, c.lambda);
+    let target = k.soe_target(v.soe_0, cycle.sample(cycle.t_end()).v);
+    if c.kind == StrategyKind::EcmsPi
+        && std::env::var("CLOSED_LOOP_PI_LAMBDA0").as_deref() == Ok("oracle")
+    {
+        k.pi.lambda_0 = lambda_star(&v, &cycle, target, k.pi.lambda_min, k.pi.lambda_max);
+    }
+    let o = closed_loop(plant, k, &cycle, true).map_err(TestCaseError::fail)?;
     // (The controller's fallback for the most delivery is a grid too: a
     // margin of 1 % of what the vehicle cannot deliver.)
     prop_assert!(
@@ -460,51 +479,118 @@ fn check_case(c: &Case) -> Result<(), TestCaseError> {
     );
     // The PI's target at the end: SOE_ref less what a stop from the end
     // speed would recover (PiTuning::kinetic).
-    let pi_ctl = controller(&v, c.kind, 0.0);
-    let target = pi_ctl.soe_target(v.soe_0, cycle.sample(cycle.t_end()).v);
-    if c.kind == StrategyKind::EcmsPi && (o.soe_end - target).abs() > 0.02 {
-        // Can the vehicle end at its target? ECMS at the PI's λ bounds.
-        let pi = pi_ctl.pi;
-        let at = |lambda: f64| {
-            let plant = Plant::new(v.clone(), &data_dir()).unwrap();
-            closed_loop(
-                plant,
-                controller(&v, StrategyKind::Ecms, lambda),
-                &cycle,
-                false,
-            )
-            .map(|o| o.soe_end)
-            .unwrap_or(f64::NAN)
-        };
-        let (low, high) = (at(pi.lambda_min), at(pi.lambda_max));
-        let reachable = low <= target + 0.02 && high >= target - 0.02;
-        let why = if reachable {
-            UNSUSTAINED.fetch_add(1, Ordering::Relaxed);
-            format!("the PI misses it: ECMS at its λ bounds spans {low:.4} … {high:.4}")
-        } else if high < target - 0.02 {
-            CANNOT_SUSTAIN.fetch_add(1, Ordering::Relaxed);
-            format!(
-                "cannot charge enough: ECMS at λ_max = {} g/J ends at {high:.4}",
-                pi.lambda_max
-            )
-        } else {
-            CANNOT_SUSTAIN.fetch_add(1, Ordering::Relaxed);
-            format!("cannot spend what it recovers: ECMS at λ = 0 ends at {low:.4}")
-        };
-        if let Ok(mut r) = PI_REPORT.lock() {
-            r.push(format!(
-                "{:?} {:?} {:?}: SOE {:.4}, target {:.4}; {why}",
-                c.class, c.kind, c.cycle, o.soe_end, target
-            ));
+    if c.kind == StrategyKind::EcmsPi {
+        // A window is named so ([`CycleChoice::cycle`]).
+        let whole = matches!(c.cycle, CycleChoice::Builtin(..)) && cycle.name() != "window";
+        let miss = (o.soe_end - target).abs() > 0.02;
+        PI_LOOPS.add(whole, 1);
+        if miss {
+            report_miss(c, &v, &cycle, &o, target, whole);
         }
     }
     RUNS.fetch_add(1, Ordering::Relaxed);
     Ok(())
 }
 
+/// ECMS at a fixed `lambda` \[g/J\] on `v` over `cycle`: the end SOE.
+fn ecms_end(v: &Vehicle, cycle: &Cycle, lambda: f64) -> f64 {
+    let plant = Plant::new(v.clone(), &data_dir()).unwrap();
+    closed_loop(
+        plant,
+        controller(v, StrategyKind::Ecms, lambda),
+        cycle,
+        false,
+    )
+    .map(|o| o.soe_end)
+    .unwrap_or(f64::NAN)
+}
+
+/// The constant λ \[g/J\] in `[lo, hi]` whose ECMS run ends at `target`
+/// (bisection on the end SOE, which rises with λ).
+fn lambda_star(v: &Vehicle, cycle: &Cycle, target: f64, lo: f64, hi: f64) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if ecms_end(v, cycle, mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Classifies an ECMS + PI run that ended beyond 2 % of its `target` and
+/// writes why to the report.
+fn report_miss(c: &Case, v: &Vehicle, cycle: &Cycle, o: &Outcome, target: f64, whole: bool) {
+    let pi = controller(v, c.kind, 0.0).pi;
+    let (low, high) = (
+        ecms_end(v, cycle, pi.lambda_min),
+        ecms_end(v, cycle, pi.lambda_max),
+    );
+    let why = if o.e_unmet > 1e3 {
+        PI_UNMET.add(whole, 1);
+        format!(
+            "the vehicle leaves {:.0} kJ unmet: drivability first spends the battery",
+            o.e_unmet / 1e3
+        )
+    } else if high < target - 0.02 {
+        PI_CANNOT.add(whole, 1);
+        format!(
+            "cannot charge enough: ECMS at λ_max = {} g/J ends at {high:.4}",
+            pi.lambda_max
+        )
+    } else if low > target + 0.02 {
+        PI_CANNOT.add(whole, 1);
+        format!("cannot spend what it recovers: ECMS at λ = 0 ends at {low:.4}")
+    } else {
+        let star = lambda_star(v, cycle, target, pi.lambda_min, pi.lambda_max);
+        let (b_lo, b_hi) = (pi.lambda_0 - pi.integral_max, pi.lambda_0 + pi.integral_max);
+        if (b_lo..=b_hi).contains(&star) {
+            PI_MISSES.add(whole, 1);
+        } else {
+            PI_BEYOND_BAND.add(whole, 1);
+        }
+        format!(
+            "the PI misses it: ECMS at its λ bounds spans {low:.4} … {high:.4}, λ* = {star:.4e} g/J ({} its integral band {b_lo:.3e} … {b_hi:.3e})",
+            if (b_lo..=b_hi).contains(&star) { "inside" } else { "outside" }
+        )
+    };
+    if let Ok(mut r) = PI_REPORT.lock() {
+        r.push(format!(
+            "{:?} {:?} {:?} E_cap×{:.2}: SOE {:.4}, target {:.4}; {why}",
+            c.class, c.kind, c.cycle, c.env.e_cap, o.soe_end, target
+        ));
+    }
+}
+
+/// A count of ECMS + PI runs: windows and random cycles, whole built-in
+/// cycles.
+struct Count(AtomicUsize, AtomicUsize);
+
+impl Count {
+    const fn new() -> Count {
+        Count(AtomicUsize::new(0), AtomicUsize::new(0))
+    }
+    fn add(&self, whole: bool, n: usize) {
+        if whole { &self.1 } else { &self.0 }.fetch_add(n, Ordering::Relaxed);
+    }
+    fn show(&self) -> String {
+        let (a, b) = (
+            self.0.load(Ordering::Relaxed),
+            self.1.load(Ordering::Relaxed),
+        );
+        format!("{} ({b} on whole cycles)", a + b)
+    }
+}
+
+static PI_LOOPS: Count = Count::new();
+static PI_UNMET: Count = Count::new();
+static PI_CANNOT: Count = Count::new();
+static PI_MISSES: Count = Count::new();
+static PI_BEYOND_BAND: Count = Count::new();
+
 static RUNS: AtomicUsize = AtomicUsize::new(0);
-static CANNOT_SUSTAIN: AtomicUsize = AtomicUsize::new(0);
-static UNSUSTAINED: AtomicUsize = AtomicUsize::new(0);
 /// A line per ECMS + PI run beyond 2 % of its target: which, and why.
 static PI_REPORT: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
@@ -544,10 +630,13 @@ fn closed_loops_keep_their_invariants_over_the_parameter_space() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/closed_loop_pi.txt");
     let written = std::fs::write(&path, report + "\n").is_ok();
     eprintln!(
-        "closed loops: {} run; ECMS + PI beyond 2 % of its target: {} where ECMS at the PI's λ bounds cannot reach it, {} where it can{}",
+        "closed loops: {} run, {} of them ECMS + PI; beyond 2 % of the target: {} leave demand unmet, {} where ECMS at the PI's λ bounds cannot reach it, {} where it can with λ* inside the PI's integral band, {} with λ* outside it{}",
         RUNS.load(Ordering::Relaxed),
-        CANNOT_SUSTAIN.load(Ordering::Relaxed),
-        UNSUSTAINED.load(Ordering::Relaxed),
+        PI_LOOPS.show(),
+        PI_UNMET.show(),
+        PI_CANNOT.show(),
+        PI_MISSES.show(),
+        PI_BEYOND_BAND.show(),
         if written { format!(" (each, and why: {})", path.display()) } else { String::new() }
     );
 }
