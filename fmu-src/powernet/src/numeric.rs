@@ -1,6 +1,13 @@
 //! Numerical utilities at the bottom of the crate: the real roots of a
 //! quadratic and Brent's minimisation in one variable (used by the S/P-HEV
-//! search, `strategy::power_split`).
+//! search, `strategy::power_split`), and the one tolerance of the crate's
+//! comparisons.
+
+/// The tolerance of the crate's comparisons of powers \[W\], speeds
+/// \[rad/s\] and torques \[N·m\] that come out of maps and sums: an absolute
+/// 1e-9, far below any physical resolution and far above the rounding of
+/// the quantities' magnitudes (≤ 1e6).
+pub(crate) const SMALL: f64 = 1e-9;
 
 /// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
 /// `a` is negligible).
