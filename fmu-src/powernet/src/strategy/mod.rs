@@ -50,8 +50,12 @@
 //! nothing to clamp. λ is given (ECMS) or estimated by a PI controller on
 //! the state of energy (3.55), [`PiTuning`].
 
+mod conventional;
+mod parallel;
 pub mod power_split;
+mod power_split_candidates;
 mod refine;
+mod series;
 
 use refine::{Evaluated, UNMET_TIE};
 
@@ -342,29 +346,50 @@ pub struct Controller {
     evals: Vec<Evaluated>,
 }
 
-/// Intervals of the P-HEV's grid of ISG powers between its limits, on top of
-/// the breakpoints (docs/controller.md: a 41-point grid).
-const ISG_GRID: usize = 40;
-
-/// The S/P-HEV's engine-off candidate of a step against the engine-on
-/// search ([`Controller::off_screen`]).
-#[derive(Clone, Copy, Debug)]
-struct OffScreen {
-    /// The plant's report of engine-off.
-    report: StepReport,
-    /// Whether engine-off costs less than the floor of `J` over `Q`
-    /// ([`power_split::PowerSplitModel::cost_floor`]) and so beats every
-    /// engine-on point: the search is skipped.
-    beats_floor: bool,
-    /// The cost \[g/s\] below which an engine-on point is of use
-    /// (engine-off's with a tie's margin of 10⁻⁹, relative; +∞ where the
-    /// plant applies another load than the search assumes).
-    cutoff: f64,
-}
-
 /// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
 /// any λ, so a candidate that leaves demand unmet never wins.
 const UNMET_COST: f64 = 1.0e-2;
+
+/// What a class' candidates are made for: the step as the controller
+/// measured and modelled it, one signature for every class
+/// (`Controller::<class>_candidates(&self, &Ask, evaluated, out)`).
+struct Ask<'a> {
+    m: &'a Measurement,
+    d: &'a StepDemand,
+    /// The λ of the decision \[g/J\].
+    lambda: f64,
+    /// Whether the decision is the baseline's.
+    baseline: bool,
+    /// The load power asked for `P_L` \[W\].
+    p_l: f64,
+    /// The powertrain's share of the demand \[W\] ([`Plant::powertrain_share`]).
+    p_pt: f64,
+    /// Whether engine-off candidates are allowed (not for the baseline, not
+    /// for the conventional vehicle).
+    engine_off_allowed: bool,
+    /// Whether the engine-on modes are the baseline's only.
+    restricted: bool,
+}
+
+impl Ask<'_> {
+    /// Engine-on setpoints with machine powers `p_em1`, `p_em2` \[W\].
+    fn on(&self, p_em1: f64, p_em2: f64) -> Setpoints {
+        Setpoints {
+            engine_on: true,
+            p_em1,
+            p_em2,
+            p_l: self.p_l,
+        }
+    }
+
+    /// Engine-off setpoints with machine powers `p_em1`, `p_em2` \[W\].
+    fn off(&self, p_em1: f64, p_em2: f64) -> Setpoints {
+        Setpoints {
+            engine_on: false,
+            ..self.on(p_em1, p_em2)
+        }
+    }
+}
 
 impl Controller {
     /// A controller whose control model is `vehicle`, with the engine map
@@ -646,8 +671,8 @@ impl Controller {
     }
 
     /// The candidate setpoints of a step (see the module doc), appended to
-    /// `out`; one the plant evaluated on the way goes to `evaluated` with its
-    /// report.
+    /// `out`, each class' from its own file; one the plant evaluated on the
+    /// way goes to `evaluated` with its report.
     fn candidates_into(
         &self,
         m: &Measurement,
@@ -658,321 +683,27 @@ impl Controller {
         out: &mut Vec<Setpoints>,
     ) {
         let v = self.model.vehicle();
-        let p_l = m.p_l;
-        let p_pt = self.model.powertrain_share(m.p_d);
-        let on = |p_em1: f64, p_em2: f64| Setpoints {
-            engine_on: true,
-            p_em1,
-            p_em2,
-            p_l,
+        let s = Ask {
+            m,
+            d,
+            lambda,
+            baseline,
+            p_l: m.p_l,
+            p_pt: self.model.powertrain_share(m.p_d),
+            engine_off_allowed: !baseline && v.class != VehicleClass::Conventional,
+            restricted: baseline || self.bl_r_mo_only,
         };
-        let off = |p_em1: f64, p_em2: f64| Setpoints {
-            engine_on: false,
-            p_em1,
-            p_em2,
-            p_l,
+        let class_candidates = match v.class {
+            VehicleClass::Conventional => Controller::conventional_candidates,
+            VehicleClass::SeriesHev => Controller::series_candidates,
+            VehicleClass::ParallelHev => Controller::parallel_candidates,
+            VehicleClass::PowerSplitHev => Controller::power_split_candidates,
         };
-        let engine_off_allowed = !baseline && v.class != VehicleClass::Conventional;
-        let restricted = baseline || self.bl_r_mo_only;
-        match v.class {
-            VehicleClass::Conventional => {
-                let alt = v.alternator.as_ref().expect("validated");
-                let (w, p_crank) = self.crank_load(d, p_pt);
-                let p_e_max = alt.p_e_max(w);
-                let (lo, hi) = self.model.battery_bounds(d.h);
-                let map = self.model.engine();
-                // Load powers: P_L, or with PDM the bounds (6.44), (6.46)–(6.47).
-                let loads = &v.loads;
-                let p_ls = if self.pdm_extra > 0.0 && !baseline {
-                    let behind = self.pdm_energy < self.pdm_extra * self.pdm_time;
-                    let lo = loads.p_l_min + if behind { self.pdm_extra } else { 0.0 };
-                    [lo.min(loads.p_l_max), loads.p_l_max]
-                } else {
-                    [p_l, p_l]
-                };
-                for (i, &pl) in p_ls.iter().enumerate() {
-                    if i == 1 && pl == p_ls[0] {
-                        break;
-                    }
-                    let with = |p_e: f64| Setpoints {
-                        engine_on: true,
-                        p_em1: alt.p_g(p_e.clampf(0.0, p_e_max), w),
-                        p_em2: 0.0,
-                        p_l: pl,
-                    };
-                    out.push(with(pl));
-                    if !restricted {
-                        // J is piecewise linear in P_e with breakpoints at
-                        // the table's columns, the output limit, the
-                        // battery's bounds and the engine torques of the
-                        // fuel map's grid lines and limits (6.36)–(6.42).
-                        out.extend(alt.columns_below(p_e_max).map(with));
-                        out.push(with(p_e_max));
-                        out.push(with(pl + lo));
-                        out.push(with(pl + hi));
-                        let torques = map.torques().iter().copied();
-                        for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
-                            // The alternator's input there is the setpoint itself.
-                            let p_g = tau * w - p_crank;
-                            if p_g > alt.p_g(0.0, w) && p_g < alt.p_g(p_e_max, w) {
-                                out.push(Setpoints {
-                                    p_em1: p_g,
-                                    ..with(0.0)
-                                });
-                            }
-                        }
-                    }
-                }
-            }
-            VehicleClass::SeriesHev => {
-                let gen = v.generator.as_ref().expect("validated");
-                let mg2 = v.machine2.as_ref().expect("validated");
-                let eline = self.model.eline().expect("series HEV");
-                let regen = mg2.regen_of(p_pt);
-                // Zero battery power: P_g = P_L − P_e2, regeneration at most
-                // what the loads take.
-                let regen_bl = 0.0;
-                let p_e2 = mg2.p_e_of_p_em(if p_pt >= 0.0 { -p_pt } else { regen_bl });
-                let p_bl = ((p_l - p_e2) / gen.eta_g).clampf(0.0, gen.p_max.min(eline.p_max()));
-                out.push(on(p_bl, regen_bl));
-                if !restricted {
-                    let p_max = gen.p_max.min(eline.p_max());
-                    let n = (p_max / eline.dp()).floor() as usize;
-                    let power_of = |k: usize| if k <= n { k as f64 * eline.dp() } else { p_max };
-                    let powers = (0..=n + 1).map(|k| (k, power_of(k)));
-                    let (lo, hi) = self.model.battery_bounds(d.h);
-                    // P_b = P_g(P) + c, and with MG2's regeneration cut,
-                    // P_g(P) + c_0.
-                    let mut flags = 0;
-                    let p_lm = self.model.load_power(p_l, &mut flags);
-                    let p_em2 = self.model.series_p_em2(p_pt, regen, &mut flags);
-                    let c = self.model.series_balance(0.0, p_em2, p_lm);
-                    let c_0 = self.model.series_balance(0.0, 0.0, p_lm);
-                    if self.screen {
-                        self.series_powers(
-                            powers,
-                            &power_of,
-                            (c, c_0),
-                            (lo, hi),
-                            lambda,
-                            &mut |p| out.push(on(p, regen)),
-                        );
-                    } else {
-                        out.extend(powers.map(|(_, p)| on(p, regen)));
-                    }
-                    // The engine powers where P_b reaches a bound or 0 (with
-                    // and without MG2's regeneration), where the plant's
-                    // clamps begin: kinks of J between table powers.
-                    for p_g in [lo - c, -c, hi - c, hi - c_0] {
-                        if p_g > 0.0 && p_g < gen.p_g(p_max) {
-                            out.push(on(gen.p_mg_of_p_g(p_g), regen));
-                        }
-                    }
-                }
-                if engine_off_allowed {
-                    out.push(off(0.0, regen));
-                }
-            }
-            VehicleClass::ParallelHev => {
-                let isg = v.machine1.as_ref().expect("validated");
-                let p_bl = isg.p_em_of_p_e(p_l).clampf(isg.p_em_min, isg.p_em_max);
-                out.push(on(p_bl, 0.0));
-                if !restricted {
-                    let (w, p_crank) = self.crank_load(d, p_pt);
-                    out.push(on(0.0, 0.0));
-                    out.push(on(isg.p_em_min, 0.0));
-                    out.push(on(isg.p_em_max, 0.0));
-                    // The battery's bounds (the plant's P_e = P_L + P_b).
-                    let (lo, hi) = self.model.battery_bounds(d.h);
-                    for p_b in [lo, hi] {
-                        let p_em = isg.p_em_of_p_e(p_l + p_b);
-                        out.push(on(p_em.clampf(isg.p_em_min, isg.p_em_max), 0.0));
-                    }
-                    let map = self.model.engine();
-                    let torques = map.torques().iter().copied();
-                    for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
-                        let p_em = tau * w - p_crank;
-                        if p_em > isg.p_em_min && p_em < isg.p_em_max {
-                            out.push(on(p_em, 0.0));
-                        }
-                    }
-                    let n = ISG_GRID as f64;
-                    for k in 0..=ISG_GRID {
-                        out.push(on(
-                            isg.p_em_min + (isg.p_em_max - isg.p_em_min) * k as f64 / n,
-                            0.0,
-                        ));
-                    }
-                }
-                if engine_off_allowed {
-                    let regen = isg.regen_of(p_pt);
-                    out.push(off(regen, 0.0));
-                }
-            }
-            VehicleClass::PowerSplitHev => {
-                let model = power_split::PowerSplitModel::of(v, self.model.engine())
-                    .expect("validated: MG1, MG2, planetary gear");
-                let (lo, hi) = self.model.battery_bounds(d.h);
-                let w_r = m.w_d;
-                let regen = model.mg2.regen_of(p_pt);
-                if w_r > 0.0 && !restricted {
-                    // The least cost over all of Q (no worse than the
-                    // baseline's point, which lies in Q) where it can beat
-                    // engine-off: none where engine-off beats every point
-                    // of Q, else the search prunes against engine-off's cost.
-                    let screen = if engine_off_allowed && self.screen {
-                        let sp = off(0.0, regen);
-                        self.off_screen(d, &model, (p_pt, hi), &sp, lambda)
-                            .inspect(|o| {
-                                *evaluated = Some((sp, o.report));
-                            })
-                    } else {
-                        None
-                    };
-                    let skip = screen.is_some_and(|o| o.beats_floor);
-                    let cutoff = screen.map_or(f64::INFINITY, |o| o.cutoff);
-                    if !skip {
-                        if let Some(c) =
-                            model.minimize_below(p_pt, w_r, p_l, lo, hi, lambda, cutoff)
-                        {
-                            out.push(on(c.p_em1, c.p_em2));
-                        }
-                    }
-                } else if w_r > 0.0 {
-                    // Zero battery power where feasible, else the least battery use.
-                    let zero = 0.0_f64.clampf(lo, hi);
-                    let bl = model
-                        .minimize(p_pt, w_r, p_l, zero, zero, 0.0)
-                        .or_else(|| model.minimize(p_pt, w_r, p_l, lo, hi, 0.0));
-                    if let Some(c) = bl {
-                        out.push(on(c.p_em1, c.p_em2));
-                    }
-                }
-                // Q empty and no engine-off candidate: the plant's clamping
-                // of zero machine powers.
-                if out.is_empty() && !engine_off_allowed {
-                    out.push(on(0.0, 0.0));
-                }
-                if engine_off_allowed {
-                    out.push(off(0.0, regen));
-                }
-            }
-        }
+        class_candidates(self, &s, evaluated, out);
         // Braking without regeneration: cheaper than recovering where the
         // wear charge ½μ exceeds λ (the value of what is stored).
-        if engine_off_allowed && p_pt < 0.0 && self.mu > 2.0 * lambda {
-            out.push(off(0.0, 0.0));
-        }
-    }
-
-    /// The S/P-HEV's engine-off candidate `off` against the engine-on search
-    /// ([`OffScreen`]) for the step's demand `d`, powertrain share and
-    /// battery bound `(p_pt, p_b_hi)` \[W\]: `None` where the wear or the
-    /// start charge, which only add to an engine-on cost, are negative, or
-    /// where an engine-on point that leaves demand unmet (`UNMET_COST` per
-    /// W) could cost less than the floor (λ/(η_mm η⁻) ≤ 2λ per W of demand).
-    fn off_screen(
-        &self,
-        d: &StepDemand,
-        model: &power_split::PowerSplitModel,
-        (p_pt, p_b_hi): (f64, f64),
-        off: &Setpoints,
-        lambda: f64,
-    ) -> Option<OffScreen> {
-        if !(self.mu >= 0.0 && self.start_penalty >= 0.0 && 2.0 * lambda < UNMET_COST) {
-            return None;
-        }
-        let report = self.model.evaluate(d, off);
-        let c = self.cost(&report, lambda);
-        // An engine-on point is of use only if its J is lower by a tie's
-        // margin.
-        let c_off = c + 1e-9 * c.abs();
-        // The load the plant applies with these setpoints; the search's J
-        // is the plant's where it is the load the search assumes.
-        let p_l = self.model.load_power(off.p_l, &mut 0);
-        Some(OffScreen {
-            report,
-            beats_floor: c_off < model.cost_floor(p_pt, p_l, p_b_hi, lambda),
-            cutoff: if p_l == off.p_l { c_off } else { f64::INFINITY },
-        })
-    }
-
-    /// The S-HEV's engine powers `(k, P)` (the e-line's table powers, `k`
-    /// their index, and the last) that can hold the least cost, for the
-    /// step's battery power without generation `(c, c_0)` \[W\] (with and
-    /// without MG2's regeneration) and battery bounds `(lo, hi)` \[W\]. At a
-    /// table power the plant's fuel rate is the table's and its battery
-    /// power is `P_b = P_g(P) + c`, so its cost is computed here exactly —
-    /// until a bound clamps `P_b` and the plant cuts traction, load,
-    /// regeneration or generation. So per stretch between the powers where
-    /// `P_b` (with and without MG2's regeneration) crosses `lo`, 0 or `hi`,
-    /// the power of least cost (ties to the lowest `|P_b|`) goes to the
-    /// plant, with the powers on both sides of every crossing and the first
-    /// and last, where the clamps take over; the plant's costs decide among
-    /// them.
-    fn series_powers(
-        &self,
-        powers: impl Iterator<Item = (usize, f64)>,
-        power_of: &dyn Fn(usize) -> f64,
-        (c, c_0): (f64, f64),
-        (lo, hi): (f64, f64),
-        lambda: f64,
-        push: &mut dyn FnMut(f64),
-    ) {
-        let eline = self.model.eline().expect("series HEV");
-        let fuels = eline.fuel_rates();
-        let bat = &self.model.vehicle().battery;
-        let gen = self.model.vehicle().generator.as_ref().expect("validated");
-        // The least model cost of the stretch so far: (cost, P_b, P, k).
-        let none = (f64::INFINITY, 0.0, f64::NAN, 0);
-        let mut best = none;
-        // With quadratic losses J is convex between table powers: the
-        // minimum may lie next to the stretch's best, on either side.
-        let quadratic = bat.beta > 0.0;
-        let push_best = |best: (f64, f64, f64, usize), push: &mut dyn FnMut(f64)| {
-            if best.0.is_finite() {
-                push(best.2);
-                if quadratic {
-                    if best.3 > 0 {
-                        push(power_of(best.3 - 1));
-                    }
-                    push(power_of(best.3 + 1));
-                }
-            }
-        };
-        // The side of each crossing the last power was on (none yet: MAX).
-        let (mut prev_side, mut prev_p) = (u8::MAX, f64::NAN);
-        for (k, p) in powers {
-            let p_g = gen.p_g(p);
-            let b = p_g + c;
-            let side = u8::from(b < lo)
-                | u8::from(b < 0.0) << 1
-                | u8::from(b < hi) << 2
-                | u8::from(p_g + c_0 < hi) << 3;
-            if side != prev_side {
-                push_best(best, push);
-                if prev_side != u8::MAX {
-                    push(prev_p);
-                }
-                push(p);
-                (best, prev_side) = (none, side);
-            }
-            let fuel = if k + 1 < fuels.len() {
-                fuels[k]
-            } else {
-                eline.fuel_rate(p)
-            };
-            let p_b = b.clampf(lo, hi);
-            // The start charge and MG2's unmet power are the same for all.
-            let cost = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
-            if !best.0.is_finite() || preferred((cost, p_b), (best.0, best.1)) {
-                best = (cost, p_b, p, k);
-            }
-            prev_p = p;
-        }
-        push_best(best, push);
-        if prev_side != u8::MAX {
-            push(prev_p);
+        if s.engine_off_allowed && s.p_pt < 0.0 && self.mu > 2.0 * lambda {
+            out.push(s.off(0.0, 0.0));
         }
     }
 
