@@ -14,10 +14,12 @@
 //! A row holds from its time until the next row's (zero-order hold); before
 //! the first row the first row holds.
 
-use crate::cycle::CycleError;
 use crate::plant::Setpoints;
 use crate::table::{self, clean, find, Col};
 use std::path::Path;
+
+/// Error while loading a schedule: where (the file, the line) and what.
+pub use crate::table::TableError as ScheduleError;
 
 /// A setpoint schedule.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -54,18 +56,18 @@ impl Schedule {
     }
 
     /// Reads a schedule file.
-    pub fn from_csv_file(path: &Path) -> Result<Schedule, CycleError> {
+    pub fn from_csv_file(path: &Path) -> Result<Schedule, ScheduleError> {
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|e| CycleError::new(&source, None, format!("cannot read: {e}")))?;
+            .map_err(|e| ScheduleError::new(&source, None, format!("cannot read: {e}")))?;
         Schedule::from_csv_str(&text, &source)
     }
 
     /// Parses schedule CSV text; errors name `source` and the line.
-    pub fn from_csv_str(text: &str, source: &str) -> Result<Schedule, CycleError> {
+    pub fn from_csv_str(text: &str, source: &str) -> Result<Schedule, ScheduleError> {
         let csv = table::read(text, source)?;
         let header = &csv.header;
-        let err = |line: usize, msg: String| CycleError::new(source, Some(line), msg);
+        let err = |line: usize, msg: String| ScheduleError::new(source, Some(line), msg);
         let col = |names: &[&str]| find(header, names).map(|i| Col::new(header, i));
         let time = col(&["time_s", "t", "time"]).ok_or_else(|| {
             err(
@@ -116,7 +118,7 @@ impl Schedule {
                 .and_then(|r| r.split(':').next())
                 .and_then(|k| k.parse::<usize>().ok())
                 .and_then(|k| lines.get(k - 1).copied());
-            CycleError::new(source, line, m)
+            ScheduleError::new(source, line, m)
         })
     }
 

@@ -3,7 +3,41 @@
 //! header row, `,` or (when the header has no comma) `;` separated fields,
 //! fields trimmed and unquoted. Errors name the source and the line.
 
-use crate::cycle::CycleError;
+use std::fmt;
+
+/// An error in a table input (a driving cycle, a setpoint schedule) or in
+/// what is built from it: where and what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableError {
+    /// The file (or cycle name) the error concerns.
+    pub source: String,
+    /// 1-based line number in the file, where the error concerns one line.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl TableError {
+    /// Builds an error.
+    pub fn new(source: impl Into<String>, line: Option<usize>, message: impl Into<String>) -> Self {
+        TableError {
+            source: source.into(),
+            line,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for TableError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}:{}: {}", self.source, line, self.message),
+            None => write!(f, "{}: {}", self.source, self.message),
+        }
+    }
+}
+
+impl std::error::Error for TableError {}
 
 /// A CSV text split into its header and data rows.
 pub(crate) struct Csv<'a> {
@@ -24,7 +58,7 @@ impl<'a> Csv<'a> {
 }
 
 /// Splits `text` into header and rows; an error when it holds no header.
-pub(crate) fn read<'a>(text: &'a str, source: &str) -> Result<Csv<'a>, CycleError> {
+pub(crate) fn read<'a>(text: &'a str, source: &str) -> Result<Csv<'a>, TableError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
@@ -35,7 +69,7 @@ pub(crate) fn read<'a>(text: &'a str, source: &str) -> Result<Csv<'a>, CycleErro
             !l.is_empty() && !l.starts_with('#')
         });
     let Some((header_line, header_text)) = lines.next() else {
-        return Err(CycleError::new(
+        return Err(TableError::new(
             source,
             None,
             "no header: the file holds no data",

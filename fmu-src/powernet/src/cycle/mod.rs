@@ -75,7 +75,6 @@ mod csv;
 #[cfg(test)]
 mod tests;
 
-use std::fmt;
 use std::path::Path;
 
 pub use builtin::{
@@ -121,38 +120,9 @@ pub struct CycleSample {
     pub distance: f64,
 }
 
-/// Error while building or loading a cycle.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CycleError {
-    /// The file (or cycle name) the error concerns.
-    pub source: String,
-    /// 1-based line number in the file, where the error concerns one line.
-    pub line: Option<usize>,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl CycleError {
-    /// Builds an error.
-    pub fn new(source: impl Into<String>, line: Option<usize>, message: impl Into<String>) -> Self {
-        CycleError {
-            source: source.into(),
-            line,
-            message: message.into(),
-        }
-    }
-}
-
-impl fmt::Display for CycleError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.line {
-            Some(line) => write!(f, "{}:{}: {}", self.source, line, self.message),
-            None => write!(f, "{}: {}", self.source, self.message),
-        }
-    }
-}
-
-impl std::error::Error for CycleError {}
+/// Error while building or loading a cycle: where (the file or cycle
+/// name, the line) and what is wrong.
+pub use crate::table::TableError as CycleError;
 
 /// Checks the invariants of a cycle table. On failure returns the index of the
 /// offending point (`None` if the table as a whole is wrong) and a message.
