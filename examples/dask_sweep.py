@@ -1,6 +1,6 @@
 """A parameter sweep of fmpy co-simulations on Dask distributed: battery
 capacity × PI time constant × cycle for the series HEV (plant and controller
-FMUs through the master of examples/cosim.py), on a local cluster by
+FMUs through the fmpy master powernet_fmu.run_system), on a local cluster by
 default or on a running scheduler; writes a tidy results table
 (target/sweep/results.csv, one row per run) and a plot (results.png).
 
@@ -21,31 +21,31 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from powernet_fmu import FMU_DIR, ROOT, write_csv  # noqa: E402
+
 EXAMPLES = pathlib.Path(__file__).resolve().parent
-ROOT = EXAMPLES.parent
 OUT = ROOT / "target" / "sweep"
 
 
-def examples_module(name):
-    """A module of examples/ (on a worker too, whose path may lack it)."""
+def examples_package():
+    """powernet_fmu, imported on a worker too (whose path may lack examples/)."""
     if str(EXAMPLES) not in sys.path:
         sys.path.insert(0, str(EXAMPLES))
-    return importlib.import_module(name)
+    return importlib.import_module("powernet_fmu")
 
 
 def run_point(point, fmu_dir):
     """One run on a worker: the series HEV with the point's parameters."""
-    cosim = examples_module("cosim")
-    plant_baselines = examples_module("plant_baselines")
+    pf = examples_package()
 
     e_cap, tau, cycle = point["E_cap"], point["tau_pi"], point["cycle"]
     # The critical-damping gain (A.10) with the controller's c = 1e-9 g·s/J².
     k = 8 * 1e-9 * e_cap / tau
     t0 = time.perf_counter()
-    r, _ = cosim.run_system("SeriesHev", "ecms_pi", cycle, 1.0, fmu_dir=fmu_dir,
-                            plant_start={"E_cap": e_cap},
-                            controller_start={"E_cap": e_cap, "tau_pi": tau, "k_pi": k},
-                            callbacks=plant_baselines.quiet_callbacks())
+    r, _ = pf.run_system("SeriesHev", "ecms_pi", cycle, 1.0, fmu_dir=fmu_dir,
+                         plant_start={"E_cap": e_cap},
+                         controller_start={"E_cap": e_cap, "tau_pi": tau, "k_pi": k},
+                         callbacks=pf.quiet_callbacks())
     return {**point, "k_pi": k, "fuel_g": r["m_fuel"], "fuel_corrected_g": r["m_fuel_corrected"],
             "soe_end": r["SOE"], "unmet_j": r["ledger.E_unmet"], "wall_s": time.perf_counter() - t0}
 
@@ -55,7 +55,7 @@ def main():
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (default: a local cluster)")
     ap.add_argument("--workers", type=int, default=2, help="workers of the local cluster")
     ap.add_argument("--tiny", action="store_true", help="two runs only")
-    ap.add_argument("--fmu-dir", default=str(ROOT / "target" / "fmu"))
+    ap.add_argument("--fmu-dir", default=str(FMU_DIR))
     args = ap.parse_args()
 
     from dask.distributed import Client, LocalCluster, progress
@@ -82,7 +82,7 @@ def main():
         if cluster is not None:
             cluster.close()
 
-    examples_module("cosim").write_csv(OUT / "results.csv", rows)
+    write_csv(OUT / "results.csv", rows)
     print(f"{'cycle':<8} {'E_cap [MJ]':>10} {'tau [s]':>8} {'fuel [g]':>9} {'corr. [g]':>10} {'SOE end':>8}")
     for r in rows:
         print(f"{r['cycle']:<8} {r['E_cap'] / 1e6:>10.1f} {r['tau_pi']:>8.0f} {r['fuel_g']:>9.1f} "

@@ -5,17 +5,16 @@ table of duration, distance, mean and maximum speed.
 """
 
 import argparse
-import pathlib
 import time
 
 from fmpy import read_model_description, simulate_fmu
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+from powernet_fmu import FMU_DIR
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("fmu", nargs="?", default=ROOT / "target" / "fmu" / "DriveCycle.fmu")
+    p.add_argument("fmu", nargs="?", default=FMU_DIR / "DriveCycle.fmu")
     p.add_argument("--step", type=float, default=1.0, help="communication step [s]")
     args = p.parse_args()
 

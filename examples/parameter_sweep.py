@@ -10,10 +10,7 @@ fmi2ExitInitializationMode; the row says so.
 """
 import argparse
 
-from cosim import run_system
-from plant_baselines import quiet_callbacks
-
-CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+from powernet_fmu import VEHICLES, quiet_callbacks, run_system
 
 
 def main():
@@ -26,7 +23,7 @@ def main():
     print(f"ECMS + PI on the {args.cycle}, {args.param} on plant and controller")
     print(f"{'class':<14} {args.param:>10} {'fuel [g]':>9} {'SOE end':>8} {'unmet [kJ]':>10} "
           f"{'clamps':>7} {'corr [g]':>9}")
-    for cls in CLASSES:
+    for cls in VEHICLES:
         for x in values:
             start = {args.param: x}
             try:

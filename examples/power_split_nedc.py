@@ -10,7 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cosim import ROOT, quiet_callbacks, run_system  # noqa: E402
+from powernet_fmu import ROOT, quiet_callbacks, run_system  # noqa: E402
 
 r, tr = run_system("PowerSplitHev", "ecms_pi", "NEDC", 1.0, callbacks=quiet_callbacks(),
                    record=["v", "SOE", "lambda_used", "P_m"])

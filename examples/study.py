@@ -9,7 +9,8 @@ the thesis' numbers (NEDC, h = 1 s):
     .venv/bin/python examples/study.py all
 
 The causal strategies run as controller FMU + plant FMU through the fmpy
-master of examples/cosim.py; λ* is the bisection of `cosim.lambda_star`; the
+master `powernet_fmu.run_system`; λ* is the bisection of
+`powernet_fmu.lambda_star`; the
 DP optimum comes from `powernet dp` (input grid `--dp`, default 50 W, state
 grid 1 kJ; docs/dp.md) and is replayed through the FMUs (`strategy =
 schedule`). Each study writes target/study/<name>.csv and a plot of SOE and
@@ -18,7 +19,6 @@ schedule`). Each study writes target/study/<name>.csv and a plot of SOE and
 
 import argparse
 import csv
-import pathlib
 import subprocess
 import sys
 
@@ -27,7 +27,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cosim import ROOT, lambda_star, quiet_callbacks, run_system, write_csv  # noqa: E402
+from powernet_fmu import ROOT, lambda_star, quiet_callbacks, release_binary, run_system, write_csv  # noqa: E402
 
 OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
@@ -47,21 +47,13 @@ def progress(label):
     return show
 
 
-def powernet():
-    exe = ROOT / "target" / "release" / "powernet"
-    if not exe.is_file():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"],
-                       cwd=ROOT, check=True)
-    return exe
-
-
 def dp_run(vehicle, dp_w, cycle="NEDC"):
     """The DP optimum from the CLI, replayed through the FMUs."""
     OUT.mkdir(parents=True, exist_ok=True)
     sched = OUT / f"dp_{CLASS[vehicle]}_{cycle}_{dp_w:g}W.csv"
     print(f"  DP at {dp_w:g} W …", file=sys.stderr, flush=True)
-    text = subprocess.run([str(powernet()), "dp", "--class", CLASS[vehicle], "--cycle", CLI_CYCLE[cycle],
-                           "--dp", f"{dp_w:g}", "--schedule-out", str(sched)],
+    text = subprocess.run([str(release_binary("powernet")), "dp", "--class", CLASS[vehicle],
+                           "--cycle", CLI_CYCLE[cycle], "--dp", f"{dp_w:g}", "--schedule-out", str(sched)],
                           check=True, capture_output=True, text=True).stdout
     dp_fuel = float(text.strip().splitlines()[-1].split()[1])
     r, tr = run_system(vehicle, "schedule", cycle, controller_start={"schedule_file": str(sched)},
@@ -160,7 +152,7 @@ def plot_operating_points(vehicle, name, trace):
     """Engine operating points of a run over the efficiency map with the
     e-line (thesis Fig. 4.4); the map from `powernet map`."""
     d = OUT / f"map_{CLASS[vehicle]}"
-    subprocess.run([str(powernet()), "map", "--class", CLASS[vehicle], "--out", str(d)], check=True,
+    subprocess.run([str(release_binary("powernet")), "map", "--class", CLASS[vehicle], "--out", str(d)], check=True,
                    capture_output=True)
     with open(d / "engine_map.csv") as f:
         grid = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
@@ -219,7 +211,8 @@ NEDC_KM = 11.01319
 
 def qp_cli(*args):
     """`powernet qp …`: rows (N_p or "cycle", fuel [g], SOE end)."""
-    text = subprocess.run([str(powernet()), "qp", *args], check=True, capture_output=True, text=True).stdout
+    text = subprocess.run([str(release_binary("powernet")), "qp", *args], check=True, capture_output=True,
+                          text=True).stdout
     rows = []
     for line in text.strip().splitlines()[2:]:
         f = line.split()
@@ -307,7 +300,7 @@ def mountain_study(dp_w):
                  f"uncorrected {pi['m_fuel']:.1f} g"))
     ref_file = OUT / "ehorizon_series_hev_mountain.csv"
     print("  e-horizon …", file=sys.stderr, flush=True)
-    plan = subprocess.run([str(powernet()), "ehorizon", "--class", "series_hev", "--cycle", "mountain",
+    plan = subprocess.run([str(release_binary("powernet")), "ehorizon", "--class", "series_hev", "--cycle", "mountain",
                            "--out", str(ref_file)], check=True, capture_output=True, text=True).stdout
     with open(ref_file) as f:
         knots = [(float(r["time_s"]), float(r["SOE_ref"])) for r in csv.DictReader(f)]

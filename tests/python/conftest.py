@@ -3,9 +3,17 @@
 * ``fmu_dir``: folder of the built FMUs (``$FMU_DIR``, else ``<repo>/target/fmu``).
 * ``drive_cycle_fmu``: path of ``DriveCycle.fmu``; a missing build FAILS the
   tests (it never skips them), so that the suite cannot pass on no FMU.
-* ``new_instance``: makes :class:`Instance` objects, an ``FMU2Slave`` of the
-  unpacked FMU whose log messages are recorded as :class:`LogRecord` tuples
-  ``(status, category, message, instance)``; instances are freed at teardown.
+* ``new_instance``: makes :class:`Instance` objects, a
+  :class:`powernet_fmu.FmuInstance` of the unpacked FMU whose log messages
+  are recorded as :class:`LogRecord` tuples ``(status, category, message,
+  instance)``; instances are freed at teardown.
+* ``failed_with``, ``last_error``: checks of a refused call and of the error
+  it logged.
+
+The helpers the tests share with the examples (the FMU instance, the
+co-simulation master, the baseline runs) are the package
+``examples/powernet_fmu``; this module puts examples/ on
+``sys.path``, so that the test modules import it as ``powernet_fmu``.
 
 How log messages reach Python: the FMU calls ``fmi2CallbackLogger`` with the
 format ``"%s"`` and the message as the single variadic argument. ctypes cannot
@@ -27,24 +35,22 @@ from __future__ import annotations
 
 import itertools
 import os
+import sys
 from ctypes import byref
 from pathlib import Path
-from typing import Iterable, NamedTuple
+from typing import NamedTuple
 
 import fmpy
 import pytest
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    defaultCallbacks,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    fmi2True,
-)
+from fmpy.fmi2 import defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.logging import addLoggerProxy
+from fmpy.model_description import ModelDescription
 
 REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "examples"))
+from powernet_fmu import FMU_DIR, FmuInstance, text_of  # noqa: E402
 
 STATUS_NAMES = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
 FMI2_OK, FMI2_WARNING, FMI2_DISCARD, FMI2_ERROR, FMI2_FATAL = range(5)
@@ -68,12 +74,8 @@ _stray: list[LogRecord] = []
 _env_ids = itertools.count(1)
 
 
-def _text(b: bytes | None) -> str:
-    return "" if b is None else b.decode("utf-8", errors="replace")
-
-
 def _dispatch(env, instance_name, status, category, message):
-    record = LogRecord(int(status), _text(category), _text(message), _text(instance_name))
+    record = LogRecord(int(status), text_of(category), text_of(message), text_of(instance_name))
     _sinks.get(env, _stray).append(record)
 
 
@@ -106,105 +108,27 @@ def _callbacks(env: int) -> fmi2CallbackFunctions:
 # --------------------------------------------------------------------------
 
 
-class Instance:
-    """An ``FMU2Slave`` of an unpacked FMU plus the log of its messages.
+class Instance(FmuInstance):
+    """A :class:`powernet_fmu.FmuInstance` whose log messages are recorded.
 
     ``inst.fmu`` is the fmpy object (its calls raise ``FMICallException`` on
     fmi2Error/fmi2Fatal); ``inst.log`` the recorded :class:`LogRecord` list.
     """
 
-    def __init__(self, unzipdir, model_description, name: str, guid: str | None = None):
-        self.md = model_description
-        self.name = name
+    def __init__(self, unzipdir: str | Path, model_description: ModelDescription, name: str,
+                 guid: str | None = None) -> None:
         self.log: list[LogRecord] = []
         self.env = next(_env_ids)
         _sinks[self.env] = self.log
-        self.variables = {v.name: v for v in model_description.modelVariables}
-        self.fmu = FMU2Slave(
-            guid=model_description.guid if guid is None else guid,
-            modelIdentifier=model_description.coSimulation.modelIdentifier,
-            unzipDirectory=str(unzipdir),
-            instanceName=name,
-        )
+        super().__init__(unzipdir, model_description, name, guid=guid)
         self.callbacks = _callbacks(self.env)
-        self._freed = False
 
-    # -- life cycle ---------------------------------------------------------
-
-    def instantiate(self, logging_on: bool = False) -> "Instance":
-        self.fmu.instantiate(visible=False, callbacks=self.callbacks, loggingOn=logging_on)
-        return self
-
-    def initialize(self, start_values: dict | None = None, start_time: float = 0.0, stop_time=None):
-        """setupExperiment, set parameters (in Instantiated), enter and exit initialization."""
-        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
-        for name, value in (start_values or {}).items():
-            self.set(name, value)
-        self.fmu.enterInitializationMode()
-        self.fmu.exitInitializationMode()
-        return self
-
-    def free(self):
-        if self._freed:
-            return
-        self._freed = True
-        if self.fmu.component is not None:
-            self.fmu.freeInstance()  # also unloads the library (one reference)
-        else:
-            self.fmu.freeLibrary()
+    def free(self) -> None:
+        super().free()
         _sinks.pop(self.env, None)
 
-    # -- variables by name ----------------------------------------------------
-
-    def vr(self, name: str) -> int:
-        return self.variables[name].valueReference
-
-    def get(self, name: str):
-        v = self.variables[name]
-        if v.type == "Real":
-            return self.fmu.getReal([v.valueReference])[0]
-        if v.type in ("Integer", "Enumeration"):
-            return self.fmu.getInteger([v.valueReference])[0]
-        if v.type == "Boolean":
-            return bool(self.fmu.getBoolean([v.valueReference])[0])
-        if v.type == "String":
-            return _text(self.fmu.getString([v.valueReference])[0])
-        raise TypeError(v.type)
-
-    def get_many(self, names: Iterable[str]) -> tuple:
-        return tuple(self.get(n) for n in names)
-
-    def set(self, name: str, value):
-        v = self.variables[name]
-        if v.type == "Real":
-            self.fmu.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            self.fmu.setInteger([v.valueReference], [int(value)])
-        elif v.type == "Boolean":
-            self.fmu.setBoolean([v.valueReference], [bool(value)])
-        elif v.type == "String":
-            self.fmu.setString([v.valueReference], [str(value)])
-        else:
-            raise TypeError(v.type)
-
-    # -- stepping ---------------------------------------------------------------
-
-    def do_step(self, t: float, h: float) -> int:
-        """fmi2DoStep; returns the status (fmpy's doStep drops it), raises on error."""
-        return self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)
-
-    def run(self, t0: float, n_steps: int, h: float, names: Iterable[str]) -> list[tuple]:
-        """``n_steps`` steps of size ``h`` from ``t0``; the outputs after each step."""
-        names = list(names)
-        rows = []
-        for k in range(n_steps):
-            self.do_step(t0 + k * h, h)
-            rows.append(self.get_many(names))
-        return rows
-
-    # -- log ------------------------------------------------------------------
-
     def messages(self, status: int | None = None, category: str | None = None) -> list[str]:
+        """The recorded messages, of `status` and `category` if given."""
         return [
             r.message
             for r in self.log
@@ -212,7 +136,23 @@ class Instance:
         ]
 
     def log_text(self) -> str:
+        """The recorded log, one line per message."""
         return "\n".join(f"[{STATUS_NAMES[r.status]}|{r.category}|{r.instance}] {r.message}" for r in self.log)
+
+
+def failed_with(excinfo: pytest.ExceptionInfo, function: str) -> None:
+    """Checks that an fmpy call failed with fmi2Error in `function`."""
+    e = excinfo.value
+    assert isinstance(e, FMICallException)
+    assert e.status == FMI2_ERROR, str(e)
+    assert e.function == function, str(e)
+
+
+def last_error(inst: Instance) -> str:
+    """The last error `inst` logged (there must be one)."""
+    errors = inst.messages(status=FMI2_ERROR)
+    assert errors, f"no error was logged; log:\n{inst.log_text()}"
+    return errors[-1]
 
 
 # --------------------------------------------------------------------------
@@ -224,7 +164,7 @@ class Instance:
 def fmu_dir() -> Path:
     """Folder of the built FMUs: $FMU_DIR if set, else <repo>/target/fmu."""
     env = os.environ.get("FMU_DIR")
-    return Path(env).resolve() if env else REPO / "target" / "fmu"
+    return Path(env).resolve() if env else FMU_DIR
 
 
 @pytest.fixture(scope="session")
@@ -284,4 +224,4 @@ def stray_log() -> list[LogRecord]:
     _stray.clear()
 
 
-__all__ = ["FMICallException", "Instance", "LogRecord"]
+__all__ = ["FMICallException", "Instance", "LogRecord", "failed_with", "last_error"]

@@ -1,22 +1,18 @@
 """The controller FMUs (ConventionalEm, SeriesHevEm, ParallelHevEm,
 PowerSplitHevEm) driving the plant FMUs through a small fmpy master
-(examples/cosim.py), in the order with no one-step delay."""
+(powernet_fmu.run_system), in the order with no one-step delay."""
 
 import math
-import subprocess
 import pathlib
-import sys
+import subprocess
 
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import cosim  # noqa: E402
-import plant_baselines  # noqa: E402
-from conftest import Instance  # noqa: E402
-
-VEHICLES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+import powernet_fmu
+from conftest import Instance
+from powernet_fmu import MEASUREMENTS, SETPOINTS, VEHICLES, quiet_callbacks, release_binary
 
 
 def fmu(fmu_dir, name):
@@ -27,7 +23,7 @@ def fmu(fmu_dir, name):
 
 def system(fmu_dir, vehicle, strategy, **kw):
     fmu(fmu_dir, f"{vehicle}Em")
-    return cosim.run_system(vehicle, strategy, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(), **kw)
+    return powernet_fmu.run_system(vehicle, strategy, fmu_dir=fmu_dir, callbacks=quiet_callbacks(), **kw)
 
 
 @pytest.mark.parametrize("vehicle", VEHICLES)
@@ -63,7 +59,7 @@ def test_setpoints_depend_directly_on_the_inputs(fmu_dir, vehicle):
 @pytest.mark.parametrize("vehicle", ["Conventional", "SeriesHev", "ParallelHev"])
 def test_baseline_controller_reproduces_the_plant_baseline(fmu_dir, vehicle):
     r, _ = system(fmu_dir, vehicle, "baseline")
-    plain = plant_baselines.run(fmu(fmu_dir, f"{vehicle}Plant"), "NEDC", 1.0, callbacks=plant_baselines.quiet_callbacks())
+    plain = powernet_fmu.run_plant(fmu(fmu_dir, f"{vehicle}Plant"), "NEDC", 1.0, callbacks=quiet_callbacks())
     assert abs(r["SOE"] - 0.75) < 1e-6
     assert abs(r["m_fuel"] - plain["m_fuel"]) < 0.05, (r["m_fuel"], plain["m_fuel"])
     assert r["ledger.E_unmet"] < 1.0
@@ -130,9 +126,9 @@ def test_fmu_state_of_the_system_round_trip(fmu_dir, vehicle):
         return p, c
 
     def step(p, c, t):
-        for name in cosim.MEASUREMENTS:
+        for name in MEASUREMENTS:
             c.set(name, p.get(name))
-        for name in cosim.SETPOINTS:
+        for name in SETPOINTS:
             p.set(name, c.get(name))
         p.do_step(t, 1.0)
         c.do_step(t, 1.0)
@@ -163,11 +159,10 @@ _LAMBDA_STAR = {}
 
 
 def lambda_star(fmu_dir, vehicle, **controller_start):
-    """`cosim.lambda_star` on the NEDC, cached per vehicle and parameters."""
+    """`powernet_fmu.lambda_star` on the NEDC, cached per vehicle and parameters."""
     key = (vehicle, tuple(sorted(controller_start.items())))
     if key not in _LAMBDA_STAR:
-        star = cosim.lambda_star(vehicle, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(),
-                                 **controller_start)
+        star = powernet_fmu.lambda_star(vehicle, fmu_dir=fmu_dir, callbacks=quiet_callbacks(), **controller_start)
         if star["bracket"] is not None:
             lo, hi, r_lo, r_hi = star["bracket"]
             assert hi - lo <= 1e-6 * hi and r_lo["ledger.dE_s"] <= 0 <= r_hi["ledger.dE_s"]
@@ -218,14 +213,6 @@ def test_lambda_star_fuel_against_baseline_near_the_thesis(fmu_dir, vehicle, sta
     assert abs(relative - thesis) <= 5.0, (relative, thesis)
 
 
-def powernet_cli():
-    """The `powernet` binary of the release build (`cargo fmu` builds it)."""
-    path = pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "powernet"
-    if not path.is_file():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"], check=True)
-    return path
-
-
 @pytest.mark.parametrize("vehicle, cls", [("SeriesHev", "series_hev"), ("ParallelHev", "parallel_hev"),
                                           ("PowerSplitHev", "power_split_hev")])
 def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cls):
@@ -235,7 +222,8 @@ def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cl
     than 0.5 %."""
     out = tmp_path / "dp.csv"
     text = subprocess.run(
-        [str(powernet_cli()), "dp", "--class", cls, "--dp", "200", "--de", "2000", "--schedule-out", str(out)],
+        [str(release_binary("powernet")), "dp", "--class", cls, "--dp", "200", "--de", "2000",
+         "--schedule-out", str(out)],
         check=True, capture_output=True, text=True).stdout
     dp_fuel = float(text.strip().splitlines()[-1].split()[1])
     r, trace = system(fmu_dir, vehicle, "schedule", controller_start={"schedule_file": str(out)},

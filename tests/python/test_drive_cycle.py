@@ -18,7 +18,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
-from conftest import FMI2_ERROR, FMI2_FATAL, FMI2_OK, FMI2_WARNING, Instance
+from conftest import FMI2_ERROR, FMI2_FATAL, FMI2_OK, FMI2_WARNING, Instance, failed_with, last_error
 
 OUTPUTS = ["v", "a", "alpha", "gear", "distance"]
 KMH = 1 / 3.6
@@ -44,20 +44,6 @@ def row_at(result, t):
     i = int(np.argmin(np.abs(result["time"] - t)))
     assert result["time"][i] == pytest.approx(t, abs=1e-6), f"no output point at t = {t} s"
     return result[i]
-
-
-def error_of(excinfo, function):
-    """Checks that an fmpy call failed with fmi2Error in `function`."""
-    e = excinfo.value
-    assert isinstance(e, FMICallException)
-    assert e.status == FMI2_ERROR, str(e)
-    assert e.function == function, str(e)
-
-
-def last_error(inst):
-    errors = inst.messages(status=FMI2_ERROR)
-    assert errors, f"no error was logged; log:\n{inst.log_text()}"
-    return errors[-1]
 
 
 def nedc(new_instance, name=None, **kw):
@@ -242,7 +228,7 @@ def test_fmu_state_round_trip(nedc_state_at_500, new_instance, second_cycle):
     assert inst.get_many(OUTPUTS) == at_500
     with pytest.raises(FMICallException) as e:  # the FMU's time is 500 s again
         inst.do_step(NEDC_T_END, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     assert inst.run(500.0, 680, 1.0, OUTPUTS) == continued
 
     # into a second instance, initialized on its own (possibly for another cycle)
@@ -287,7 +273,7 @@ def test_deserialize_refuses_bad_bytes(nedc_state_at_500, kind):
     assert bad != data
     with pytest.raises(FMICallException) as e:
         inst.fmu.deSerializeFMUstate(bad)
-    error_of(e, "fmi2DeSerializeFMUstate")
+    failed_with(e, "fmi2DeSerializeFMUstate")
     message = last_error(inst)
     assert "fmi2DeSerializeFMUstate" in message and word in message, message
     # the instance is untouched and still works
@@ -307,7 +293,7 @@ def test_deserialize_refuses_every_prefix_and_every_byte_flip(nedc_state_at_500)
     for cut in range(len(data)):
         with pytest.raises(FMICallException) as e:
             inst.fmu.deSerializeFMUstate(data[:cut])
-        error_of(e, "fmi2DeSerializeFMUstate")
+        failed_with(e, "fmi2DeSerializeFMUstate")
         message = last_error(inst)
         assert "truncated" in message or "too short" in message, (cut, message)
     for i in range(len(data)):
@@ -315,10 +301,10 @@ def test_deserialize_refuses_every_prefix_and_every_byte_flip(nedc_state_at_500)
         bad[i] ^= 0xFF
         with pytest.raises(FMICallException) as e:
             inst.fmu.deSerializeFMUstate(bytes(bad))
-        error_of(e, "fmi2DeSerializeFMUstate")
+        failed_with(e, "fmi2DeSerializeFMUstate")
     with pytest.raises(FMICallException) as e:
         inst.fmu.deSerializeFMUstate(data + b"\0")
-    error_of(e, "fmi2DeSerializeFMUstate")
+    failed_with(e, "fmi2DeSerializeFMUstate")
     assert "trailing" in last_error(inst)
     assert inst.messages(status=FMI2_FATAL) == []
     assert inst.get_many(OUTPUTS) == at_500
@@ -331,7 +317,7 @@ def test_set_null_fmu_state_is_an_error(new_instance):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.fmu.setFMUstate(fmi2FMUstate())
-    error_of(e, "fmi2SetFMUstate")
+    failed_with(e, "fmi2SetFMUstate")
     assert "fmi2SetFMUstate" in last_error(inst)
     assert inst.do_step(0.0, 1.0) == FMI2_OK
 
@@ -345,7 +331,7 @@ def test_do_step_before_initialization(new_instance):
     inst = new_instance()
     with pytest.raises(FMICallException) as e:
         inst.fmu.doStep(0.0, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     message = last_error(inst)
     assert "fmi2DoStep" in message and "Instantiated" in message, message
 
@@ -353,7 +339,7 @@ def test_do_step_before_initialization(new_instance):
     inst.fmu.enterInitializationMode()
     with pytest.raises(FMICallException) as e:
         inst.fmu.doStep(0.0, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     message = last_error(inst)
     assert "fmi2DoStep" in message and "InitializationMode" in message, message
 
@@ -367,7 +353,7 @@ def test_get_before_initialization(new_instance):
     inst = new_instance()
     with pytest.raises(FMICallException) as e:
         inst.get("v")
-    error_of(e, "fmi2GetReal")
+    failed_with(e, "fmi2GetReal")
     message = last_error(inst)
     assert "fmi2GetReal" in message and "Instantiated" in message, message
     inst.initialize()
@@ -378,7 +364,7 @@ def test_exit_initialization_twice(new_instance):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.fmu.exitInitializationMode()
-    error_of(e, "fmi2ExitInitializationMode")
+    failed_with(e, "fmi2ExitInitializationMode")
     message = last_error(inst)
     assert "fmi2ExitInitializationMode" in message and "StepComplete" in message, message
     assert inst.do_step(0.0, 1.0) == FMI2_OK
@@ -396,7 +382,7 @@ def test_initialization_calls_after_initialization(new_instance, call, function)
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         call(inst.fmu)
-    error_of(e, function)
+    failed_with(e, function)
     message = last_error(inst)
     assert function in message and "StepComplete" in message, message
     assert inst.do_step(0.0, 1.0) == FMI2_OK
@@ -408,7 +394,7 @@ def test_set_output_after_initialization(new_instance):
     v = inst.get("v")
     with pytest.raises(FMICallException) as e:
         inst.set("v", 99.0)
-    error_of(e, "fmi2SetReal")
+    failed_with(e, "fmi2SetReal")
     message = last_error(inst)
     assert "fmi2SetReal" in message and "`v`" in message and "StepComplete" in message, message
     assert inst.get("v") == v
@@ -419,7 +405,7 @@ def test_set_fixed_parameter_after_initialization(new_instance):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.set("cycle", 2)
-    error_of(e, "fmi2SetInteger")
+    failed_with(e, "fmi2SetInteger")
     message = last_error(inst)
     assert "fmi2SetInteger" in message and "`cycle`" in message and "StepComplete" in message, message
     assert inst.get("cycle") == 1
@@ -433,7 +419,7 @@ def test_do_step_with_bad_step_size(new_instance, h):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.do_step(0.0, h)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     message = last_error(inst)
     assert "fmi2DoStep" in message and "communicationStepSize" in message, message
     assert inst.do_step(0.0, 1.0) == FMI2_OK
@@ -444,7 +430,7 @@ def test_do_step_at_wrong_time(new_instance):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.do_step(5.0, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     assert "currentCommunicationPoint" in last_error(inst)
     assert inst.do_step(0.0, 1.0) == FMI2_OK
 
@@ -455,7 +441,7 @@ def test_step_past_stop_time_is_refused(new_instance):
     assert {inst.do_step(float(k), 1.0) for k in range(100)} == {FMI2_OK}
     with pytest.raises(FMICallException) as e:
         inst.do_step(100.0, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     message = last_error(inst)
     assert "fmi2DoStep" in message and "stopTime" in message, message
     assert inst.fmu.getRealStatus(FMI2_LAST_SUCCESSFUL_TIME) == 100.0
@@ -469,7 +455,7 @@ def test_calls_after_terminate(new_instance):
     assert inst.get("t_end") == NEDC_T_END  # values can still be read
     with pytest.raises(FMICallException) as e:
         inst.do_step(10.0, 1.0)
-    error_of(e, "fmi2DoStep")
+    failed_with(e, "fmi2DoStep")
     message = last_error(inst)
     assert "fmi2DoStep" in message and "Terminated" in message, message
 
@@ -488,7 +474,7 @@ def test_unsupported_functions(new_instance, function, call):
     vr = {name: inst.vr(name) for name in OUTPUTS}
     with pytest.raises(FMICallException) as e:
         call(inst.fmu, vr)
-    error_of(e, function)
+    failed_with(e, function)
     message = last_error(inst)
     assert function in message, message
     if function != "fmi2CancelStep":  # cancelStep is only legal while a step is in progress
@@ -563,7 +549,7 @@ def test_bad_csv_fails_initialization(new_instance, tmp_path, kind):
     inst = load_csv_cycle(new_instance, path)
     with pytest.raises(FMICallException) as e:
         inst.fmu.exitInitializationMode()
-    error_of(e, "fmi2ExitInitializationMode")
+    failed_with(e, "fmi2ExitInitializationMode")
     message = last_error(inst)
     assert f"{path}:{line}: " in message, message
     assert word in message, message
@@ -577,7 +563,7 @@ def test_missing_csv_fails_initialization(new_instance, tmp_path, file_name):
     inst = load_csv_cycle(new_instance, path)
     with pytest.raises(FMICallException) as e:
         inst.fmu.exitInitializationMode()
-    error_of(e, "fmi2ExitInitializationMode")
+    failed_with(e, "fmi2ExitInitializationMode")
     message = last_error(inst)
     assert str(path) in message, message
 
@@ -589,7 +575,7 @@ def test_empty_cycle_file_fails_initialization(new_instance):
     inst.fmu.enterInitializationMode()
     with pytest.raises(FMICallException) as e:
         inst.fmu.exitInitializationMode()
-    error_of(e, "fmi2ExitInitializationMode")
+    failed_with(e, "fmi2ExitInitializationMode")
     assert "cycle_file" in last_error(inst)
 
 
@@ -693,7 +679,7 @@ def test_unknown_log_category_is_an_error(new_instance):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
         inst.fmu.setDebugLogging(True, ["logNoSuchCategory"])
-    error_of(e, "fmi2SetDebugLogging")
+    failed_with(e, "fmi2SetDebugLogging")
     message = last_error(inst)
     assert "fmi2SetDebugLogging" in message and "logNoSuchCategory" in message, message
     # logging unchanged, instance usable

@@ -18,19 +18,15 @@ fmi2ExitInitializationMode, naming the parameters.
 """
 
 import math
-import pathlib
-import sys
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import cosim  # noqa: E402
-import plant_baselines  # noqa: E402
-from conftest import Instance  # noqa: E402
+from conftest import Instance
+from powernet_fmu import VEHICLES, quiet_callbacks, run_system
 
-CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+#: The built-in cycles (items of the plants' ``cycle``) the cases drive.
 CYCLES = ["NEDC", "UDDS", "HWFET", "mountain_trip"]
 RUNS = 100
 
@@ -64,7 +60,7 @@ def defaults(path):
 
 
 def random_case(rng, fmu_dir):
-    cls = CLASSES[rng.integers(len(CLASSES))]
+    cls = VEHICLES[rng.integers(len(VEHICLES))]
     d = defaults(fmu_dir / f"{cls}Plant.fmu")
     p = {}
     for name, kind, lo, hi in ENVELOPE:
@@ -86,10 +82,10 @@ def run(cls, p, soe_0, strategy, lam, cycle, fmu_dir):
     ctl = dict(p)
     if strategy == "ecms":
         ctl["lambda"] = lam
-    return cosim.run_system(
+    return run_system(
         cls, strategy, cycle, 1.0, fmu_dir=fmu_dir, plant_start={**p, "SOE_0": soe_0},
         controller_start=ctl, soe_ref=soe_0, record=["SOE", "ledger.E_unmet", "clamp_count"],
-        callbacks=plant_baselines.quiet_callbacks())
+        callbacks=quiet_callbacks())
 
 
 @pytest.mark.parametrize("seed", range(RUNS))
@@ -116,7 +112,7 @@ def test_closed_loop_invariants_through_the_fmus(seed, fmu_dir):
 
 
 @pytest.mark.parametrize("kind", ["Plant", "Em"])
-@pytest.mark.parametrize("cls", CLASSES)
+@pytest.mark.parametrize("cls", VEHICLES)
 def test_a_beta_beyond_the_monotone_limit_is_refused_by_name(fmu_dir, cls, kind):
     path = fmu_dir / f"{cls}{kind}.fmu"
     d = defaults(path)

@@ -3,17 +3,15 @@ documentation/index.html) states is the one the FMU gives today."""
 
 import pathlib
 import re
-import sys
 import zipfile
 
 import pytest
 from fmpy import read_model_description
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import plant_baselines  # noqa: E402
+from powernet_fmu import PLANTS, quiet_callbacks, run_plant
 
 
-@pytest.mark.parametrize("ident", plant_baselines.PLANTS)
+@pytest.mark.parametrize("ident", PLANTS)
 def test_stated_baseline_fuel_is_what_the_fmu_gives(fmu_dir, ident):
     path = pathlib.Path(fmu_dir) / f"{ident}.fmu"
     assert path.is_file(), f"{path} does not exist: build the FMUs with `cargo fmu`"
@@ -21,7 +19,7 @@ def test_stated_baseline_fuel_is_what_the_fmu_gives(fmu_dir, ident):
     m = re.search(r"uses (\d+\.\d) g of fuel on the NEDC at a 1 s step", md.description)
     assert m, f"{ident}: the description states no NEDC baseline fuel"
     stated = float(m.group(1))
-    r = plant_baselines.run(path, "NEDC", 1.0, callbacks=plant_baselines.quiet_callbacks())
+    r = run_plant(path, "NEDC", 1.0, callbacks=quiet_callbacks())
     assert abs(r["m_fuel"] - stated) < 0.05, f"{ident}: states {stated} g, gives {r['m_fuel']:.2f} g"
     with zipfile.ZipFile(path) as z:
         html = z.read("documentation/index.html").decode()

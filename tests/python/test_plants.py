@@ -4,17 +4,16 @@
 
 A plant is driven step by step like a controller would drive it: at each
 communication point the measurements are read, the baseline setpoints of
-``examples/plant_baselines.py`` (engine on, zero battery power, computed from
-the plant's own outputs) are set, and the plant steps. The instances are
-``conftest.Instance`` objects, so every message the FMU logs is recorded per
-instance (see ``conftest.py`` on fmpy's single logger proxy).
+``powernet_fmu.baseline_setpoints`` (engine on, zero battery power, computed
+from the plant's own outputs) are set, and the plant steps. The instances
+are ``conftest.Instance`` objects, so every message the FMU logs is recorded
+per instance (see ``conftest.py`` on fmpy's single logger proxy).
 """
 
 from __future__ import annotations
 
 import math
 import re
-import sys
 import zipfile
 from html.parser import HTMLParser
 from pathlib import Path
@@ -24,10 +23,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import FMI2_ERROR, FMI2_OK, FMI2_WARNING, REPO, FMICallException, Instance
-
-sys.path.insert(0, str(REPO / "examples"))
-from plant_baselines import CYCLES, PLANTS, baseline_setpoints, quiet_callbacks, run  # noqa: E402
+from conftest import FMI2_ERROR, FMI2_OK, FMI2_WARNING, REPO, FMICallException, Instance, failed_with, last_error
+from powernet_fmu import CYCLES, PLANTS, apply_setpoints, baseline_setpoints, quiet_callbacks, run_plant
 
 HEVS = ["SeriesHevPlant", "ParallelHevPlant", "PowerSplitHevPlant"]
 #: plants that meet the whole NEDC demand with the baseline policy
@@ -40,7 +37,6 @@ NEDC_M = 11013.19
 H_F = 44_500.0  # J/g
 KIND_EXTERNAL = 7
 MEASUREMENTS = ["v", "a", "alpha", "P_d", "w_d", "gear", "P_L", "SOE", "distance"]
-SETPOINTS = ["engine_on", "P_em1", "P_em2"]
 
 
 # ---------------------------------------------------------------------------
@@ -49,25 +45,17 @@ SETPOINTS = ["engine_on", "P_em1", "P_em2"]
 
 
 class PlantInstance(Instance):
-    """A plant FMU instance with a recorded log, usable by the policies of
-    ``plant_baselines`` (which read ``ident`` and call ``get``)."""
+    """A plant FMU instance with a recorded log and the status of each step."""
 
     def __init__(self, unzipdir, md, name):
         super().__init__(unzipdir, md, name)
-        self.ident = md.coSimulation.modelIdentifier
         self.statuses: list[int] = []
 
     def real_outputs(self) -> dict[str, float]:
         return {n: self.get(n) for n, v in self.variables.items() if v.causality == "output" and v.type == "Real"}
 
-    def apply(self, setpoints):
-        on, p1, p2 = setpoints
-        self.set("engine_on", on)
-        self.set("P_em1", p1)
-        self.set("P_em2", p2)
-
-    def step(self, t, h):
-        status = self.do_step(t, h)
+    def do_step(self, t: float, h: float) -> int:
+        status = super().do_step(t, h)
         self.statuses.append(status)
         return status
 
@@ -90,8 +78,8 @@ def run_policy(p: PlantInstance, t_end: float, h: float, policy=baseline_setpoin
     steps = grid(t_end, h)
     rows = []
     for t, dt in steps:
-        p.apply(policy(p, state))
-        p.step(t, dt)
+        apply_setpoints(p, policy(p, state))
+        p.do_step(t, dt)
         rows.append(p.get_many(record))
     return steps, rows
 
@@ -156,9 +144,7 @@ def new_plant(unpacked):
 
 
 def baseline(new_plant, ident, cycle="NEDC", h=1.0, record=(), start_values=None):
-    sv = {"cycle": CYCLES[cycle]}
-    sv.update(start_values or {})
-    p = new_plant(ident, sv)
+    p = new_plant(ident, {"cycle": CYCLES[cycle], **(start_values or {})})
     steps, rows = run_policy(p, T_END[cycle], h, record=record)
     return p, steps, rows
 
@@ -213,8 +199,8 @@ def test_nedc_baseline(new_plant, fmu_dir, ident):
     assert r["ledger.E_fuel"] == pytest.approx(H_F * r["m_fuel"], rel=1e-12)
     assert all(f >= 0.0 for f in fuel_rate)
 
-    # the example driver gives the same run
-    ex = run(plant_path(fmu_dir, ident), "NEDC", 1.0, callbacks=quiet_callbacks())
+    # run_plant gives the same run
+    ex = run_plant(plant_path(fmu_dir, ident), "NEDC", 1.0, callbacks=quiet_callbacks())
     assert ex["m_fuel"] == pytest.approx(r["m_fuel"], rel=1e-12)
     assert ex["ledger.E_unmet"] == pytest.approx(r["ledger.E_unmet"], rel=1e-12, abs=1e-9)
 
@@ -287,8 +273,8 @@ def test_external_mode_equals_builtin_cycle(new_plant, new_instance, ident):
             if feed is not None:
                 feed(t, dt)
             measured.append(p.get_many(seen))
-            p.apply(baseline_setpoints(p, state))
-            p.step(t, dt)
+            apply_setpoints(p, baseline_setpoints(p, state))
+            p.do_step(t, dt)
             if feed is not None:
                 dc.do_step(t, dt)
         no_errors(p)
@@ -342,13 +328,13 @@ def test_measurements_do_not_depend_on_setpoints(new_plant, ident):
         if t in (0.0, 15.0, 23.0, 50.0, 200.0, 800.0, 1100.0):
             before = p.get_many(MEASUREMENTS)
             for on, p1, p2, pl in WILD:
-                p.apply((on, p1, p2))
+                apply_setpoints(p, (on, p1, p2))
                 p.set("P_L_set", pl)
                 after = p.get_many(MEASUREMENTS)
                 assert after == before, (t, dict(zip(MEASUREMENTS, before)), dict(zip(MEASUREMENTS, after)))
             checked += 1
-        p.apply(baseline_setpoints(p, state))
-        p.step(t, dt)
+        apply_setpoints(p, baseline_setpoints(p, state))
+        p.do_step(t, dt)
     assert checked == 7
     no_errors(p)
 
@@ -424,19 +410,6 @@ def test_empty_battery_with_engine_off(new_plant, ident):
 # ---------------------------------------------------------------------------
 
 
-def failed_with_error(excinfo, function):
-    e = excinfo.value
-    assert isinstance(e, FMICallException)
-    assert e.status == FMI2_ERROR, str(e)
-    assert e.function == function, str(e)
-
-
-def last_error(p):
-    errors = p.messages(status=FMI2_ERROR)
-    assert errors, f"no error was logged; log:\n{p.log_text()}"
-    return errors[-1]
-
-
 @pytest.mark.parametrize("ident", PLANTS)
 @pytest.mark.parametrize("name,value", [("m", -1.0), ("eta_plus", 1.5)])
 def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, value):
@@ -445,7 +418,7 @@ def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, v
     default = float(p.variables[name].start)
     with pytest.raises(FMICallException) as excinfo:
         p.set(name, value)
-    failed_with_error(excinfo, "fmi2SetReal")
+    failed_with(excinfo, "fmi2SetReal")
     message = last_error(p)
     assert re.search(rf"`{re.escape(name)}`|\b{re.escape(name)}\b\s*[=(:]", message), message
     # the refused value was not taken: the instance initializes with the default
@@ -468,7 +441,7 @@ def test_inconsistent_parameters_fail_initialization(new_plant, ident, start_val
     p = new_plant(ident, initialize=False)
     with pytest.raises(FMICallException) as excinfo:
         p.initialize({"cycle": CYCLES["NEDC"], **start_values})
-    failed_with_error(excinfo, "fmi2ExitInitializationMode")
+    failed_with(excinfo, "fmi2ExitInitializationMode")
     message = last_error(p)
     assert re.search(pattern, message, re.IGNORECASE), message
 
@@ -484,8 +457,8 @@ def test_fmu_state_round_trip(new_plant):
     names = sorted(n for n, v in first.variables.items() if v.causality == "output")
     state: dict = {}
     for t, dt in grid(600.0, 1.0):
-        first.apply(baseline_setpoints(first, state))
-        first.step(t, dt)
+        apply_setpoints(first, baseline_setpoints(first, state))
+        first.do_step(t, dt)
     at_600 = first.get_many(names)
     fmu_state = first.fmu.getFMUstate()
     serialized = first.fmu.serializeFMUstate(fmu_state)
@@ -495,8 +468,8 @@ def test_fmu_state_round_trip(new_plant):
         state: dict = {}
         rows = []
         for k in range(580):
-            p.apply(baseline_setpoints(p, state))
-            p.step(600.0 + k, 1.0)
+            apply_setpoints(p, baseline_setpoints(p, state))
+            p.do_step(600.0 + k, 1.0)
             rows.append(p.get_many(names))
         return rows
 

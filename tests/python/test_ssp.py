@@ -1,29 +1,24 @@
 """The packaged systems (target/fmu/<Class>.ssp): fmpy's simulate_ssp runs
-them, and the Rust master (fmu-master) gives the fuel of the fmpy master of
-examples/cosim.py."""
+them, and the Rust master (fmu-master) gives the fuel of the fmpy master
+powernet_fmu.run_system."""
 
 import pathlib
-import sys
 
 import pytest
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import cosim  # noqa: E402
-import plant_baselines  # noqa: E402
-from master_agreement import host_final, rust_master_final  # noqa: E402
-
-CLASSES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+from powernet_fmu import VEHICLES, quiet_callbacks, run_system
+from powernet_fmu.ssp import host_final, rust_master_final
 
 
-@pytest.mark.parametrize("vehicle", CLASSES)
+@pytest.mark.parametrize("vehicle", VEHICLES)
 def test_the_ssp_is_valid_and_the_rust_master_agrees_with_fmpy(fmu_dir, vehicle):
     ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
     ssd = read_ssd(str(ssp))  # validates against the SSP 1.0 schema
     assert {c.name for c in ssd.system.elements} == {"plant", "controller"}
     last = rust_master_final(ssp, ("plant.m_fuel", "plant.SOE"))
-    py, _ = cosim.run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks())
+    py, _ = run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir, callbacks=quiet_callbacks())
     assert abs(last["plant.m_fuel"] - py["m_fuel"]) <= 1e-3 * py["m_fuel"], (last, py["m_fuel"])
     assert abs(last["plant.SOE"] - py["SOE"]) < 1e-9
 
@@ -35,12 +30,12 @@ def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
     ssp = pathlib.Path(fmu_dir) / "PowerSplitHev.ssp"
     r = simulate_ssp(str(ssp), stop_time=1180.0, step_size=1.0)
     delayed = r["plant.m_fuel"][-1]
-    py, _ = cosim.run_system("PowerSplitHev", "ecms_pi", fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks())
+    py, _ = run_system("PowerSplitHev", "ecms_pi", fmu_dir=fmu_dir, callbacks=quiet_callbacks())
     diff = delayed / py["m_fuel"] - 1.0
     assert 0.0 < abs(diff) < 0.05, (delayed, py["m_fuel"])
 
 
-@pytest.mark.parametrize("vehicle", CLASSES)
+@pytest.mark.parametrize("vehicle", VEHICLES)
 def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
     """fmpy's simulate_ssp, libcosim and ecos (each in a child process, so
     that a host that aborts fails this test only) run the packaged system to
