@@ -9,7 +9,7 @@ import time
 
 from fmpy import read_model_description, simulate_fmu
 
-from powernet_fmu import FMU_DIR
+from powernet_fmu import FMU_DIR, builtin_cycles, drive_cycle
 
 
 def main():
@@ -19,23 +19,17 @@ def main():
     args = p.parse_args()
 
     md = read_model_description(str(args.fmu))
-    kinds = next(t for t in md.typeDefinitions if t.name == "CycleKind")
     print(f"DriveCycle FMU {md.guid}, communication step {args.step} s\n")
     print(f"{'cycle':<10} {'duration [s]':>12} {'distance [km]':>14} {'mean [km/h]':>12} {'max [km/h]':>11} {'wall [ms]':>10}")
-    for item in kinds.items:
-        if item.name == "file":
-            continue
-        value = int(item.value)
+    for name, value in builtin_cycles(md).items():
         # The cycle's end time is a calculated parameter: ask the FMU first.
-        first = simulate_fmu(str(args.fmu), start_values={"cycle": value}, stop_time=args.step,
-                             step_size=args.step, output_interval=args.step, output=["t_end"])
-        t_end = float(first["t_end"][-1])
+        t_end = drive_cycle(args.fmu, name).t_end
         t0 = time.perf_counter()
         r = simulate_fmu(str(args.fmu), start_values={"cycle": value}, stop_time=t_end,
                          step_size=args.step, output_interval=args.step, output=["v", "distance"])
         wall = (time.perf_counter() - t0) * 1e3
         d = r["distance"][-1]
-        print(f"{item.name:<10} {t_end:>12.0f} {d / 1e3:>14.3f} {d / t_end * 3.6:>12.2f} {r['v'].max() * 3.6:>11.1f} {wall:>10.1f}")
+        print(f"{name:<10} {t_end:>12.0f} {d / 1e3:>14.3f} {d / t_end * 3.6:>12.2f} {r['v'].max() * 3.6:>11.1f} {wall:>10.1f}")
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ import sys
 from fmpy.ssp.simulation import simulate_ssp
 
 from powernet_fmu import FMU_DIR, ROOT, quiet_callbacks, run_system
-from powernet_fmu.ssp import host_final, rust_master_final
+from powernet_fmu.ssp import host_final, rust_master_final, stop_time
 
 NAMES = {
     "Conventional": "Conventional",
@@ -31,15 +31,16 @@ NAMES = {
 def main():
     """Prints the table after the runs (simulate_ssp passes no logger to the
     FMUs: their warnings come out on the way)."""
+    stop = stop_time()
     rows = ["| class | fmu-master | fmpy master (examples/cosim.py) | fmpy `simulate_ssp` "
             "| libcosim | ecos | spread of the three |", "|---|---|---|---|---|---|---|"]
     for vehicle, name in NAMES.items():
         ssp = FMU_DIR / f"{vehicle}.ssp"
         rust = rust_master_final(ssp)["plant.m_fuel"]
         py, _ = run_system(vehicle, "ecms_pi", callbacks=quiet_callbacks())
-        delayed = simulate_ssp(str(ssp), stop_time=1180.0, step_size=1.0)["plant.m_fuel"][-1]
-        lc = host_final("libcosim", ssp)["m_fuel"]
-        ec = host_final("ecos", ssp)["m_fuel"]
+        delayed = simulate_ssp(str(ssp), stop_time=stop, step_size=1.0)["plant.m_fuel"][-1]
+        lc = host_final("libcosim", ssp, stop)["m_fuel"]
+        ec = host_final("ecos", ssp, stop)["m_fuel"]
         jacobi = [delayed, lc, ec]
         spread = 100.0 * (max(jacobi) / min(jacobi) - 1.0)
         rows.append(f"| {name} | {rust:.3f} | {py['m_fuel']:.3f} | {delayed:.3f} | {lc:.3f} "
@@ -69,6 +70,7 @@ def hosts():
     """The README's table of tested hosts: each host with its version and the
     NEDC fuel it gives for every class' system."""
     from importlib.metadata import version
+    stop = stop_time()
     rows = {name: {} for name in ["fmu-master", "fmpy FMU2Slave", "fmi crate", "fmpy simulate_ssp",
                                   "libcosim", "ecos"]}
     fmi = fmi_crate_fuels()
@@ -79,9 +81,9 @@ def hosts():
         rows["fmpy FMU2Slave"][vehicle] = py["m_fuel"]
         rows["fmi crate"][vehicle] = fmi[vehicle]
         rows["fmpy simulate_ssp"][vehicle] = simulate_ssp(
-            str(ssp), stop_time=1180.0, step_size=1.0)["plant.m_fuel"][-1]
-        rows["libcosim"][vehicle] = host_final("libcosim", ssp)["m_fuel"]
-        rows["ecos"][vehicle] = host_final("ecos", ssp)["m_fuel"]
+            str(ssp), stop_time=stop, step_size=1.0)["plant.m_fuel"][-1]
+        rows["libcosim"][vehicle] = host_final("libcosim", ssp, stop)["m_fuel"]
+        rows["ecos"][vehicle] = host_final("ecos", ssp, stop)["m_fuel"]
     about = {
         "fmu-master": (cargo_lock_version("fmu-master"), "the SSP, no delay"),
         "fmpy FMU2Slave": (version("FMPy"), "examples/cosim.py, no delay"),

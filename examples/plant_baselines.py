@@ -23,22 +23,25 @@ The policy is `powernet_fmu.baseline_setpoints`, the run `powernet_fmu.run_plant
 import argparse
 import pathlib
 
-from powernet_fmu import CYCLES, FMU_DIR, PLANTS, quiet_callbacks, run_plant
+from powernet_fmu import FMU_DIR, PLANTS, builtin_cycles, check_choice, quiet_callbacks, run_plant
 
 THESIS_BASELINE_G = {"SeriesHevPlant": 582.0, "ParallelHevPlant": 577.0}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cycle", default="NEDC", choices=list(CYCLES))
+    ap.add_argument("--cycle", default="NEDC", help="a built-in item of the plants' cycle enumeration (default NEDC)")
     ap.add_argument("--step", type=float, default=1.0, help="communication step [s]")
     ap.add_argument("--fmu-dir", default=FMU_DIR)
     args = ap.parse_args()
+    paths = [pathlib.Path(args.fmu_dir) / f"{ident}.fmu" for ident in PLANTS]
+    for path in paths:
+        check_choice(ap, "--cycle", args.cycle, builtin_cycles(path))
     print(f"Baseline (engine on, no battery power) on the {args.cycle}, communication step {args.step} s\n")
     print(f"{'plant':<20} {'fuel [g]':>9} {'thesis [g]':>10} {'SOE end':>8} {'unmet [kJ]':>10} {'brake [kJ]':>10} "
           f"{'ledger residual':>15} {'clamps':>7} {'us/step':>8}")
-    for ident in PLANTS:
-        r = run_plant(pathlib.Path(args.fmu_dir) / f"{ident}.fmu", args.cycle, args.step, callbacks=quiet_callbacks())
+    for ident, path in zip(PLANTS, paths):
+        r = run_plant(path, args.cycle, args.step, callbacks=quiet_callbacks())
         thesis = THESIS_BASELINE_G.get(ident) if args.cycle == "NEDC" else None
         print(f"{ident:<20} {r['m_fuel']:>9.1f} {thesis if thesis else '-':>10} {r['SOE'] * 100:>7.2f}% "
               f"{r['ledger.E_unmet'] / 1e3:>10.1f} {r['ledger.E_brake'] / 1e3:>10.1f} {r['ledger.residual']:>15.1e} "

@@ -27,7 +27,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from powernet_fmu import ROOT, lambda_star, quiet_callbacks, release_binary, run_system, write_csv  # noqa: E402
+from powernet_fmu import (  # noqa: E402
+    FMU_DIR, ROOT, drive_cycle, lambda_star, quiet_callbacks, release_binary, run_system, write_csv,
+)
 
 OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
@@ -206,9 +208,6 @@ def phev_table_4_4(dp_w):
         print(f"{label:<10} {fc:>9.1f} {th[0]:>7} {fc / dc:>7.1f} {th[1]:>7} {fe:>10.1f} {th[2]:>7} {fe / de:>7.1f} {th[3]:>7}")
 
 
-NEDC_KM = 11.01319
-
-
 def qp_cli(*args):
     """`powernet qp …`: rows (N_p or "cycle", fuel [g], SOE end)."""
     text = subprocess.run([str(release_binary("powernet")), "qp", *args], check=True, capture_output=True,
@@ -240,6 +239,7 @@ def conv_study(horizons):
                         controller_start={**pdm_plant, "pdm_extra_load": 250.0}, callbacks=quiet_callbacks())
     rows.append(("PDM on-line (ECMS, PI)", pdm["m_fuel"], 60.42, pdm["SOE"],
                  f"corrected {pdm['m_fuel_corrected']:.1f} g"))
+    km = drive_cycle(FMU_DIR / "DriveCycle.fmu", "NEDC").distance / 1e3
     print("\nTable 6.2: conventional vehicle on the NEDC (thesis in g/km; saving against BL, PDM against BL + 250 W)")
     print(f"{'strategy':<30} {'ours [g]':>9} {'[g/km]':>7} {'thesis':>7} {'saving':>7} {'thesis':>7} {'SOE end':>8}  note")
     out = []
@@ -247,8 +247,8 @@ def conv_study(horizons):
         ref, tref = (bl250["m_fuel"], 61.09) if "250" in label or "PDM" in label else (bl["m_fuel"], 59.61)
         saving = 100 * (1 - fuel / ref)
         tsaving = 100 * (1 - thesis / tref)
-        print(f"{label:<30} {fuel:>9.1f} {fuel / NEDC_KM:>7.2f} {thesis:>7.2f} {saving:>6.2f}% {tsaving:>6.1f}% {100 * soe:>7.2f}%  {note}")
-        out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / NEDC_KM, 3),
+        print(f"{label:<30} {fuel:>9.1f} {fuel / km:>7.2f} {thesis:>7.2f} {saving:>6.2f}% {tsaving:>6.1f}% {100 * soe:>7.2f}%  {note}")
+        out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / km, 3),
                     "thesis_g_per_km": thesis, "saving_pct": round(saving, 3), "thesis_saving_pct": round(tsaving, 2),
                     "soe_end": round(soe, 5), "note": note})
     write_csv(OUT / "table_6.2.csv", out)

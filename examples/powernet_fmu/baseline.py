@@ -12,7 +12,8 @@ from typing import Any
 from fmpy.fmi2 import fmi2CallbackFunctions
 
 from .instance import FmuInstance, Value
-from .master import CYCLES, T_END, VEHICLES
+from .master import VEHICLES
+from .model import drive_cycle
 
 #: The plant FMUs, one per vehicle class.
 PLANTS = tuple(f"{vehicle}Plant" for vehicle in VEHICLES)
@@ -57,10 +58,12 @@ def apply_setpoints(p: FmuInstance, setpoints: Sequence[Value]) -> None:
 def run_plant(path: str | Path, cycle: str = "NEDC", h: float = 1.0, policy: Policy = baseline_setpoints,
               start_values: Mapping[str, Value] | None = None,
               callbacks: fmi2CallbackFunctions | None = None) -> dict[str, Any]:
-    """Runs the plant FMU at `path` over the whole built-in `cycle` with the
-    setpoints of `policy`; returns a dict of results."""
-    p = FmuInstance.open(path, {"cycle": CYCLES[cycle], **(start_values or {})}, name="plant", callbacks=callbacks)
-    n = int(round(T_END[cycle] / h))
+    """Runs the plant FMU at `path` over the whole built-in `cycle` (its end
+    from the DriveCycle.fmu beside it) with the setpoints of `policy`;
+    returns a dict of results."""
+    path = Path(path)
+    p = FmuInstance.open(path, {"cycle": cycle, **(start_values or {})}, name="plant", callbacks=callbacks)
+    n = int(round(drive_cycle(path.parent / "DriveCycle.fmu", cycle).t_end / h))
     state: dict = {}
     t0 = time.perf_counter()
     for _ in range(n):

@@ -33,6 +33,22 @@ def text_of(b: bytes | None) -> str:
     return "" if b is None else b.decode("utf-8", errors="replace")
 
 
+def enumeration(variable: ScalarVariable) -> dict[str, int]:
+    """{item name: value} of the declared type of an Enumeration variable."""
+    return {item.name: int(item.value) for item in variable.declaredType.items}
+
+
+def enumeration_value(variable: ScalarVariable, value: Value) -> int:
+    """The integer of an Enumeration `variable`'s `value`: an item name of its
+    declared type, or the integer itself."""
+    if not isinstance(value, str):
+        return int(value)
+    items = enumeration(variable)
+    if value not in items:
+        raise KeyError(f"{variable.name}: {value!r} is no item of {variable.declaredType.name} ({', '.join(items)})")
+    return items[value]
+
+
 class FmuInstance:
     """An ``FMU2Slave`` of an unpacked FMU with its variables by name.
 
@@ -78,8 +94,9 @@ class FmuInstance:
 
     def initialize(self, start_values: Mapping[str, Value] | None = None, start_time: float = 0.0,
                    stop_time: float | None = None) -> FmuInstance:
-        """fmi2SetupExperiment, the start values set by name,
-        fmi2EnterInitializationMode and fmi2ExitInitializationMode."""
+        """fmi2SetupExperiment, the start values set by name (an Enumeration's
+        by item name or integer), fmi2EnterInitializationMode and
+        fmi2ExitInitializationMode."""
         self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
         for name, value in (start_values or {}).items():
             self.set(name, value)
@@ -127,12 +144,15 @@ class FmuInstance:
         return tuple(self.get(n) for n in names)
 
     def set(self, name: str, value: Value) -> None:
-        """Sets the variable `name` (an Enumeration by its integer)."""
+        """Sets the variable `name`; an Enumeration takes an item name of its
+        declared type or the integer."""
         v = self.variables[name]
         if v.type == "Real":
             self.fmu.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
+        elif v.type == "Integer":
             self.fmu.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Enumeration":
+            self.fmu.setInteger([v.valueReference], [enumeration_value(v, value)])
         elif v.type == "Boolean":
             self.fmu.setBoolean([v.valueReference], [bool(value)])
         elif v.type == "String":

@@ -15,6 +15,7 @@ from typing import Any
 from fmpy.fmi2 import fmi2CallbackFunctions
 
 from .instance import FmuInstance, Value
+from .model import drive_cycle
 from .project import FMU_DIR
 
 #: The vehicle classes; each has the FMUs <class>Plant and <class>Em and the
@@ -24,12 +25,6 @@ VEHICLES = ("Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev")
 MEASUREMENTS = ("v", "a", "P_d", "w_d", "gear", "P_L", "SOE")
 #: The controller's outputs the plant takes as inputs.
 SETPOINTS = ("engine_on", "P_em1", "P_em2", "P_L_set")
-#: The items of the controllers' ``strategy``.
-STRATEGIES = {"baseline": 1, "ecms": 2, "ecms_pi": 3, "schedule": 4}
-#: The built-in items of the plants' ``cycle``.
-CYCLES = {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "mountain_trip": 8}
-#: The cycles' end times [s] (DriveCycle's ``t_end``).
-T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0, "UDDS": 1369.0, "HWFET": 765.0, "mountain_trip": 1098.0}
 
 
 def run_system(vehicle: str, strategy: str = "ecms_pi", cycle: str = "NEDC", h: float = 1.0,
@@ -40,17 +35,17 @@ def run_system(vehicle: str, strategy: str = "ecms_pi", cycle: str = "NEDC", h: 
     """Runs `<vehicle>Em` on `<vehicle>Plant` from `fmu_dir` (default the
     built FMUs) over the built-in `cycle`; returns (results, trace).
 
-    `vehicle` is one of :data:`VEHICLES`, `strategy` one of
-    :data:`STRATEGIES`, `cycle` one of :data:`CYCLES`; the run ends at the
-    cycle's end (:data:`T_END`). `soe_ref` is a number or a
+    `vehicle` is one of :data:`VEHICLES`; `strategy` and `cycle` are items
+    of the controller's ``strategy`` and the plant's ``cycle``; the run ends
+    at the cycle's end (DriveCycle's ``t_end``). `soe_ref` is a number or a
     function of time (e.g. the e-horizon's reference); `record` names
     controller and plant outputs to trace per step."""
     fmu_dir = Path(fmu_dir or FMU_DIR)
-    plant = FmuInstance.open(fmu_dir / f"{vehicle}Plant.fmu", {"cycle": CYCLES[cycle], **(plant_start or {})},
+    plant = FmuInstance.open(fmu_dir / f"{vehicle}Plant.fmu", {"cycle": cycle, **(plant_start or {})},
                              name="plant", callbacks=callbacks)
-    ctl = FmuInstance.open(fmu_dir / f"{vehicle}Em.fmu", {"strategy": STRATEGIES[strategy], **(controller_start or {})},
+    ctl = FmuInstance.open(fmu_dir / f"{vehicle}Em.fmu", {"strategy": strategy, **(controller_start or {})},
                            name="controller", callbacks=callbacks)
-    n = int(round(T_END[cycle] / h))
+    n = int(round(drive_cycle(fmu_dir / "DriveCycle.fmu", cycle).t_end / h))
     trace: dict[str, list] = {name: [] for name in ["t", *record]}
     lam_sum = fuel_exp = e_s_exp = 0.0
     t0 = time.perf_counter()

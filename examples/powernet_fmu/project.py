@@ -1,11 +1,13 @@
 """Where the project's files are (the repository, the built FMUs, the release
-binaries), and the CSV writer of the examples' tables."""
+binaries), and what the example scripts share besides the FMUs: the CSV
+writer of their tables and the check of a command-line choice."""
 
 from __future__ import annotations
 
+import argparse
 import csv
 import subprocess
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 #: The repository.
@@ -31,3 +33,12 @@ def write_csv(path: Path, rows: Sequence[Mapping[str, object]]) -> None:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+
+
+def check_choice(parser: argparse.ArgumentParser, option: str, value: str, choices: Iterable[str]) -> None:
+    """Exits through ``parser.error``, worded as argparse words it, unless
+    `value` of `option` is one of `choices` (which are known only once the
+    other arguments have been read, e.g. from an FMU's model description)."""
+    choices = list(choices)
+    if value not in choices:
+        parser.error(f"argument {option}: invalid choice: {value!r} (choose from {', '.join(map(repr, choices))})")

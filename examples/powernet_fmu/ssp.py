@@ -4,7 +4,7 @@ step late (Jacobi style): fmpy's simulate_ssp, libcosim (libcosimpy) and
 ecos (ecospy), each run in a child process by :func:`host_final`, so that a
 host that aborts fails its run only:
 
-    python -m powernet_fmu.ssp HOST SSP     (prints the end values as JSON)
+    python -m powernet_fmu.ssp HOST SSP STOP     (prints the end values as JSON)
 """
 
 from __future__ import annotations
@@ -19,7 +19,15 @@ from pathlib import Path
 
 from fmpy.ssp.simulation import simulate_ssp
 
-from .project import release_binary
+from .model import drive_cycle
+from .project import FMU_DIR, release_binary
+
+
+def stop_time(fmu_dir: str | Path = FMU_DIR) -> float:
+    """Where a run of a system ends: the end time of the NEDC, the cycle the
+    systems play (their plant's ``cycle``), as DriveCycle.fmu in `fmu_dir`
+    states it."""
+    return drive_cycle(Path(fmu_dir) / "DriveCycle.fmu", "NEDC").t_end
 
 
 def rust_master_final(ssp: str | Path, names: Iterable[str] = ("plant.m_fuel",)) -> dict[str, float]:
@@ -31,7 +39,7 @@ def rust_master_final(ssp: str | Path, names: Iterable[str] = ("plant.m_fuel",))
     return {n: float(last[n]) for n in names}
 
 
-def libcosim_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
+def libcosim_run(ssp: str | Path, stop: float) -> dict[str, float]:
     """The plant's fuel and SOE at `stop` [s] of the SSP in libcosim
     (h = 1 s). libcosim ignores Enumeration parameters (the SSP's `cycle`
     and `strategy`); the FMUs' defaults are the same values."""
@@ -49,7 +57,7 @@ def libcosim_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
     return {"m_fuel": fuel, "SOE": soe}
 
 
-def ecos_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
+def ecos_run(ssp: str | Path, stop: float) -> dict[str, float]:
     """The plant's fuel and SOE at `stop` [s] of the SSP in ecos (h = 1 s)."""
     from ecospy import EcosSimulation
     sim = EcosSimulation(step_size=1.0, ssp_path=str(ssp))
@@ -60,7 +68,7 @@ def ecos_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
     return r
 
 
-def simulate_ssp_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
+def simulate_ssp_run(ssp: str | Path, stop: float) -> dict[str, float]:
     """The plant's fuel and SOE at `stop` [s] of the SSP in fmpy's
     simulate_ssp (h = 1 s)."""
     r = simulate_ssp(str(ssp), stop_time=stop, step_size=1.0)
@@ -68,15 +76,16 @@ def simulate_ssp_run(ssp: str | Path, stop: float = 1180.0) -> dict[str, float]:
 
 
 #: The SSP masters :func:`host_final` runs, by name.
-HOSTS: dict[str, Callable[[str | Path], dict[str, float]]] = {
+HOSTS: dict[str, Callable[[str | Path, float], dict[str, float]]] = {
     "simulate_ssp": simulate_ssp_run, "libcosim": libcosim_run, "ecos": ecos_run,
 }
 
 
-def host_final(host: str, ssp: str | Path, timeout: float = 600) -> dict[str, float]:
-    """`host`'s end values of `ssp`, run in a child process; raises with the
-    child's exit status (a signal when it aborted) and its last output."""
-    out = subprocess.run([sys.executable, "-m", __name__, host, str(Path(ssp).resolve())],
+def host_final(host: str, ssp: str | Path, stop: float, timeout: float = 600) -> dict[str, float]:
+    """`host`'s end values of `ssp` at `stop` [s], run in a child process;
+    raises with the child's exit status (a signal when it aborted) and its
+    last output."""
+    out = subprocess.run([sys.executable, "-m", __name__, host, str(Path(ssp).resolve()), repr(stop)],
                          cwd=Path(__file__).resolve().parents[1], capture_output=True, text=True, timeout=timeout)
     lines = [line for line in out.stdout.splitlines() if line.startswith("{")]
     if out.returncode != 0 or not lines:
@@ -86,4 +95,4 @@ def host_final(host: str, ssp: str | Path, timeout: float = 600) -> dict[str, fl
 
 
 if __name__ == "__main__":
-    print(json.dumps(HOSTS[sys.argv[1]](sys.argv[2])))
+    print(json.dumps(HOSTS[sys.argv[1]](sys.argv[2], float(sys.argv[3]))))

@@ -11,9 +11,9 @@
   it logged.
 
 The helpers the tests share with the examples (the FMU instance, the
-co-simulation master, the baseline runs) are the package
-``examples/powernet_fmu``; this module puts examples/ on
-``sys.path``, so that the test modules import it as ``powernet_fmu``.
+enumerations and cycle lengths the FMUs state, the co-simulation master, the
+baseline runs) are the package ``examples/powernet_fmu``; this module puts
+examples/ on ``sys.path``, so that the test modules import it as ``powernet_fmu``.
 
 How log messages reach Python: the FMU calls ``fmi2CallbackLogger`` with the
 format ``"%s"`` and the message as the single variadic argument. ctypes cannot

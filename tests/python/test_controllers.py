@@ -1,6 +1,8 @@
 """The controller FMUs (ConventionalEm, SeriesHevEm, ParallelHevEm,
 PowerSplitHevEm) driving the plant FMUs through a small fmpy master
-(powernet_fmu.run_system), in the order with no one-step delay."""
+(powernet_fmu.run_system), in the order with no one-step delay. Strategies
+and modes are named by their items of the controller's ``strategy`` and
+``mode``."""
 
 import math
 import pathlib
@@ -12,7 +14,7 @@ from fmpy.validation import validate_fmu
 
 import powernet_fmu
 from conftest import Instance
-from powernet_fmu import MEASUREMENTS, SETPOINTS, VEHICLES, quiet_callbacks, release_binary
+from powernet_fmu import MEASUREMENTS, SETPOINTS, VEHICLES, kinds, quiet_callbacks, release_binary
 
 
 def fmu(fmu_dir, name):
@@ -43,7 +45,7 @@ def test_setpoints_depend_directly_on_the_inputs(fmu_dir, vehicle):
     assert index["P_d"] > 0
     inst = Instance(extract(str(path)), md, "ctl").instantiate()
     try:
-        inst.initialize({"strategy": 2})
+        inst.initialize({"strategy": "ecms"})
         inst.set("P_d", 10e3)
         inst.set("w_d", 200.0)
         inst.set("gear", 3)
@@ -83,7 +85,8 @@ def test_ecms_saves_fuel_and_lambda_steers_the_battery(fmu_dir, vehicle):
     assert high["m_fuel_corrected"] < bl["m_fuel"]
     pi, trace = system(fmu_dir, vehicle, "ecms_pi", record=["lambda_used", "mode"])
     assert len(set(trace["lambda_used"])) > 100, "the PI estimate moves"
-    assert set(trace["mode"]) >= {2, 6}, "motor-only and regenerative braking happen"
+    mode = kinds(fmu(fmu_dir, f"{vehicle}Em"), "mode")
+    assert set(trace["mode"]) >= {mode["MO"], mode["R"]}, "motor-only and regenerative braking happen"
     assert pi["m_fuel_corrected"] < bl["m_fuel"]
 
 
@@ -92,13 +95,13 @@ def test_unusable_inputs_get_baseline_setpoints_and_are_counted(fmu_dir):
     md = read_model_description(str(path))
     inst = Instance(extract(str(path)), md, "ctl").instantiate()
     try:
-        inst.initialize({"strategy": 3})
+        inst.initialize({"strategy": "ecms_pi"})
         for k, bad in enumerate([math.nan, -0.5, 1.5, math.inf]):
             inst.set("SOE", bad)
             sp = inst.get_many(["P_em1", "P_em2", "P_s_exp", "lambda_used"])
             assert all(math.isfinite(x) for x in sp), sp
             assert inst.get("bad_input_count") == k + 1
-            assert inst.get("mode") == 1, "baseline"
+            assert inst.get("mode") == kinds(md, "mode")["BL"], "baseline"
             inst.do_step(float(k), 1.0)
         inst.set("SOE", 0.7)
         inst.set("v", -3.0)
@@ -121,8 +124,8 @@ def test_fmu_state_of_the_system_round_trip(fmu_dir, vehicle):
     def pair(tag):
         p = Instance(pdir, pmd, f"plant{tag}").instantiate()
         c = Instance(cdir, cmd, f"ctl{tag}").instantiate()
-        p.initialize({"cycle": 1})
-        c.initialize({"strategy": 3})
+        p.initialize({"cycle": "NEDC"})
+        c.initialize({"strategy": "ecms_pi"})
         return p, c
 
     def step(p, c, t):
@@ -232,7 +235,8 @@ def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cl
     assert r["SOE"] >= 0.75 - 1e-6
     assert r["ledger.E_unmet"] < 1.0
     assert r["bad_input_count"] == 0
-    assert {2, 6} <= set(trace["mode"]), "the optimum uses motor-only and regeneration"
+    mode = kinds(fmu(fmu_dir, f"{vehicle}Em"), "mode")
+    assert {mode["MO"], mode["R"]} <= set(trace["mode"]), "the optimum uses motor-only and regeneration"
     star = lambda_star(fmu_dir, vehicle)
     assert dp_fuel <= star["fuel"] * 1.005, (dp_fuel, star)
 
@@ -246,7 +250,7 @@ def test_a_bad_schedule_file_is_refused_with_its_line(fmu_dir, tmp_path):
         inst = Instance(extract(str(path)), md, "ctl").instantiate()
         try:
             with pytest.raises(Exception):
-                inst.initialize({"strategy": 4, "schedule_file": value})
+                inst.initialize({"strategy": "schedule", "schedule_file": value})
             assert any(want in m for m in inst.messages()), inst.messages()
         finally:
             inst.free()

@@ -1,8 +1,14 @@
 """Tests of DriveCycle.fmu (FMI 2.0 co-simulation) through fmpy.
 
 Interface: parameters ``cycle`` (CycleKind: 1 NEDC, 2 WLTC_3b, 3 FTP_75,
-4 UDDS, 5 HWFET, 6 file) and ``cycle_file``; outputs ``v``, ``a``, ``alpha``,
-``gear``, ``distance``; calculated parameters ``t_end``, ``distance_total``.
+4 UDDS, 5 HWFET, 6 file, 8 mountain_trip) and ``cycle_file``; outputs ``v``,
+``a``, ``alpha``, ``gear``, ``distance``; calculated parameters ``t_end``,
+``distance_total``.
+
+The tests name the cycles by their items (the FMU's model description maps
+them to values; ``test_builtin_cycle`` checks the values once). The end
+times and lengths they expect are the cycles' own (docs/cycles.md), not read
+from the FMU under test.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from conftest import FMI2_ERROR, FMI2_FATAL, FMI2_OK, FMI2_WARNING, Instance, failed_with, last_error
+from powernet_fmu import kinds
 
 OUTPUTS = ["v", "a", "alpha", "gear", "distance"]
 KMH = 1 / 3.6
@@ -48,8 +55,14 @@ def row_at(result, t):
 
 def nedc(new_instance, name=None, **kw):
     inst = new_instance(name, **kw)
-    inst.initialize({"cycle": 1})
+    inst.initialize({"cycle": "NEDC"})
     return inst
+
+
+@pytest.fixture(scope="module")
+def cycle_kind(drive_cycle_md) -> dict[str, int]:
+    """{item: value} of DriveCycle's ``cycle``."""
+    return kinds(drive_cycle_md, "cycle")
 
 
 # ---------------------------------------------------------------------------
@@ -121,11 +134,9 @@ BUILTIN = [("WLTC_3b", 1800.0, 23.27), ("FTP_75", 1874.0, 17.77), ("UDDS", 1369.
 
 
 @pytest.mark.parametrize("name,t_end,km", BUILTIN, ids=[b[0] for b in BUILTIN])
-def test_builtin_cycle(drive_cycle_fmu, drive_cycle_md, name, t_end, km, stray_log):
-    cycle_var = next(v for v in drive_cycle_md.modelVariables if v.name == "cycle")
-    items = {item.name: int(item.value) for item in cycle_var.declaredType.items}
-    assert items == {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "file": 6, "mountain_trip": 8}
-    r = simulate(drive_cycle_fmu, t_end, 1.0, {"cycle": items[name]})
+def test_builtin_cycle(drive_cycle_fmu, cycle_kind, name, t_end, km, stray_log):
+    assert cycle_kind == {"NEDC": 1, "WLTC_3b": 2, "FTP_75": 3, "UDDS": 4, "HWFET": 5, "file": 6, "mountain_trip": 8}
+    r = simulate(drive_cycle_fmu, t_end, 1.0, {"cycle": cycle_kind[name]})
     final = r[-1]
     assert np.all(r["t_end"] == t_end)
     assert final["time"] == pytest.approx(t_end)
@@ -214,8 +225,8 @@ def nedc_state_at_500(new_instance):
     return inst, data, at_500
 
 
-@pytest.mark.parametrize("second_cycle", [1, 2], ids=["second_NEDC", "second_WLTC"])
-def test_fmu_state_round_trip(nedc_state_at_500, new_instance, second_cycle):
+@pytest.mark.parametrize("second_cycle", ["NEDC", "WLTC_3b"], ids=["second_NEDC", "second_WLTC"])
+def test_fmu_state_round_trip(nedc_state_at_500, new_instance, cycle_kind, second_cycle):
     inst, data, at_500 = nedc_state_at_500
     assert isinstance(data, bytes) and len(data) > 0
     continued = inst.run(500.0, 680, 1.0, OUTPUTS)
@@ -237,7 +248,7 @@ def test_fmu_state_round_trip(nedc_state_at_500, new_instance, second_cycle):
     state = other.fmu.deSerializeFMUstate(data)
     other.fmu.setFMUstate(state)
     other.fmu.freeFMUstate(state)
-    assert other.get("cycle") == 1
+    assert other.get("cycle") == cycle_kind["NEDC"]
     assert other.get("t_end") == NEDC_T_END
     assert other.get_many(OUTPUTS) == at_500
     assert other.run(500.0, 680, 1.0, OUTPUTS) == continued
@@ -401,14 +412,14 @@ def test_set_output_after_initialization(new_instance):
     assert inst.do_step(20.0, 1.0) == FMI2_OK
 
 
-def test_set_fixed_parameter_after_initialization(new_instance):
+def test_set_fixed_parameter_after_initialization(new_instance, cycle_kind):
     inst = nedc(new_instance)
     with pytest.raises(FMICallException) as e:
-        inst.set("cycle", 2)
+        inst.set("cycle", "WLTC_3b")
     failed_with(e, "fmi2SetInteger")
     message = last_error(inst)
     assert "fmi2SetInteger" in message and "`cycle`" in message and "StepComplete" in message, message
-    assert inst.get("cycle") == 1
+    assert inst.get("cycle") == cycle_kind["NEDC"]
     rows = inst.run(0.0, int(NEDC_T_END), 1.0, ["distance"])
     assert rows[-1][0] == pytest.approx(NEDC_M, abs=0.01)  # still the NEDC
     assert inst.get("t_end") == NEDC_T_END
@@ -437,7 +448,7 @@ def test_do_step_at_wrong_time(new_instance):
 
 def test_step_past_stop_time_is_refused(new_instance):
     inst = new_instance()
-    inst.initialize({"cycle": 1}, stop_time=100.0)
+    inst.initialize({"cycle": "NEDC"}, stop_time=100.0)
     assert {inst.do_step(float(k), 1.0) for k in range(100)} == {FMI2_OK}
     with pytest.raises(FMICallException) as e:
         inst.do_step(100.0, 1.0)
@@ -490,26 +501,26 @@ def test_unsupported_functions(new_instance, function, call):
 def test_two_instances_do_not_disturb_each_other(new_instance):
     # reference runs, one instance at a time
     ref = {}
-    for cycle, t_end in ((1, 1180), (2, 1800)):
-        solo = new_instance(f"solo{cycle}")
+    for cycle in ("NEDC", "WLTC_3b"):
+        solo = new_instance(f"solo_{cycle}")
         solo.initialize({"cycle": cycle})
-        ref[cycle] = solo.run(0.0, t_end, 1.0, OUTPUTS)
+        ref[cycle] = solo.run(0.0, int(solo.get("t_end")), 1.0, OUTPUTS)
         solo.free()
 
     a = new_instance("nedc", logging_on=True)
     b = new_instance("wltc", logging_on=True)
-    a.initialize({"cycle": 1})
-    b.initialize({"cycle": 2})
+    a.initialize({"cycle": "NEDC"})
+    b.initialize({"cycle": "WLTC_3b"})
     rows_a, rows_b = [], []
-    for k in range(1800):
-        if k < 1180:
+    for k in range(len(ref["WLTC_3b"])):
+        if k < len(ref["NEDC"]):
             a.do_step(float(k), 1.0)
             rows_a.append(a.get_many(OUTPUTS))
         b.do_step(float(k), 1.0)
         rows_b.append(b.get_many(OUTPUTS))
 
-    assert rows_a == ref[1]
-    assert rows_b == ref[2]
+    assert rows_a == ref["NEDC"]
+    assert rows_b == ref["WLTC_3b"]
     assert rows_a[-1][4] / 1000 == pytest.approx(11.01, abs=0.01)
     assert rows_b[-1][4] / 1000 == pytest.approx(23.27, abs=0.01)
     assert (a.get("t_end"), b.get("t_end")) == (1180.0, 1800.0)
@@ -535,7 +546,7 @@ BAD_CSV = {
 def load_csv_cycle(new_instance, path):
     inst = new_instance()
     inst.fmu.setupExperiment(startTime=0.0)
-    inst.set("cycle", 6)
+    inst.set("cycle", "file")
     inst.set("cycle_file", str(path))
     inst.fmu.enterInitializationMode()
     return inst
@@ -571,7 +582,7 @@ def test_missing_csv_fails_initialization(new_instance, tmp_path, file_name):
 def test_empty_cycle_file_fails_initialization(new_instance):
     inst = new_instance()
     inst.fmu.setupExperiment(startTime=0.0)
-    inst.set("cycle", 6)
+    inst.set("cycle", "file")
     inst.fmu.enterInitializationMode()
     with pytest.raises(FMICallException) as e:
         inst.fmu.exitInitializationMode()
@@ -585,7 +596,7 @@ def trapezoid_distance(T, V, t):
     return float(np.trapezoid(np.interp(grid, T, V), grid))
 
 
-def test_good_csv_with_absolute_path(drive_cycle_fmu, tmp_path, stray_log):
+def test_good_csv_with_absolute_path(drive_cycle_fmu, cycle_kind, tmp_path, stray_log):
     T = [0.0, 10.0, 20.0, 30.0, 35.0]
     V = [0.0, 10.0, 10.0, 4.0, 0.0]
     alpha = [0.01, 0.02, 0.0, -0.03, 0.0]
@@ -595,7 +606,7 @@ def test_good_csv_with_absolute_path(drive_cycle_fmu, tmp_path, stray_log):
         "# a user cycle\ntime_s,speed_mps,slope_rad,gear\n"
         + "".join(f"{t},{v},{s},{g}\n" for t, v, s, g in zip(T, V, alpha, gear))
     )
-    r = simulate(drive_cycle_fmu, 35.0, 0.5, {"cycle": 6, "cycle_file": str(path)})
+    r = simulate(drive_cycle_fmu, 35.0, 0.5, {"cycle": cycle_kind["file"], "cycle_file": str(path)})
     total = trapezoid_distance(T, V, 35.0)
     assert total == 50 + 100 + 70 + 10
     assert np.all(r["t_end"] == 35.0)
@@ -637,7 +648,7 @@ def test_resources_in_a_folder_with_space_and_non_ascii_name(drive_cycle_fmu, dr
     inst = Instance(unzipdir, drive_cycle_md, "spaced")
     try:
         inst.instantiate()
-        inst.initialize({"cycle": 1})
+        inst.initialize({"cycle": "NEDC"})
         rows = inst.run(0.0, int(NEDC_T_END), 1.0, ["distance"])
         assert rows[-1][0] == pytest.approx(NEDC_M, abs=0.01)
         assert inst.messages(status=FMI2_ERROR) == []
@@ -669,7 +680,7 @@ def test_call_logging_switched_on_and_off(new_instance):
 
 def test_call_logging_from_instantiation(new_instance):
     inst = new_instance(logging_on=True)
-    inst.initialize({"cycle": 1})
+    inst.initialize({"cycle": "NEDC"})
     calls = inst.messages(category="logCalls")
     for function in ("fmi2SetupExperiment", "fmi2SetInteger", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode"):
         assert any(function in m for m in calls), f"{function} not logged:\n{inst.log_text()}"

@@ -7,7 +7,9 @@ communication point the measurements are read, the baseline setpoints of
 ``powernet_fmu.baseline_setpoints`` (engine on, zero battery power, computed
 from the plant's own outputs) are set, and the plant steps. The instances
 are ``conftest.Instance`` objects, so every message the FMU logs is recorded
-per instance (see ``conftest.py`` on fmpy's single logger proxy).
+per instance (see ``conftest.py`` on fmpy's single logger proxy). The cycles
+are named by their items of the plant's ``cycle``; a run over a cycle ends
+at its end time as DriveCycle.fmu states it.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from conftest import FMI2_ERROR, FMI2_OK, FMI2_WARNING, REPO, FMICallException, Instance, failed_with, last_error
-from powernet_fmu import CYCLES, PLANTS, apply_setpoints, baseline_setpoints, quiet_callbacks, run_plant
+from powernet_fmu import PLANTS, apply_setpoints, baseline_setpoints, drive_cycle, quiet_callbacks, run_plant
 
 HEVS = ["SeriesHevPlant", "ParallelHevPlant", "PowerSplitHevPlant"]
 #: plants that meet the whole NEDC demand with the baseline policy
@@ -32,10 +34,8 @@ MEETS_DEMAND = ["ConventionalPlant", "SeriesHevPlant", "ParallelHevPlant"]
 #: plants with a manual gearbox
 GEARED = ["ConventionalPlant", "ParallelHevPlant"]
 
-T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0}
 NEDC_M = 11013.19
 H_F = 44_500.0  # J/g
-KIND_EXTERNAL = 7
 MEASUREMENTS = ["v", "a", "alpha", "P_d", "w_d", "gear", "P_L", "SOE", "distance"]
 
 
@@ -105,6 +105,11 @@ def plant_path(fmu_dir, ident) -> Path:
     return path
 
 
+def t_end(fmu_dir, cycle: str) -> float:
+    """The end time [s] of the built-in `cycle`."""
+    return drive_cycle(Path(fmu_dir) / "DriveCycle.fmu", cycle).t_end
+
+
 @pytest.fixture(scope="module")
 def unpacked(fmu_dir, tmp_path_factory):
     """ident -> (unzip dir, model description), each plant unpacked once."""
@@ -143,9 +148,9 @@ def new_plant(unpacked):
         inst.free()
 
 
-def baseline(new_plant, ident, cycle="NEDC", h=1.0, record=(), start_values=None):
-    p = new_plant(ident, {"cycle": CYCLES[cycle], **(start_values or {})})
-    steps, rows = run_policy(p, T_END[cycle], h, record=record)
+def baseline(new_plant, fmu_dir, ident, cycle="NEDC", h=1.0, record=(), start_values=None):
+    p = new_plant(ident, {"cycle": cycle, **(start_values or {})})
+    steps, rows = run_policy(p, t_end(fmu_dir, cycle), h, record=record)
     return p, steps, rows
 
 
@@ -172,7 +177,7 @@ def test_validate_fmu_finds_no_problems(fmu_dir, ident):
 
 @pytest.mark.parametrize("ident", PLANTS)
 def test_nedc_baseline(new_plant, fmu_dir, ident):
-    p, steps, rows = baseline(new_plant, ident, record=["fuel_rate", "P_unmet", "SOE"])
+    p, steps, rows = baseline(new_plant, fmu_dir, ident, record=["fuel_rate", "P_unmet", "SOE"])
     no_errors(p)
     fuel_rate, p_unmet, soe = zip(*rows)
     r = {n: p.get(n) for n in ["m_fuel", "SOE", "distance", "ledger.residual", "ledger.E_unmet", "ledger.E_fuel"]}
@@ -211,11 +216,11 @@ def test_nedc_baseline(new_plant, fmu_dir, ident):
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_nedc_baseline_converges_in_the_step_size(new_plant, ident):
+def test_nedc_baseline_converges_in_the_step_size(new_plant, fmu_dir, ident):
     names = ["m_fuel", "ledger.residual", "ledger.E_unmet", "distance", "SOE"]
     results = {}
     for h in (1.0, 0.1, 0.37):
-        p, steps, _ = baseline(new_plant, ident, h=h)
+        p, steps, _ = baseline(new_plant, fmu_dir, ident, h=h)
         no_errors(p)
         assert steps[-1][0] + steps[-1][1] == pytest.approx(1180.0, abs=1e-9)
         results[h] = dict(zip(names, p.get_many(names)))
@@ -236,8 +241,8 @@ def test_nedc_baseline_converges_in_the_step_size(new_plant, ident):
 
 @pytest.mark.parametrize("cycle", ["NEDC", "WLTC_3b", "FTP_75"])
 @pytest.mark.parametrize("ident", PLANTS)
-def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
-    p, steps, rows = baseline(new_plant, ident, cycle=cycle, record=["gear"])
+def test_ledger_closes_on_cycle(new_plant, new_instance, fmu_dir, ident, cycle):
+    p, steps, rows = baseline(new_plant, fmu_dir, ident, cycle=cycle, record=["gear"])
     no_errors(p)
     r = dict(zip(["ledger.residual", "ledger.E_unmet", "distance", "m_fuel"],
                  p.get_many(["ledger.residual", "ledger.E_unmet", "distance", "m_fuel"])))
@@ -245,8 +250,7 @@ def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
     assert r["m_fuel"] > 0.0
     # the plant drives the cycle the DriveCycle FMU describes
     dc = new_instance()
-    dc.initialize({"cycle": CYCLES[cycle]})
-    assert dc.get("t_end") == T_END[cycle]
+    dc.initialize({"cycle": cycle})
     assert r["distance"] == pytest.approx(dc.get("distance_total"), abs=0.01)
     if ident in GEARED:
         # gears are the plant's own choice on WLTC and FTP: it still meets the demand
@@ -262,14 +266,14 @@ def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
 
 
 @pytest.mark.parametrize("ident", ["ParallelHevPlant", "SeriesHevPlant"])
-def test_external_mode_equals_builtin_cycle(new_plant, new_instance, ident):
+def test_external_mode_equals_builtin_cycle(new_plant, new_instance, fmu_dir, ident):
     names = ["m_fuel", "distance", "SOE", "ledger.E_unmet", "ledger.residual"]
     seen = ["gear", "P_d", "w_d", "v", "a"]  # what the controller reads before each step
 
     def drive(p, feed=None):
         state: dict = {}
         measured = []
-        for t, dt in grid(1180.0, 1.0):
+        for t, dt in grid(t_end(fmu_dir, "NEDC"), 1.0):
             if feed is not None:
                 feed(t, dt)
             measured.append(p.get_many(seen))
@@ -280,12 +284,12 @@ def test_external_mode_equals_builtin_cycle(new_plant, new_instance, ident):
         no_errors(p)
         return measured, dict(zip(names, p.get_many(names)))
 
-    builtin = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="builtin")
+    builtin = new_plant(ident, {"cycle": "NEDC"}, name="builtin")
     b_measured, b = drive(builtin)
 
     dc = new_instance("nedc_source")
-    dc.initialize({"cycle": CYCLES["NEDC"]})
-    ext = new_plant(ident, {"cycle": KIND_EXTERNAL}, name="external")
+    dc.initialize({"cycle": "NEDC"})
+    ext = new_plant(ident, {"cycle": "external"}, name="external")
 
     def feed(t, dt):
         v, a, alpha, gear = dc.get_many(["v", "a", "alpha", "gear"])
@@ -320,11 +324,11 @@ WILD = [
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_measurements_do_not_depend_on_setpoints(new_plant, ident):
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"]})
+def test_measurements_do_not_depend_on_setpoints(new_plant, fmu_dir, ident):
+    p = new_plant(ident, {"cycle": "NEDC"})
     state: dict = {}
     checked = 0
-    for t, dt in grid(1180.0, 1.0):
+    for t, dt in grid(t_end(fmu_dir, "NEDC"), 1.0):
         if t in (0.0, 15.0, 23.0, 50.0, 200.0, 800.0, 1100.0):
             before = p.get_many(MEASUREMENTS)
             for on, p1, p2, pl in WILD:
@@ -353,16 +357,16 @@ BAD = [
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_bad_setpoints_are_clamped(new_plant, ident):
+def test_bad_setpoints_are_clamped(new_plant, fmu_dir, ident):
     soe_min, soe_max = 0.4, 0.8
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"], "SOE_min": soe_min, "SOE_max": soe_max})
+    p = new_plant(ident, {"cycle": "NEDC", "SOE_min": soe_min, "SOE_max": soe_max})
 
     def bad(p, state):
         k = state["k"] = state.get("k", -1) + 1
         return BAD[k % len(BAD)]
 
     names = ["clamp_count", "SOE", "ledger.residual"]
-    steps, rows = run_policy(p, 1180.0, 1.0, policy=bad, record=names)
+    steps, rows = run_policy(p, t_end(fmu_dir, "NEDC"), 1.0, policy=bad, record=names)
     no_errors(p)
     counts, soe, residual = zip(*rows)
 
@@ -387,10 +391,10 @@ def test_bad_setpoints_are_clamped(new_plant, ident):
 
 
 @pytest.mark.parametrize("ident", HEVS)
-def test_empty_battery_with_engine_off(new_plant, ident):
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"], "SOE_0": 0.0})
+def test_empty_battery_with_engine_off(new_plant, fmu_dir, ident):
+    p = new_plant(ident, {"cycle": "NEDC", "SOE_0": 0.0})
     names = ["P_unmet", "SOE", "E_s", "fuel_rate", "engine_running"]
-    steps, rows = run_policy(p, 1180.0, 1.0, policy=lambda p, s: (False, 0.0, 0.0), record=names)
+    steps, rows = run_policy(p, t_end(fmu_dir, "NEDC"), 1.0, policy=lambda p, s: (False, 0.0, 0.0), record=names)
     no_errors(p)
     p_unmet, soe, e_s, fuel_rate, running = zip(*rows)
     r = dict(zip(["ledger.E_unmet", "ledger.residual", "m_fuel"], p.get_many(["ledger.E_unmet", "ledger.residual", "m_fuel"])))
@@ -440,7 +444,7 @@ def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, v
 def test_inconsistent_parameters_fail_initialization(new_plant, ident, start_values, pattern):
     p = new_plant(ident, initialize=False)
     with pytest.raises(FMICallException) as excinfo:
-        p.initialize({"cycle": CYCLES["NEDC"], **start_values})
+        p.initialize({"cycle": "NEDC", **start_values})
     failed_with(excinfo, "fmi2ExitInitializationMode")
     message = last_error(p)
     assert re.search(pattern, message, re.IGNORECASE), message
@@ -453,7 +457,7 @@ def test_inconsistent_parameters_fail_initialization(new_plant, ident, start_val
 
 def test_fmu_state_round_trip(new_plant):
     ident = "SeriesHevPlant"
-    first = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="first")
+    first = new_plant(ident, {"cycle": "NEDC"}, name="first")
     names = sorted(n for n, v in first.variables.items() if v.causality == "output")
     state: dict = {}
     for t, dt in grid(600.0, 1.0):
@@ -474,7 +478,7 @@ def test_fmu_state_round_trip(new_plant):
         return rows
 
     original = continue_run(first)
-    second = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="second")
+    second = new_plant(ident, {"cycle": "NEDC"}, name="second")
     restored_state = second.fmu.deSerializeFMUstate(serialized)
     second.fmu.setFMUstate(restored_state)
     second.fmu.freeFMUstate(restored_state)

@@ -9,7 +9,7 @@ from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
 from powernet_fmu import VEHICLES, quiet_callbacks, run_system
-from powernet_fmu.ssp import host_final, rust_master_final
+from powernet_fmu.ssp import host_final, rust_master_final, stop_time
 
 
 @pytest.mark.parametrize("vehicle", VEHICLES)
@@ -28,7 +28,7 @@ def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
     controller's setpoints reach the plant one step late: the fuel differs
     from the no-delay master by a few per cent (docs/master.md)."""
     ssp = pathlib.Path(fmu_dir) / "PowerSplitHev.ssp"
-    r = simulate_ssp(str(ssp), stop_time=1180.0, step_size=1.0)
+    r = simulate_ssp(str(ssp), stop_time=stop_time(fmu_dir), step_size=1.0)
     delayed = r["plant.m_fuel"][-1]
     py, _ = run_system("PowerSplitHev", "ecms_pi", fmu_dir=fmu_dir, callbacks=quiet_callbacks())
     diff = delayed / py["m_fuel"] - 1.0
@@ -44,7 +44,7 @@ def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
     ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
     fuels = {}
     for host in ["simulate_ssp", "libcosim", "ecos"]:
-        end = host_final(host, ssp)
+        end = host_final(host, ssp, stop_time(fmu_dir))
         assert 0.6 < end["SOE"] < 0.9, (host, end)
         fuels[host] = end["m_fuel"]
     assert min(fuels.values()) > 300.0, fuels
