@@ -9,7 +9,8 @@ the thesis' numbers (NEDC, h = 1 s):
     .venv/bin/python examples/study.py all
 
 The causal strategies run as controller FMU + plant FMU through the fmpy
-master of examples/cosim.py; λ* is the bisection of `cosim.lambda_star`; the
+master `powernet_fmu.run_system`; λ* is the bisection of
+`powernet_fmu.lambda_star`; the
 DP optimum comes from `powernet dp` (input grid `--dp`, default 50 W, state
 grid 1 kJ; docs/dp.md) and is replayed through the FMUs (`strategy =
 schedule`). Each study writes target/study/<name>.csv and a plot of SOE and
@@ -18,7 +19,6 @@ schedule`). Each study writes target/study/<name>.csv and a plot of SOE and
 
 import argparse
 import csv
-import pathlib
 import subprocess
 import sys
 
@@ -27,7 +27,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cosim import ROOT, lambda_star, quiet_callbacks, run_system, write_csv  # noqa: E402
+from powernet_fmu import (  # noqa: E402
+    FMU_DIR, ROOT, drive_cycle, lambda_star, quiet_callbacks, release_binary, run_system, write_csv,
+)
 
 OUT = ROOT / "target" / "study"
 CLASS = {"SeriesHev": "series_hev", "ParallelHev": "parallel_hev", "PowerSplitHev": "power_split_hev"}
@@ -47,21 +49,13 @@ def progress(label):
     return show
 
 
-def powernet():
-    exe = ROOT / "target" / "release" / "powernet"
-    if not exe.is_file():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"],
-                       cwd=ROOT, check=True)
-    return exe
-
-
 def dp_run(vehicle, dp_w, cycle="NEDC"):
     """The DP optimum from the CLI, replayed through the FMUs."""
     OUT.mkdir(parents=True, exist_ok=True)
     sched = OUT / f"dp_{CLASS[vehicle]}_{cycle}_{dp_w:g}W.csv"
     print(f"  DP at {dp_w:g} W …", file=sys.stderr, flush=True)
-    text = subprocess.run([str(powernet()), "dp", "--class", CLASS[vehicle], "--cycle", CLI_CYCLE[cycle],
-                           "--dp", f"{dp_w:g}", "--schedule-out", str(sched)],
+    text = subprocess.run([str(release_binary("powernet")), "dp", "--class", CLASS[vehicle],
+                           "--cycle", CLI_CYCLE[cycle], "--dp", f"{dp_w:g}", "--schedule-out", str(sched)],
                           check=True, capture_output=True, text=True).stdout
     dp_fuel = float(text.strip().splitlines()[-1].split()[1])
     r, tr = run_system(vehicle, "schedule", cycle, controller_start={"schedule_file": str(sched)},
@@ -160,7 +154,7 @@ def plot_operating_points(vehicle, name, trace):
     """Engine operating points of a run over the efficiency map with the
     e-line (thesis Fig. 4.4); the map from `powernet map`."""
     d = OUT / f"map_{CLASS[vehicle]}"
-    subprocess.run([str(powernet()), "map", "--class", CLASS[vehicle], "--out", str(d)], check=True,
+    subprocess.run([str(release_binary("powernet")), "map", "--class", CLASS[vehicle], "--out", str(d)], check=True,
                    capture_output=True)
     with open(d / "engine_map.csv") as f:
         grid = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
@@ -214,12 +208,10 @@ def phev_table_4_4(dp_w):
         print(f"{label:<10} {fc:>9.1f} {th[0]:>7} {fc / dc:>7.1f} {th[1]:>7} {fe:>10.1f} {th[2]:>7} {fe / de:>7.1f} {th[3]:>7}")
 
 
-NEDC_KM = 11.01319
-
-
 def qp_cli(*args):
     """`powernet qp …`: rows (N_p or "cycle", fuel [g], SOE end)."""
-    text = subprocess.run([str(powernet()), "qp", *args], check=True, capture_output=True, text=True).stdout
+    text = subprocess.run([str(release_binary("powernet")), "qp", *args], check=True, capture_output=True,
+                          text=True).stdout
     rows = []
     for line in text.strip().splitlines()[2:]:
         f = line.split()
@@ -247,6 +239,7 @@ def conv_study(horizons):
                         controller_start={**pdm_plant, "pdm_extra_load": 250.0}, callbacks=quiet_callbacks())
     rows.append(("PDM on-line (ECMS, PI)", pdm["m_fuel"], 60.42, pdm["SOE"],
                  f"corrected {pdm['m_fuel_corrected']:.1f} g"))
+    km = drive_cycle(FMU_DIR / "DriveCycle.fmu", "NEDC").distance / 1e3
     print("\nTable 6.2: conventional vehicle on the NEDC (thesis in g/km; saving against BL, PDM against BL + 250 W)")
     print(f"{'strategy':<30} {'ours [g]':>9} {'[g/km]':>7} {'thesis':>7} {'saving':>7} {'thesis':>7} {'SOE end':>8}  note")
     out = []
@@ -254,8 +247,8 @@ def conv_study(horizons):
         ref, tref = (bl250["m_fuel"], 61.09) if "250" in label or "PDM" in label else (bl["m_fuel"], 59.61)
         saving = 100 * (1 - fuel / ref)
         tsaving = 100 * (1 - thesis / tref)
-        print(f"{label:<30} {fuel:>9.1f} {fuel / NEDC_KM:>7.2f} {thesis:>7.2f} {saving:>6.2f}% {tsaving:>6.1f}% {100 * soe:>7.2f}%  {note}")
-        out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / NEDC_KM, 3),
+        print(f"{label:<30} {fuel:>9.1f} {fuel / km:>7.2f} {thesis:>7.2f} {saving:>6.2f}% {tsaving:>6.1f}% {100 * soe:>7.2f}%  {note}")
+        out.append({"strategy": label, "fuel_g": round(fuel, 3), "fuel_g_per_km": round(fuel / km, 3),
                     "thesis_g_per_km": thesis, "saving_pct": round(saving, 3), "thesis_saving_pct": round(tsaving, 2),
                     "soe_end": round(soe, 5), "note": note})
     write_csv(OUT / "table_6.2.csv", out)
@@ -307,7 +300,7 @@ def mountain_study(dp_w):
                  f"uncorrected {pi['m_fuel']:.1f} g"))
     ref_file = OUT / "ehorizon_series_hev_mountain.csv"
     print("  e-horizon …", file=sys.stderr, flush=True)
-    plan = subprocess.run([str(powernet()), "ehorizon", "--class", "series_hev", "--cycle", "mountain",
+    plan = subprocess.run([str(release_binary("powernet")), "ehorizon", "--class", "series_hev", "--cycle", "mountain",
                            "--out", str(ref_file)], check=True, capture_output=True, text=True).stdout
     with open(ref_file) as f:
         knots = [(float(r["time_s"]), float(r["SOE_ref"])) for r in csv.DictReader(f)]

@@ -1,22 +1,20 @@
 """The controller FMUs (ConventionalEm, SeriesHevEm, ParallelHevEm,
 PowerSplitHevEm) driving the plant FMUs through a small fmpy master
-(examples/cosim.py), in the order with no one-step delay."""
+(powernet_fmu.run_system), in the order with no one-step delay. Strategies
+and modes are named by their items of the controller's ``strategy`` and
+``mode``."""
 
 import math
-import subprocess
 import pathlib
-import sys
+import subprocess
 
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "examples"))
-import cosim  # noqa: E402
-import plant_baselines  # noqa: E402
-from conftest import Instance  # noqa: E402
-
-VEHICLES = ["Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev"]
+import powernet_fmu
+from conftest import Instance
+from powernet_fmu import MEASUREMENTS, SETPOINTS, VEHICLES, kinds, quiet_callbacks, release_binary
 
 
 def fmu(fmu_dir, name):
@@ -27,7 +25,7 @@ def fmu(fmu_dir, name):
 
 def system(fmu_dir, vehicle, strategy, **kw):
     fmu(fmu_dir, f"{vehicle}Em")
-    return cosim.run_system(vehicle, strategy, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(), **kw)
+    return powernet_fmu.run_system(vehicle, strategy, fmu_dir=fmu_dir, callbacks=quiet_callbacks(), **kw)
 
 
 @pytest.mark.parametrize("vehicle", VEHICLES)
@@ -47,7 +45,7 @@ def test_setpoints_depend_directly_on_the_inputs(fmu_dir, vehicle):
     assert index["P_d"] > 0
     inst = Instance(extract(str(path)), md, "ctl").instantiate()
     try:
-        inst.initialize({"strategy": 2})
+        inst.initialize({"strategy": "ecms"})
         inst.set("P_d", 10e3)
         inst.set("w_d", 200.0)
         inst.set("gear", 3)
@@ -63,7 +61,7 @@ def test_setpoints_depend_directly_on_the_inputs(fmu_dir, vehicle):
 @pytest.mark.parametrize("vehicle", ["Conventional", "SeriesHev", "ParallelHev"])
 def test_baseline_controller_reproduces_the_plant_baseline(fmu_dir, vehicle):
     r, _ = system(fmu_dir, vehicle, "baseline")
-    plain = plant_baselines.run(fmu(fmu_dir, f"{vehicle}Plant"), "NEDC", 1.0, callbacks=plant_baselines.quiet_callbacks())
+    plain = powernet_fmu.run_plant(fmu(fmu_dir, f"{vehicle}Plant"), "NEDC", 1.0, callbacks=quiet_callbacks())
     assert abs(r["SOE"] - 0.75) < 1e-6
     assert abs(r["m_fuel"] - plain["m_fuel"]) < 0.05, (r["m_fuel"], plain["m_fuel"])
     assert r["ledger.E_unmet"] < 1.0
@@ -87,7 +85,8 @@ def test_ecms_saves_fuel_and_lambda_steers_the_battery(fmu_dir, vehicle):
     assert high["m_fuel_corrected"] < bl["m_fuel"]
     pi, trace = system(fmu_dir, vehicle, "ecms_pi", record=["lambda_used", "mode"])
     assert len(set(trace["lambda_used"])) > 100, "the PI estimate moves"
-    assert set(trace["mode"]) >= {2, 6}, "motor-only and regenerative braking happen"
+    mode = kinds(fmu(fmu_dir, f"{vehicle}Em"), "mode")
+    assert set(trace["mode"]) >= {mode["MO"], mode["R"]}, "motor-only and regenerative braking happen"
     assert pi["m_fuel_corrected"] < bl["m_fuel"]
 
 
@@ -96,13 +95,13 @@ def test_unusable_inputs_get_baseline_setpoints_and_are_counted(fmu_dir):
     md = read_model_description(str(path))
     inst = Instance(extract(str(path)), md, "ctl").instantiate()
     try:
-        inst.initialize({"strategy": 3})
+        inst.initialize({"strategy": "ecms_pi"})
         for k, bad in enumerate([math.nan, -0.5, 1.5, math.inf]):
             inst.set("SOE", bad)
             sp = inst.get_many(["P_em1", "P_em2", "P_s_exp", "lambda_used"])
             assert all(math.isfinite(x) for x in sp), sp
             assert inst.get("bad_input_count") == k + 1
-            assert inst.get("mode") == 1, "baseline"
+            assert inst.get("mode") == kinds(md, "mode")["BL"], "baseline"
             inst.do_step(float(k), 1.0)
         inst.set("SOE", 0.7)
         inst.set("v", -3.0)
@@ -125,14 +124,14 @@ def test_fmu_state_of_the_system_round_trip(fmu_dir, vehicle):
     def pair(tag):
         p = Instance(pdir, pmd, f"plant{tag}").instantiate()
         c = Instance(cdir, cmd, f"ctl{tag}").instantiate()
-        p.initialize({"cycle": 1})
-        c.initialize({"strategy": 3})
+        p.initialize({"cycle": "NEDC"})
+        c.initialize({"strategy": "ecms_pi"})
         return p, c
 
     def step(p, c, t):
-        for name in cosim.MEASUREMENTS:
+        for name in MEASUREMENTS:
             c.set(name, p.get(name))
-        for name in cosim.SETPOINTS:
+        for name in SETPOINTS:
             p.set(name, c.get(name))
         p.do_step(t, 1.0)
         c.do_step(t, 1.0)
@@ -163,11 +162,10 @@ _LAMBDA_STAR = {}
 
 
 def lambda_star(fmu_dir, vehicle, **controller_start):
-    """`cosim.lambda_star` on the NEDC, cached per vehicle and parameters."""
+    """`powernet_fmu.lambda_star` on the NEDC, cached per vehicle and parameters."""
     key = (vehicle, tuple(sorted(controller_start.items())))
     if key not in _LAMBDA_STAR:
-        star = cosim.lambda_star(vehicle, fmu_dir=fmu_dir, callbacks=plant_baselines.quiet_callbacks(),
-                                 **controller_start)
+        star = powernet_fmu.lambda_star(vehicle, fmu_dir=fmu_dir, callbacks=quiet_callbacks(), **controller_start)
         if star["bracket"] is not None:
             lo, hi, r_lo, r_hi = star["bracket"]
             assert hi - lo <= 1e-6 * hi and r_lo["ledger.dE_s"] <= 0 <= r_hi["ledger.dE_s"]
@@ -218,14 +216,6 @@ def test_lambda_star_fuel_against_baseline_near_the_thesis(fmu_dir, vehicle, sta
     assert abs(relative - thesis) <= 5.0, (relative, thesis)
 
 
-def powernet_cli():
-    """The `powernet` binary of the release build (`cargo fmu` builds it)."""
-    path = pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "powernet"
-    if not path.is_file():
-        subprocess.run(["cargo", "build", "--release", "-q", "-p", "powernet", "--bin", "powernet"], check=True)
-    return path
-
-
 @pytest.mark.parametrize("vehicle, cls", [("SeriesHev", "series_hev"), ("ParallelHev", "parallel_hev"),
                                           ("PowerSplitHev", "power_split_hev")])
 def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cls):
@@ -235,7 +225,8 @@ def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cl
     than 0.5 %."""
     out = tmp_path / "dp.csv"
     text = subprocess.run(
-        [str(powernet_cli()), "dp", "--class", cls, "--dp", "200", "--de", "2000", "--schedule-out", str(out)],
+        [str(release_binary("powernet")), "dp", "--class", cls, "--dp", "200", "--de", "2000",
+         "--schedule-out", str(out)],
         check=True, capture_output=True, text=True).stdout
     dp_fuel = float(text.strip().splitlines()[-1].split()[1])
     r, trace = system(fmu_dir, vehicle, "schedule", controller_start={"schedule_file": str(out)},
@@ -244,7 +235,8 @@ def test_the_dp_optimum_replayed_through_the_fmus(fmu_dir, tmp_path, vehicle, cl
     assert r["SOE"] >= 0.75 - 1e-6
     assert r["ledger.E_unmet"] < 1.0
     assert r["bad_input_count"] == 0
-    assert {2, 6} <= set(trace["mode"]), "the optimum uses motor-only and regeneration"
+    mode = kinds(fmu(fmu_dir, f"{vehicle}Em"), "mode")
+    assert {mode["MO"], mode["R"]} <= set(trace["mode"]), "the optimum uses motor-only and regeneration"
     star = lambda_star(fmu_dir, vehicle)
     assert dp_fuel <= star["fuel"] * 1.005, (dp_fuel, star)
 
@@ -258,7 +250,7 @@ def test_a_bad_schedule_file_is_refused_with_its_line(fmu_dir, tmp_path):
         inst = Instance(extract(str(path)), md, "ctl").instantiate()
         try:
             with pytest.raises(Exception):
-                inst.initialize({"strategy": 4, "schedule_file": value})
+                inst.initialize({"strategy": "schedule", "schedule_file": value})
             assert any(want in m for m in inst.messages()), inst.messages()
         finally:
             inst.free()

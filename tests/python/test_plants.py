@@ -4,17 +4,18 @@
 
 A plant is driven step by step like a controller would drive it: at each
 communication point the measurements are read, the baseline setpoints of
-``examples/plant_baselines.py`` (engine on, zero battery power, computed from
-the plant's own outputs) are set, and the plant steps. The instances are
-``conftest.Instance`` objects, so every message the FMU logs is recorded per
-instance (see ``conftest.py`` on fmpy's single logger proxy).
+``powernet_fmu.baseline_setpoints`` (engine on, zero battery power, computed
+from the plant's own outputs) are set, and the plant steps. The instances
+are ``conftest.Instance`` objects, so every message the FMU logs is recorded
+per instance (see ``conftest.py`` on fmpy's single logger proxy). The cycles
+are named by their items of the plant's ``cycle``; a run over a cycle ends
+at its end time as DriveCycle.fmu states it.
 """
 
 from __future__ import annotations
 
 import math
 import re
-import sys
 import zipfile
 from html.parser import HTMLParser
 from pathlib import Path
@@ -24,10 +25,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import FMI2_ERROR, FMI2_OK, FMI2_WARNING, REPO, FMICallException, Instance
-
-sys.path.insert(0, str(REPO / "examples"))
-from plant_baselines import CYCLES, PLANTS, baseline_setpoints, quiet_callbacks, run  # noqa: E402
+from conftest import FMI2_ERROR, FMI2_OK, FMI2_WARNING, REPO, FMICallException, Instance, failed_with, last_error
+from powernet_fmu import PLANTS, apply_setpoints, baseline_setpoints, drive_cycle, quiet_callbacks, run_plant
 
 HEVS = ["SeriesHevPlant", "ParallelHevPlant", "PowerSplitHevPlant"]
 #: plants that meet the whole NEDC demand with the baseline policy
@@ -35,12 +34,9 @@ MEETS_DEMAND = ["ConventionalPlant", "SeriesHevPlant", "ParallelHevPlant"]
 #: plants with a manual gearbox
 GEARED = ["ConventionalPlant", "ParallelHevPlant"]
 
-T_END = {"NEDC": 1180.0, "WLTC_3b": 1800.0, "FTP_75": 1874.0}
 NEDC_M = 11013.19
 H_F = 44_500.0  # J/g
-KIND_EXTERNAL = 7
 MEASUREMENTS = ["v", "a", "alpha", "P_d", "w_d", "gear", "P_L", "SOE", "distance"]
-SETPOINTS = ["engine_on", "P_em1", "P_em2"]
 
 
 # ---------------------------------------------------------------------------
@@ -49,25 +45,17 @@ SETPOINTS = ["engine_on", "P_em1", "P_em2"]
 
 
 class PlantInstance(Instance):
-    """A plant FMU instance with a recorded log, usable by the policies of
-    ``plant_baselines`` (which read ``ident`` and call ``get``)."""
+    """A plant FMU instance with a recorded log and the status of each step."""
 
     def __init__(self, unzipdir, md, name):
         super().__init__(unzipdir, md, name)
-        self.ident = md.coSimulation.modelIdentifier
         self.statuses: list[int] = []
 
     def real_outputs(self) -> dict[str, float]:
         return {n: self.get(n) for n, v in self.variables.items() if v.causality == "output" and v.type == "Real"}
 
-    def apply(self, setpoints):
-        on, p1, p2 = setpoints
-        self.set("engine_on", on)
-        self.set("P_em1", p1)
-        self.set("P_em2", p2)
-
-    def step(self, t, h):
-        status = self.do_step(t, h)
+    def do_step(self, t: float, h: float) -> int:
+        status = super().do_step(t, h)
         self.statuses.append(status)
         return status
 
@@ -90,8 +78,8 @@ def run_policy(p: PlantInstance, t_end: float, h: float, policy=baseline_setpoin
     steps = grid(t_end, h)
     rows = []
     for t, dt in steps:
-        p.apply(policy(p, state))
-        p.step(t, dt)
+        apply_setpoints(p, policy(p, state))
+        p.do_step(t, dt)
         rows.append(p.get_many(record))
     return steps, rows
 
@@ -115,6 +103,11 @@ def plant_path(fmu_dir, ident) -> Path:
     if not path.is_file():
         pytest.fail(f"{path} does not exist: build the FMUs first with `cargo fmu` in {REPO}", pytrace=False)
     return path
+
+
+def t_end(fmu_dir, cycle: str) -> float:
+    """The end time [s] of the built-in `cycle`."""
+    return drive_cycle(Path(fmu_dir) / "DriveCycle.fmu", cycle).t_end
 
 
 @pytest.fixture(scope="module")
@@ -155,11 +148,9 @@ def new_plant(unpacked):
         inst.free()
 
 
-def baseline(new_plant, ident, cycle="NEDC", h=1.0, record=(), start_values=None):
-    sv = {"cycle": CYCLES[cycle]}
-    sv.update(start_values or {})
-    p = new_plant(ident, sv)
-    steps, rows = run_policy(p, T_END[cycle], h, record=record)
+def baseline(new_plant, fmu_dir, ident, cycle="NEDC", h=1.0, record=(), start_values=None):
+    p = new_plant(ident, {"cycle": cycle, **(start_values or {})})
+    steps, rows = run_policy(p, t_end(fmu_dir, cycle), h, record=record)
     return p, steps, rows
 
 
@@ -186,7 +177,7 @@ def test_validate_fmu_finds_no_problems(fmu_dir, ident):
 
 @pytest.mark.parametrize("ident", PLANTS)
 def test_nedc_baseline(new_plant, fmu_dir, ident):
-    p, steps, rows = baseline(new_plant, ident, record=["fuel_rate", "P_unmet", "SOE"])
+    p, steps, rows = baseline(new_plant, fmu_dir, ident, record=["fuel_rate", "P_unmet", "SOE"])
     no_errors(p)
     fuel_rate, p_unmet, soe = zip(*rows)
     r = {n: p.get(n) for n in ["m_fuel", "SOE", "distance", "ledger.residual", "ledger.E_unmet", "ledger.E_fuel"]}
@@ -213,8 +204,8 @@ def test_nedc_baseline(new_plant, fmu_dir, ident):
     assert r["ledger.E_fuel"] == pytest.approx(H_F * r["m_fuel"], rel=1e-12)
     assert all(f >= 0.0 for f in fuel_rate)
 
-    # the example driver gives the same run
-    ex = run(plant_path(fmu_dir, ident), "NEDC", 1.0, callbacks=quiet_callbacks())
+    # run_plant gives the same run
+    ex = run_plant(plant_path(fmu_dir, ident), "NEDC", 1.0, callbacks=quiet_callbacks())
     assert ex["m_fuel"] == pytest.approx(r["m_fuel"], rel=1e-12)
     assert ex["ledger.E_unmet"] == pytest.approx(r["ledger.E_unmet"], rel=1e-12, abs=1e-9)
 
@@ -225,11 +216,11 @@ def test_nedc_baseline(new_plant, fmu_dir, ident):
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_nedc_baseline_converges_in_the_step_size(new_plant, ident):
+def test_nedc_baseline_converges_in_the_step_size(new_plant, fmu_dir, ident):
     names = ["m_fuel", "ledger.residual", "ledger.E_unmet", "distance", "SOE"]
     results = {}
     for h in (1.0, 0.1, 0.37):
-        p, steps, _ = baseline(new_plant, ident, h=h)
+        p, steps, _ = baseline(new_plant, fmu_dir, ident, h=h)
         no_errors(p)
         assert steps[-1][0] + steps[-1][1] == pytest.approx(1180.0, abs=1e-9)
         results[h] = dict(zip(names, p.get_many(names)))
@@ -250,8 +241,8 @@ def test_nedc_baseline_converges_in_the_step_size(new_plant, ident):
 
 @pytest.mark.parametrize("cycle", ["NEDC", "WLTC_3b", "FTP_75"])
 @pytest.mark.parametrize("ident", PLANTS)
-def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
-    p, steps, rows = baseline(new_plant, ident, cycle=cycle, record=["gear"])
+def test_ledger_closes_on_cycle(new_plant, new_instance, fmu_dir, ident, cycle):
+    p, steps, rows = baseline(new_plant, fmu_dir, ident, cycle=cycle, record=["gear"])
     no_errors(p)
     r = dict(zip(["ledger.residual", "ledger.E_unmet", "distance", "m_fuel"],
                  p.get_many(["ledger.residual", "ledger.E_unmet", "distance", "m_fuel"])))
@@ -259,8 +250,7 @@ def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
     assert r["m_fuel"] > 0.0
     # the plant drives the cycle the DriveCycle FMU describes
     dc = new_instance()
-    dc.initialize({"cycle": CYCLES[cycle]})
-    assert dc.get("t_end") == T_END[cycle]
+    dc.initialize({"cycle": cycle})
     assert r["distance"] == pytest.approx(dc.get("distance_total"), abs=0.01)
     if ident in GEARED:
         # gears are the plant's own choice on WLTC and FTP: it still meets the demand
@@ -276,30 +266,30 @@ def test_ledger_closes_on_cycle(new_plant, new_instance, ident, cycle):
 
 
 @pytest.mark.parametrize("ident", ["ParallelHevPlant", "SeriesHevPlant"])
-def test_external_mode_equals_builtin_cycle(new_plant, new_instance, ident):
+def test_external_mode_equals_builtin_cycle(new_plant, new_instance, fmu_dir, ident):
     names = ["m_fuel", "distance", "SOE", "ledger.E_unmet", "ledger.residual"]
     seen = ["gear", "P_d", "w_d", "v", "a"]  # what the controller reads before each step
 
     def drive(p, feed=None):
         state: dict = {}
         measured = []
-        for t, dt in grid(1180.0, 1.0):
+        for t, dt in grid(t_end(fmu_dir, "NEDC"), 1.0):
             if feed is not None:
                 feed(t, dt)
             measured.append(p.get_many(seen))
-            p.apply(baseline_setpoints(p, state))
-            p.step(t, dt)
+            apply_setpoints(p, baseline_setpoints(p, state))
+            p.do_step(t, dt)
             if feed is not None:
                 dc.do_step(t, dt)
         no_errors(p)
         return measured, dict(zip(names, p.get_many(names)))
 
-    builtin = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="builtin")
+    builtin = new_plant(ident, {"cycle": "NEDC"}, name="builtin")
     b_measured, b = drive(builtin)
 
     dc = new_instance("nedc_source")
-    dc.initialize({"cycle": CYCLES["NEDC"]})
-    ext = new_plant(ident, {"cycle": KIND_EXTERNAL}, name="external")
+    dc.initialize({"cycle": "NEDC"})
+    ext = new_plant(ident, {"cycle": "external"}, name="external")
 
     def feed(t, dt):
         v, a, alpha, gear = dc.get_many(["v", "a", "alpha", "gear"])
@@ -334,21 +324,21 @@ WILD = [
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_measurements_do_not_depend_on_setpoints(new_plant, ident):
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"]})
+def test_measurements_do_not_depend_on_setpoints(new_plant, fmu_dir, ident):
+    p = new_plant(ident, {"cycle": "NEDC"})
     state: dict = {}
     checked = 0
-    for t, dt in grid(1180.0, 1.0):
+    for t, dt in grid(t_end(fmu_dir, "NEDC"), 1.0):
         if t in (0.0, 15.0, 23.0, 50.0, 200.0, 800.0, 1100.0):
             before = p.get_many(MEASUREMENTS)
             for on, p1, p2, pl in WILD:
-                p.apply((on, p1, p2))
+                apply_setpoints(p, (on, p1, p2))
                 p.set("P_L_set", pl)
                 after = p.get_many(MEASUREMENTS)
                 assert after == before, (t, dict(zip(MEASUREMENTS, before)), dict(zip(MEASUREMENTS, after)))
             checked += 1
-        p.apply(baseline_setpoints(p, state))
-        p.step(t, dt)
+        apply_setpoints(p, baseline_setpoints(p, state))
+        p.do_step(t, dt)
     assert checked == 7
     no_errors(p)
 
@@ -367,16 +357,16 @@ BAD = [
 
 
 @pytest.mark.parametrize("ident", PLANTS)
-def test_bad_setpoints_are_clamped(new_plant, ident):
+def test_bad_setpoints_are_clamped(new_plant, fmu_dir, ident):
     soe_min, soe_max = 0.4, 0.8
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"], "SOE_min": soe_min, "SOE_max": soe_max})
+    p = new_plant(ident, {"cycle": "NEDC", "SOE_min": soe_min, "SOE_max": soe_max})
 
     def bad(p, state):
         k = state["k"] = state.get("k", -1) + 1
         return BAD[k % len(BAD)]
 
     names = ["clamp_count", "SOE", "ledger.residual"]
-    steps, rows = run_policy(p, 1180.0, 1.0, policy=bad, record=names)
+    steps, rows = run_policy(p, t_end(fmu_dir, "NEDC"), 1.0, policy=bad, record=names)
     no_errors(p)
     counts, soe, residual = zip(*rows)
 
@@ -401,10 +391,10 @@ def test_bad_setpoints_are_clamped(new_plant, ident):
 
 
 @pytest.mark.parametrize("ident", HEVS)
-def test_empty_battery_with_engine_off(new_plant, ident):
-    p = new_plant(ident, {"cycle": CYCLES["NEDC"], "SOE_0": 0.0})
+def test_empty_battery_with_engine_off(new_plant, fmu_dir, ident):
+    p = new_plant(ident, {"cycle": "NEDC", "SOE_0": 0.0})
     names = ["P_unmet", "SOE", "E_s", "fuel_rate", "engine_running"]
-    steps, rows = run_policy(p, 1180.0, 1.0, policy=lambda p, s: (False, 0.0, 0.0), record=names)
+    steps, rows = run_policy(p, t_end(fmu_dir, "NEDC"), 1.0, policy=lambda p, s: (False, 0.0, 0.0), record=names)
     no_errors(p)
     p_unmet, soe, e_s, fuel_rate, running = zip(*rows)
     r = dict(zip(["ledger.E_unmet", "ledger.residual", "m_fuel"], p.get_many(["ledger.E_unmet", "ledger.residual", "m_fuel"])))
@@ -424,19 +414,6 @@ def test_empty_battery_with_engine_off(new_plant, ident):
 # ---------------------------------------------------------------------------
 
 
-def failed_with_error(excinfo, function):
-    e = excinfo.value
-    assert isinstance(e, FMICallException)
-    assert e.status == FMI2_ERROR, str(e)
-    assert e.function == function, str(e)
-
-
-def last_error(p):
-    errors = p.messages(status=FMI2_ERROR)
-    assert errors, f"no error was logged; log:\n{p.log_text()}"
-    return errors[-1]
-
-
 @pytest.mark.parametrize("ident", PLANTS)
 @pytest.mark.parametrize("name,value", [("m", -1.0), ("eta_plus", 1.5)])
 def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, value):
@@ -445,7 +422,7 @@ def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, v
     default = float(p.variables[name].start)
     with pytest.raises(FMICallException) as excinfo:
         p.set(name, value)
-    failed_with_error(excinfo, "fmi2SetReal")
+    failed_with(excinfo, "fmi2SetReal")
     message = last_error(p)
     assert re.search(rf"`{re.escape(name)}`|\b{re.escape(name)}\b\s*[=(:]", message), message
     # the refused value was not taken: the instance initializes with the default
@@ -467,8 +444,8 @@ def test_out_of_range_parameter_is_refused_by_set_real(new_plant, ident, name, v
 def test_inconsistent_parameters_fail_initialization(new_plant, ident, start_values, pattern):
     p = new_plant(ident, initialize=False)
     with pytest.raises(FMICallException) as excinfo:
-        p.initialize({"cycle": CYCLES["NEDC"], **start_values})
-    failed_with_error(excinfo, "fmi2ExitInitializationMode")
+        p.initialize({"cycle": "NEDC", **start_values})
+    failed_with(excinfo, "fmi2ExitInitializationMode")
     message = last_error(p)
     assert re.search(pattern, message, re.IGNORECASE), message
 
@@ -480,12 +457,12 @@ def test_inconsistent_parameters_fail_initialization(new_plant, ident, start_val
 
 def test_fmu_state_round_trip(new_plant):
     ident = "SeriesHevPlant"
-    first = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="first")
+    first = new_plant(ident, {"cycle": "NEDC"}, name="first")
     names = sorted(n for n, v in first.variables.items() if v.causality == "output")
     state: dict = {}
     for t, dt in grid(600.0, 1.0):
-        first.apply(baseline_setpoints(first, state))
-        first.step(t, dt)
+        apply_setpoints(first, baseline_setpoints(first, state))
+        first.do_step(t, dt)
     at_600 = first.get_many(names)
     fmu_state = first.fmu.getFMUstate()
     serialized = first.fmu.serializeFMUstate(fmu_state)
@@ -495,13 +472,13 @@ def test_fmu_state_round_trip(new_plant):
         state: dict = {}
         rows = []
         for k in range(580):
-            p.apply(baseline_setpoints(p, state))
-            p.step(600.0 + k, 1.0)
+            apply_setpoints(p, baseline_setpoints(p, state))
+            p.do_step(600.0 + k, 1.0)
             rows.append(p.get_many(names))
         return rows
 
     original = continue_run(first)
-    second = new_plant(ident, {"cycle": CYCLES["NEDC"]}, name="second")
+    second = new_plant(ident, {"cycle": "NEDC"}, name="second")
     restored_state = second.fmu.deSerializeFMUstate(serialized)
     second.fmu.setFMUstate(restored_state)
     second.fmu.freeFMUstate(restored_state)
