@@ -1,6 +1,6 @@
 //! Numerical utilities at the bottom of the crate: the real roots of a
-//! quadratic and Brent's minimisation in one variable (used by the S/P-HEV
-//! search, `strategy::power_split`).
+//! quadratic, the bisection of a sign change and Brent's minimisation in
+//! one variable (used by the S/P-HEV search, `strategy::power_split`).
 
 /// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
 /// `a` is negligible).
@@ -21,6 +21,27 @@ pub(crate) fn quadratic_roots(a: f64, b: f64, c: f64) -> [Option<f64>; 2] {
         return [Some(0.0), None];
     }
     [Some(q / a), Some(c / q)]
+}
+
+/// Bisection of a sign change of `g` in `[a, b]`, where `neg_a` tells
+/// whether `g(a) < 0` (and `g(b) < 0` is the other way): the bracket is
+/// halved, the end where `g < 0` is as at `a` moving to the midpoint, until
+/// it is at most `rel_tol·b` wide. Returns the final bracket `(a, b)`.
+pub(crate) fn bisect(
+    mut g: impl FnMut(f64) -> f64,
+    (mut a, mut b): (f64, f64),
+    neg_a: bool,
+    rel_tol: f64,
+) -> (f64, f64) {
+    while b - a > rel_tol * b {
+        let m = 0.5 * (a + b);
+        if (g(m) < 0.0) == neg_a {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    (a, b)
 }
 
 /// Brent's minimisation of `f` over `[a, b]` from `x` (with `fx = f(x)`
@@ -98,4 +119,22 @@ pub(crate) fn brent_min(
         }
     }
     (x, fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bisection_brackets_the_sign_change() {
+        // x² − 2 from below and from above its root √2.
+        for (g, neg_a) in [
+            (&(|x: f64| x * x - 2.0) as &dyn Fn(f64) -> f64, true),
+            (&|x: f64| 2.0 - x * x, false),
+        ] {
+            let (a, b) = bisect(g, (1.0, 2.0), neg_a, 1e-12);
+            assert!(a <= std::f64::consts::SQRT_2 && std::f64::consts::SQRT_2 <= b);
+            assert!(b - a <= 1e-12 * b && (g(a) < 0.0) == neg_a);
+        }
+    }
 }

@@ -131,7 +131,7 @@
 use crate::battery::Battery;
 use crate::engine::{locate, pwl_at, walk_to, EngineMap, RowFloor};
 use crate::machine::ElectricMachine;
-use crate::numeric::{brent_min, quadratic_roots};
+use crate::numeric::{bisect, brent_min, quadratic_roots};
 use crate::vehicle::Vehicle;
 use crate::Clampf;
 
@@ -1323,16 +1323,8 @@ impl Search<'_, '_> {
                 let f_open = open.limits_then_levels();
                 for f in 0..5 {
                     if f_open[f] && (prev[f] < 0.0) != (cur[f] < 0.0) {
-                        let (mut a, mut b) = (w - step, w);
                         let neg_a = prev[f] < 0.0;
-                        while b - a > 1e-9 * b {
-                            let m = 0.5 * (a + b);
-                            if (g1(m, f) < 0.0) == neg_a {
-                                a = m;
-                            } else {
-                                b = m;
-                            }
-                        }
+                        let (a, b) = bisect(|m| g1(m, f), (w - step, w), neg_a, 1e-9);
                         for w in [a, b] {
                             s.push_point(w, above_tau_drag(map.tau_drag(w)));
                         }
