@@ -6,7 +6,7 @@
 //! S/P-HEV; plain `std::time::Instant`.
 
 use powernet::engine::EngineMap;
-use powernet::strategy::power_split::{PowerSplitModel, PsCandidate};
+use powernet::strategy::power_split::{PowerSplitModel, PsCandidate, Step};
 use powernet::vehicle::{Vehicle, VehicleClass};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -14,10 +14,7 @@ use std::time::Instant;
 
 use powernet::testing::Rng;
 
-/// (p_pt, ω_r, P_L, p_b_lo, p_b_hi, λ)
-type Case = (f64, f64, f64, f64, f64, f64);
-
-fn random_case(rng: &mut Rng) -> Case {
+fn random_case(rng: &mut Rng) -> Step {
     let omega_r = 4.0 / 0.3 * rng.range(5.0, 50.0);
     let r = rng.next();
     let p_d = if r < 0.5 {
@@ -45,7 +42,14 @@ fn random_case(rng: &mut Rng) -> Case {
         let x = rng.range(-5000.0, 5000.0);
         (x, x + rng.range(0.0, 1000.0))
     };
-    (p_pt, omega_r, 645.0, lo, hi, lambda)
+    Step {
+        p_pt,
+        omega_r,
+        p_l: 645.0,
+        p_b_lo: lo,
+        p_b_hi: hi,
+        lambda,
+    }
 }
 
 fn main() {
@@ -56,15 +60,15 @@ fn main() {
         .scaled_to_power(v.engine.p_max);
     let m = PowerSplitModel::of(&v, &map).expect("an S/P-HEV");
     let mut rng = Rng(0xBE7C_0001);
-    let cases: Vec<Case> = (0..100).map(|_| random_case(&mut rng)).collect();
+    let cases: Vec<Step> = (0..100).map(|_| random_case(&mut rng)).collect();
 
     // minimize: repeated for a stable time.
     let reps = 50;
     let mut fast: Vec<Option<PsCandidate>> = Vec::with_capacity(cases.len());
     let t0 = Instant::now();
     for r in 0..reps {
-        for &(p_pt, w, p_l, lo, hi, lam) in &cases {
-            let c = m.minimize(black_box(p_pt), black_box(w), p_l, lo, hi, black_box(lam));
+        for case in &cases {
+            let c = m.minimize(black_box(case));
             if r == 0 {
                 fast.push(c);
             }
@@ -76,9 +80,7 @@ fn main() {
     let t0 = Instant::now();
     let slow: Vec<Option<PsCandidate>> = cases
         .iter()
-        .map(|&(p_pt, w, p_l, lo, hi, lam)| {
-            black_box(m.minimize_grid(black_box(p_pt), w, p_l, lo, hi, lam, 10.0))
-        })
+        .map(|case| black_box(m.minimize_grid(black_box(case), 10.0)))
         .collect();
     let t_grid = t0.elapsed().as_secs_f64() / cases.len() as f64;
 
@@ -88,7 +90,7 @@ fn main() {
             (Some(a), Some(g)) => {
                 feasible += 1;
                 // As the tests: relative to max(|J|, fuel rate, λ|P_s|, 1 mg/s).
-                let lam = case.5;
+                let lam = case.lambda;
                 let scale = g
                     .cost
                     .abs()

@@ -23,7 +23,7 @@ use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints};
 use crate::schedule::Schedule;
-use crate::strategy::power_split::PowerSplitModel;
+use crate::strategy::power_split::{PowerSplitModel, Step};
 use crate::vehicle::VehicleClass;
 use crate::Clampf;
 use std::time::Instant;
@@ -246,7 +246,15 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
             if w_r > 0.0 {
                 let (lo, hi) = model.battery_bounds(d.h);
                 for p_b in grid(lo, hi) {
-                    if let Some(c) = ps.minimize(p_pt, w_r, p_l, p_b, p_b, 0.0) {
+                    let step = Step {
+                        p_pt,
+                        omega_r: w_r,
+                        p_l,
+                        p_b_lo: p_b,
+                        p_b_hi: p_b,
+                        lambda: 0.0,
+                    };
+                    if let Some(c) = ps.minimize(&step) {
                         sps.push(sp(true, c.p_em1, c.p_em2));
                     }
                 }

@@ -831,19 +831,37 @@ impl Controller {
                     };
                     let skip = screen.is_some_and(|o| o.beats_floor);
                     let cutoff = screen.map_or(f64::INFINITY, |o| o.cutoff);
+                    let step = power_split::Step {
+                        p_pt,
+                        omega_r: w_r,
+                        p_l,
+                        p_b_lo: lo,
+                        p_b_hi: hi,
+                        lambda,
+                    };
                     if !skip {
-                        if let Some(c) =
-                            model.minimize_below(p_pt, w_r, p_l, lo, hi, lambda, cutoff)
-                        {
+                        if let Some(c) = model.minimize_below(&step, cutoff) {
                             out.push(on(c.p_em1, c.p_em2));
                         }
                     }
                 } else if w_r > 0.0 {
                     // Zero battery power where feasible, else the least battery use.
                     let zero = 0.0_f64.clampf(lo, hi);
-                    let bl = model
-                        .minimize(p_pt, w_r, p_l, zero, zero, 0.0)
-                        .or_else(|| model.minimize(p_pt, w_r, p_l, lo, hi, 0.0));
+                    let step = power_split::Step {
+                        p_pt,
+                        omega_r: w_r,
+                        p_l,
+                        p_b_lo: zero,
+                        p_b_hi: zero,
+                        lambda: 0.0,
+                    };
+                    let bl = model.minimize(&step).or_else(|| {
+                        model.minimize(&power_split::Step {
+                            p_b_lo: lo,
+                            p_b_hi: hi,
+                            ..step
+                        })
+                    });
                     if let Some(c) = bl {
                         out.push(on(c.p_em1, c.p_em2));
                     }

@@ -184,6 +184,38 @@ pub struct PsCandidate {
     pub cost: f64,
 }
 
+/// One step's arguments of (3.102)–(3.103): the demand the powertrain
+/// meets, the load, the battery's bounds and λ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// The powertrain's share of the demand `p_pt` \[W\]: `P_d`, or
+    /// `0.6·P_d` in braking, as the plant uses it (Table 3.1).
+    pub p_pt: f64,
+    /// Ring speed `ω_r` \[rad/s\]: the drive-train side speed `ω_d` (2.3).
+    pub omega_r: f64,
+    /// Electric load `P_L` \[W\].
+    pub p_l: f64,
+    /// Bounds of the battery's terminal power `P_b` \[W\], charging
+    /// positive (3.103).
+    pub p_b_lo: f64,
+    pub p_b_hi: f64,
+    /// Equivalence factor λ of `J = f − λ·P_s` \[g/J\] (3.102).
+    pub lambda: f64,
+}
+
+impl Step {
+    /// Whether the arguments are usable (see
+    /// [`PowerSplitModel::evaluate`]).
+    fn valid(&self) -> bool {
+        let s = self;
+        [s.p_pt, s.omega_r, s.p_l, s.p_b_lo, s.p_b_hi, s.lambda]
+            .iter()
+            .all(|x| x.is_finite())
+            && s.omega_r > SMALL
+            && s.p_b_lo <= s.p_b_hi
+    }
+}
+
 /// Parameters of the search (see the module documentation).
 #[derive(Clone, Copy, Debug)]
 struct Params {
@@ -250,7 +282,7 @@ struct Ctx {
     lambda: f64,
     /// `K = Z/(Z + 1)·ω_r` = dP_em2/dτ_m \[W/(N·m)\].
     k: f64,
-    /// `τ_m` range from MG2's limits.
+    /// `τ_m` range from MG2's limits \[N·m\].
     t2lo: f64,
     t2hi: f64,
     /// `τ_m` with `P_em2 = 0`.
@@ -261,6 +293,20 @@ struct Ctx {
     /// Speed range searched.
     wlo: f64,
     whi: f64,
+}
+
+impl Ctx {
+    /// The step's arguments.
+    fn step(&self) -> Step {
+        Step {
+            p_pt: self.p_pt,
+            omega_r: self.omega_r,
+            p_l: self.p_l,
+            p_b_lo: self.lo,
+            p_b_hi: self.hi,
+            lambda: self.lambda,
+        }
+    }
 }
 
 /// A point of the search in engine coordinates.
@@ -366,6 +412,18 @@ struct Row {
     tmax: f64,
 }
 
+/// A piece of a row on which `P_b = pb_s + α (τ − s)` is linear in `τ`:
+/// the row, `cw = ω − K` \[rad/s\], the piece's start `s` \[N·m\], `P_b`
+/// there \[W\] and `α = dP_b/dτ` \[W/(N·m)\].
+#[derive(Clone, Copy)]
+struct Line<'r> {
+    row: &'r Row,
+    cw: f64,
+    s: f64,
+    pb_s: f64,
+    alpha: f64,
+}
+
 /// Speeds to scan (with `J*` and its point at each), and vertices `(ω, τ)` of lines
 /// `τ = const` to evaluate: the buffers of one thread's searches, kept
 /// between calls (a call allocates only when it needs more room than any
@@ -440,24 +498,19 @@ impl PowerSplitModel<'_> {
     /// the engine, or where the battery could not take `P_b`; also for
     /// non-finite arguments, `ω_r ≤ 10⁻⁹` (the plant runs the engine-off
     /// branch then) and `p_b_lo > p_b_hi`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn evaluate(
-        &self,
-        p_pt: f64,
-        omega_r: f64,
-        p_l: f64,
-        p_b_lo: f64,
-        p_b_hi: f64,
-        lambda: f64,
-        p_em1: f64,
-        p_em2: f64,
-    ) -> Option<PsCandidate> {
-        let usable = Self::valid(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda)
-            && p_em1.is_finite()
-            && p_em2.is_finite();
+    pub fn evaluate(&self, step: &Step, p_em1: f64, p_em2: f64) -> Option<PsCandidate> {
+        let usable = step.valid() && p_em1.is_finite() && p_em2.is_finite();
         if !usable {
             return None;
         }
+        let Step {
+            p_pt,
+            omega_r,
+            p_l,
+            p_b_lo,
+            p_b_hi,
+            lambda,
+        } = *step;
         let (mg1, mg2, map, z) = (self.mg1, self.mg2, self.map, self.z);
         if p_em1 < mg1.p_em_min - SMALL
             || p_em1 > mg1.p_em_max + SMALL
@@ -507,16 +560,8 @@ impl PowerSplitModel<'_> {
     /// (or for arguments [`PowerSplitModel::evaluate`] refuses). Method in
     /// the module documentation; no allocation once the thread's buffers
     /// have grown.
-    pub fn minimize(
-        &self,
-        p_pt: f64,
-        omega_r: f64,
-        p_l: f64,
-        p_b_lo: f64,
-        p_b_hi: f64,
-        lambda: f64,
-    ) -> Option<PsCandidate> {
-        self.minimize_below(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda, f64::INFINITY)
+    pub fn minimize(&self, step: &Step) -> Option<PsCandidate> {
+        self.minimize_below(step, f64::INFINITY)
     }
 
     /// [`PowerSplitModel::minimize`] where only a minimiser with `J` below
@@ -526,18 +571,8 @@ impl PowerSplitModel<'_> {
     /// `cutoff` from its start (with Brent's method, for a battery with
     /// quadratic losses, it is not used); below it the result is
     /// [`PowerSplitModel::minimize`]'s.
-    #[allow(clippy::too_many_arguments)]
-    pub fn minimize_below(
-        &self,
-        p_pt: f64,
-        omega_r: f64,
-        p_l: f64,
-        p_b_lo: f64,
-        p_b_hi: f64,
-        lambda: f64,
-        cutoff: f64,
-    ) -> Option<PsCandidate> {
-        let c = self.context(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda)?;
+    pub fn minimize_below(&self, step: &Step, cutoff: f64) -> Option<PsCandidate> {
+        let c = self.context(step)?;
         self.minimize_with(&c, &Params::DEFAULT, cutoff)
     }
 
@@ -673,22 +708,19 @@ impl PowerSplitModel<'_> {
     /// evaluation; every other point is [`PowerSplitModel::evaluate`]d.
     /// Ties as in [`PowerSplitModel::minimize`]. For tests and the
     /// benchmark.
-    #[allow(clippy::too_many_arguments)]
-    pub fn minimize_grid(
-        &self,
-        p_pt: f64,
-        omega_r: f64,
-        p_l: f64,
-        p_b_lo: f64,
-        p_b_hi: f64,
-        lambda: f64,
-        dp: f64,
-    ) -> Option<PsCandidate> {
-        let usable =
-            Self::valid(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda) && dp.is_finite() && dp > 0.0;
+    pub fn minimize_grid(&self, step: &Step, dp: f64) -> Option<PsCandidate> {
+        let usable = step.valid() && dp.is_finite() && dp > 0.0;
         if !usable {
             return None;
         }
+        let Step {
+            p_pt,
+            omega_r,
+            p_l,
+            p_b_lo,
+            p_b_hi,
+            ..
+        } = *step;
         let (mg1, mg2) = (self.mg1, self.mg2);
         let k = self.z / (self.z + 1.0) * omega_r;
         // P_em2 of the engine's torque range over all speeds.
@@ -697,7 +729,7 @@ impl PowerSplitModel<'_> {
         let p2_eng_hi = k * tmax_all - p_pt;
         let mut best: Option<PsCandidate> = None;
         let mut consider = |p1: f64, p2: f64| {
-            if let Some(c) = self.evaluate(p_pt, omega_r, p_l, p_b_lo, p_b_hi, lambda, p1, p2) {
+            if let Some(c) = self.evaluate(step, p1, p2) {
                 let take = match &best {
                     None => true,
                     Some(b) => better_cand(&c, b),
@@ -743,15 +775,6 @@ impl PowerSplitModel<'_> {
         best
     }
 
-    /// Whether the step's arguments are usable (see [`Self::evaluate`]).
-    fn valid(p_pt: f64, omega_r: f64, p_l: f64, lo: f64, hi: f64, lambda: f64) -> bool {
-        [p_pt, omega_r, p_l, lo, hi, lambda]
-            .iter()
-            .all(|x| x.is_finite())
-            && omega_r > SMALL
-            && lo <= hi
-    }
-
     /// (max τ_max, min τ_drag) over `[ω_idle, ω_max]`.
     fn torque_range_all(&self) -> (f64, f64) {
         let map = self.map;
@@ -770,18 +793,21 @@ impl PowerSplitModel<'_> {
         (tmax, td)
     }
 
-    fn context(
-        &self,
-        p_pt: f64,
-        omega_r: f64,
-        p_l: f64,
-        lo: f64,
-        hi: f64,
-        lambda: f64,
-    ) -> Option<Ctx> {
-        if !Self::valid(p_pt, omega_r, p_l, lo, hi, lambda) {
+    /// The constants of a call for `step`; `None` where `Q` is empty by
+    /// the machines' and the engine's limits alone (or for arguments
+    /// [`PowerSplitModel::evaluate`] refuses).
+    fn context(&self, step: &Step) -> Option<Ctx> {
+        if !step.valid() {
             return None;
         }
+        let Step {
+            p_pt,
+            omega_r,
+            p_l,
+            p_b_lo: lo,
+            p_b_hi: hi,
+            lambda,
+        } = *step;
         let (mg1, mg2, map) = (self.mg1, self.mg2, self.map);
         let k = self.z / (self.z + 1.0) * omega_r;
         let t2lo = (mg2.p_em_min + p_pt) / k;
@@ -1584,10 +1610,16 @@ impl Search<'_, '_> {
         let quad = bat.beta > 0.0 && c.lambda > 0.0 && alpha != 0.0;
         let mut prev = (f64::NAN, f64::NAN);
         let mut quad_cell = 0;
+        let line = Line {
+            row,
+            cw,
+            s,
+            pb_s,
+            alpha,
+        };
         let mut emit = |tau: f64, fuel: f64, best: &mut Pt| {
             if quad && prev.0 < tau {
-                let line = (s, pb_s, alpha);
-                self.quadratic_point(row, cw, line, prev, (tau, fuel), &mut quad_cell, best);
+                self.quadratic_point(&line, prev, (tau, fuel), &mut quad_cell, best);
             }
             prev = (tau, fuel);
             self.try_tau(row, cw, tau, fuel, pb_s + alpha * (tau - s), best);
@@ -1625,21 +1657,25 @@ impl Search<'_, '_> {
     }
 
     /// With quadratic battery losses: the stationary point of `J` between
-    /// the candidates `(ta, fa)` and `(tau, fuel)` (`τ`, fuel rate) of a
-    /// piece on which `P_b = pb_s + α (τ − s)`, kept in `best` if better.
+    /// the candidates `(ta, fa)` and `(tau, fuel)` (`τ`, fuel rate) of the
+    /// piece `line`, kept in `best` if better.
     #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
     fn quadratic_point(
         &self,
-        row: &Row,
-        cw: f64,
-        (s, pb_s, alpha): (f64, f64, f64),
+        line: &Line,
         (ta, fa): (f64, f64),
         (tau, fuel): (f64, f64),
         cell: &mut usize,
         best: &mut Pt,
     ) {
         let (c, bat) = (&self.c, self.m.battery);
+        let Line {
+            row,
+            cw,
+            s,
+            pb_s,
+            alpha,
+        } = *line;
         let fs = (fuel - fa) / (tau - ta);
         // dJ/dτ = fs − λ α dP_s/dP_b = 0 → dP_b/dP_s = λ α / fs.
         if fs * alpha <= 0.0 {
@@ -1685,7 +1721,7 @@ impl Search<'_, '_> {
             let p2 = c.k * tau - c.p_pt;
             let p1 = p1.clampf(m.mg1.p_em_min, m.mg1.p_em_max);
             let p2 = p2.clampf(m.mg2.p_em_min, m.mg2.p_em_max);
-            m.evaluate(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, p1, p2)
+            m.evaluate(&c.step(), p1, p2)
         };
         if let Some(r) = eval(best.tau, best.omega) {
             return r;

@@ -29,45 +29,20 @@ impl Fixture {
 
 pub(super) use crate::testing::Rng;
 
-/// One step's arguments of (3.102).
-#[derive(Clone, Copy, Debug)]
-struct Case {
-    p_pt: f64,
-    omega_r: f64,
-    p_l: f64,
-    lo: f64,
-    hi: f64,
-    lambda: f64,
-}
-
-impl Case {
-    /// The search's constants of this case (none where `Q` is empty).
-    fn context(&self, m: &PowerSplitModel) -> Option<Ctx> {
-        m.context(
-            self.p_pt,
-            self.omega_r,
-            self.p_l,
-            self.lo,
-            self.hi,
-            self.lambda,
-        )
-    }
-}
-
 /// `n` random cases ([`random_case`]) with their search constants,
 /// those with an empty `Q` left out.
-fn random_contexts(m: &PowerSplitModel, rng: &mut Rng, n: usize) -> Vec<(Case, Ctx)> {
+fn random_contexts(m: &PowerSplitModel, rng: &mut Rng, n: usize) -> Vec<(Step, Ctx)> {
     (0..n)
         .filter_map(|_| {
             let c = random_case(rng);
-            c.context(m).map(|ctx| (c, ctx))
+            m.context(&c).map(|ctx| (c, ctx))
         })
         .collect()
 }
 
 /// Traction and braking (powertrain share 0.6·P_d), 5..50 m/s,
 /// λ ∈ \[2·10⁻⁵, 2·10⁻⁴\] g/J, loose and tight battery bounds.
-fn random_case(rng: &mut Rng) -> Case {
+fn random_case(rng: &mut Rng) -> Step {
     let v = rng.range(5.0, 50.0);
     let omega_r = 4.0 / 0.3 * v;
     let r = rng.next();
@@ -103,22 +78,22 @@ fn random_case(rng: &mut Rng) -> Case {
     } else {
         (rng.range(-25e3, 0.0), rng.range(0.0, 25e3))
     };
-    Case {
+    Step {
         p_pt,
         omega_r,
         p_l,
-        lo,
-        hi,
+        p_b_lo: lo,
+        p_b_hi: hi,
         lambda,
     }
 }
 
-fn min(m: &PowerSplitModel, c: &Case) -> Option<PsCandidate> {
-    m.minimize(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda)
+fn min(m: &PowerSplitModel, c: &Step) -> Option<PsCandidate> {
+    m.minimize(c)
 }
 
-fn grid(m: &PowerSplitModel, c: &Case, dp: f64) -> Option<PsCandidate> {
-    m.minimize_grid(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, dp)
+fn grid(m: &PowerSplitModel, c: &Step, dp: f64) -> Option<PsCandidate> {
+    m.minimize_grid(c, dp)
 }
 
 /// How much worse `a` is than the reference `g`, relative to
@@ -138,18 +113,16 @@ fn gap(a: &PsCandidate, g: &PsCandidate, lambda: f64) -> f64 {
 }
 
 /// The returned candidate is in Q and evaluate() gives its cost.
-fn check_feasible(m: &PowerSplitModel, c: &Case, a: &PsCandidate) {
+fn check_feasible(m: &PowerSplitModel, c: &Step, a: &PsCandidate) {
     let e = m
-        .evaluate(
-            c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, a.p_em1, a.p_em2,
-        )
+        .evaluate(c, a.p_em1, a.p_em2)
         .unwrap_or_else(|| panic!("minimize returned an infeasible point {a:?} for {c:?}"));
     assert!(
         (e.cost - a.cost).abs() <= 1e-12 * a.cost.abs().max(1e-9),
         "{e:?} vs {a:?}"
     );
     assert!(
-        a.p_b >= c.lo - SMALL && a.p_b <= c.hi + SMALL,
+        a.p_b >= c.p_b_lo - SMALL && a.p_b <= c.p_b_hi + SMALL,
         "{a:?} {c:?}"
     );
 }
@@ -160,7 +133,7 @@ struct Stats {
     /// than 10⁻⁶.
     median: f64,
     better: f64,
-    worst_case: Option<Case>,
+    worst_case: Option<Step>,
     both: usize,
     none: usize,
     grid_missed: usize,
@@ -318,7 +291,15 @@ fn power_split_evaluate_is_the_plant() {
         let (lo, hi) = (f.v.battery.p_b_min, f.v.battery.p_b_max);
         let p_l = f.v.loads.p_l;
         let lambda = rng.range(2e-5, 2e-4);
-        let Some(c) = m.minimize(p_pt, pre.omega_d, p_l, lo, hi, lambda) else {
+        let step = Step {
+            p_pt,
+            omega_r: pre.omega_d,
+            p_l,
+            p_b_lo: lo,
+            p_b_hi: hi,
+            lambda,
+        };
+        let Some(c) = m.minimize(&step) else {
             continue;
         };
         let mut plant = base.clone();
@@ -355,7 +336,7 @@ fn power_split_min_against_the_dense_search_on_16000_points() {
     let (mut n, mut worse, mut worst) = (0, 0, 0.0_f64);
     for _ in 0..16_000 {
         let cs = random_case(&mut rng);
-        let Some(c) = cs.context(&m) else {
+        let Some(c) = m.context(&cs) else {
             continue;
         };
         let a = m.minimize_with(&c, &Params::DEFAULT, f64::INFINITY);
@@ -389,7 +370,7 @@ fn power_split_min_matches_a_dense_speed_scan() {
     let (mut worst, mut n) = (f64::NEG_INFINITY, 0);
     for _ in 0..400 {
         let cs = random_case(&mut rng);
-        let Some(c) = cs.context(&m) else {
+        let Some(c) = m.context(&cs) else {
             assert!(min(&m, &cs).is_none());
             continue;
         };
@@ -496,7 +477,7 @@ fn level_crossings_are_every_crossing_of_the_battery_level() {
         let (t0, t1) = (rng.range(20.0, 200.0), rng.range(20.0, 200.0));
         let q = (t1 - t0) / (s1 - s0);
         let p = t0 - q * s0;
-        for level in [c.lo, c.hi, 0.0] {
+        for level in [c.p_b_lo, c.p_b_hi, 0.0] {
             let g = |w: f64| s.p_b(w - ctx.k, p + q * w) - level;
             let mut found = Vec::new();
             s.level_crossings((p, q), (s0, s1), level, |w| found.push(w));
@@ -537,8 +518,7 @@ fn minimize_below_a_cutoff_is_the_minimum_or_none() {
     let mut n = 0;
     for _ in 0..1500 {
         let c = random_case(&mut rng);
-        let below_at =
-            |cut: f64| m.minimize_below(c.p_pt, c.omega_r, c.p_l, c.lo, c.hi, c.lambda, cut);
+        let below_at = |cut: f64| m.minimize_below(&c, cut);
         let Some(a) = min(&m, &c) else {
             assert_eq!(below_at(1e9), None, "{c:?}");
             continue;
@@ -569,7 +549,7 @@ fn the_cost_floor_is_below_the_minimum_and_close_to_it() {
     let mut gaps = Vec::new();
     for _ in 0..3000 {
         let c = random_case(&mut rng);
-        let floor = m.cost_floor(c.p_pt, c.p_l, c.hi, c.lambda);
+        let floor = m.cost_floor(c.p_pt, c.p_l, c.p_b_hi, c.lambda);
         assert!(floor.is_finite(), "{c:?}");
         let Some(a) = min(&m, &c) else { continue };
         let scale = a.cost.abs().max(a.fuel_rate).max(1e-3);
@@ -602,24 +582,36 @@ fn the_cost_floor_is_below_the_minimum_and_close_to_it() {
 fn power_split_empty_q_and_bad_arguments() {
     let f = Fixture::new();
     let m = f.model();
+    let s = Step {
+        p_pt: 10e3,
+        omega_r: 200.0,
+        p_l: 645.0,
+        p_b_lo: -25e3,
+        p_b_hi: 25e3,
+        lambda: 1e-4,
+    };
     // More than engine and MG2 together can deliver.
-    assert!(m.minimize(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4).is_none());
-    assert!(m
-        .minimize_grid(150e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 100.0)
-        .is_none());
-    assert!(m.minimize(10e3, 0.0, 645.0, -25e3, 25e3, 1e-4).is_none());
-    assert!(m.minimize(10e3, 200.0, 645.0, 10.0, -10.0, 1e-4).is_none());
-    assert!(m
-        .minimize(f64::NAN, 200.0, 645.0, -1.0, 1.0, 1e-4)
-        .is_none());
-    assert!(m
-        .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, 0.0, 1e6)
-        .is_none());
+    let beyond = Step { p_pt: 150e3, ..s };
+    assert!(m.minimize(&beyond).is_none());
+    assert!(m.minimize_grid(&beyond, 100.0).is_none());
+    assert!(m.minimize(&Step { omega_r: 0.0, ..s }).is_none());
+    let crossed = Step {
+        p_b_lo: 10.0,
+        p_b_hi: -10.0,
+        ..s
+    };
+    assert!(m.minimize(&crossed).is_none());
+    let nan = Step {
+        p_pt: f64::NAN,
+        p_b_lo: -1.0,
+        p_b_hi: 1.0,
+        ..s
+    };
+    assert!(m.minimize(&nan).is_none());
+    assert!(m.evaluate(&s, 0.0, 1e6).is_none());
     // A feasible point is found and is in Q.
-    let c = m.minimize(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4).unwrap();
-    let e = m
-        .evaluate(10e3, 200.0, 645.0, -25e3, 25e3, 1e-4, c.p_em1, c.p_em2)
-        .unwrap();
+    let c = m.minimize(&s).unwrap();
+    let e = m.evaluate(&s, c.p_em1, c.p_em2).unwrap();
     assert_eq!(e, c);
 }
 
@@ -638,12 +630,18 @@ fn power_split_ties_go_to_the_lowest_battery_activity() {
     let f = Fixture::new();
     let m = f.model();
     for (p_pt, omega_r) in [(-10e3, 300.0), (-6e3, 200.0), (-15e3, 500.0)] {
-        let c = m.minimize(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0).unwrap();
+        let s = Step {
+            p_pt,
+            omega_r,
+            p_l: 645.0,
+            p_b_lo: -25e3,
+            p_b_hi: 25e3,
+            lambda: 0.0,
+        };
+        let c = m.minimize(&s).unwrap();
         assert!(c.cost.abs() <= 1e-8 && c.p_b.abs() <= 1e-3, "{c:?}");
         assert!(c.tau_m < 0.0, "{c:?}");
-        let g = m
-            .minimize_grid(p_pt, omega_r, 645.0, -25e3, 25e3, 0.0, 100.0)
-            .unwrap();
+        let g = m.minimize_grid(&s, 100.0).unwrap();
         assert!(c.p_b.abs() <= g.p_b.abs() + 1e-3, "{c:?} {g:?}");
     }
 }

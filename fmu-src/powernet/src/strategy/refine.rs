@@ -168,7 +168,16 @@ impl Controller {
         if !(w_r > 0.0 && p_pt > 0.0) {
             return None;
         }
-        let at = |p: f64| model.minimize(p, w_r, m.p_l, lo, hi, lambda);
+        let at = |p_pt: f64| {
+            model.minimize(&power_split::Step {
+                p_pt,
+                omega_r: w_r,
+                p_l: m.p_l,
+                p_b_lo: lo,
+                p_b_hi: hi,
+                lambda,
+            })
+        };
         let (mut a, mut b) = (0.0, p_pt);
         let mut best = at(a)?;
         while b - a > 1e-6 * p_pt {
