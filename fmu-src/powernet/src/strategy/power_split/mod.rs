@@ -2337,5 +2337,4 @@ fn best_local_min(js: &[f64], picked: &[usize]) -> Option<usize> {
 }
 
 #[cfg(test)]
-#[path = "power_split_tests.rs"]
 mod tests;
