@@ -134,6 +134,9 @@ use crate::machine::ElectricMachine;
 use crate::numeric::{bisect, brent_min, quadratic_roots};
 use crate::vehicle::Vehicle;
 use crate::Clampf;
+use frame::{above_tau_drag, below_tau_max, better_cand, better_pt, slope, Ctx, Modes, Pt};
+
+mod frame;
 
 /// The plant's tolerance on powers \[W\] (`plant::SMALL`).
 const SMALL: f64 = 1e-9;
@@ -269,138 +272,6 @@ impl Params {
         line_points: false,
         curves: false,
     };
-}
-
-/// Constants of one call.
-#[derive(Clone, Copy, Debug)]
-struct Ctx {
-    p_pt: f64,
-    omega_r: f64,
-    p_l: f64,
-    lo: f64,
-    hi: f64,
-    lambda: f64,
-    /// `K = Z/(Z + 1)·ω_r` = dP_em2/dτ_m \[W/(N·m)\].
-    k: f64,
-    /// `τ_m` range from MG2's limits \[N·m\].
-    t2lo: f64,
-    t2hi: f64,
-    /// `τ_m` with `P_em2 = 0`.
-    t2zero: f64,
-    /// `τ_m` range over all speeds (MG2 ∩ engine).
-    tlo: f64,
-    thi: f64,
-    /// Speed range searched.
-    wlo: f64,
-    whi: f64,
-}
-
-impl Ctx {
-    /// The step's arguments.
-    fn step(&self) -> Step {
-        Step {
-            p_pt: self.p_pt,
-            omega_r: self.omega_r,
-            p_l: self.p_l,
-            p_b_lo: self.lo,
-            p_b_hi: self.hi,
-            lambda: self.lambda,
-        }
-    }
-}
-
-/// A point of the search in engine coordinates.
-#[derive(Clone, Copy, Debug)]
-struct Pt {
-    cost: f64,
-    tau: f64,
-    omega: f64,
-    p_b: f64,
-    /// `|P_em1| + |P_em2|`.
-    act: f64,
-}
-
-impl Pt {
-    const NONE: Pt = Pt {
-        cost: f64::INFINITY,
-        tau: 0.0,
-        omega: 0.0,
-        p_b: 0.0,
-        act: 0.0,
-    };
-
-    /// No point, but one that costs `cutoff` \[g/s\]: every point of `Q`
-    /// at or below it is better (its `|P_b|` is infinite).
-    fn above(cutoff: f64) -> Pt {
-        Pt {
-            cost: cutoff,
-            p_b: f64::INFINITY,
-            act: f64::INFINITY,
-            ..Pt::NONE
-        }
-    }
-}
-
-/// Whether `a` is preferable to `b`: lower cost, ties (within [`TIE`]
-/// relative) to lower `|P_b|`, then lower `|P_em1| + |P_em2|`.
-fn better(a: (f64, f64, f64), b: (f64, f64, f64)) -> bool {
-    let (ca, ba, aa) = a;
-    let (cb, bb, ab) = b;
-    if !ca.is_finite() {
-        return false;
-    }
-    if !cb.is_finite() {
-        return true;
-    }
-    let tol = TIE * ca.abs().max(cb.abs()) + TIE_ABS;
-    if ca < cb - tol {
-        return true;
-    }
-    if ca > cb + tol {
-        return false;
-    }
-    let (ba, bb) = (ba.abs(), bb.abs());
-    if ba < bb - SMALL {
-        return true;
-    }
-    if ba > bb + SMALL {
-        return false;
-    }
-    aa < ab - SMALL || (aa <= ab + SMALL && ca < cb)
-}
-
-fn better_pt(a: &Pt, b: &Pt) -> bool {
-    better((a.cost, a.p_b, a.act), (b.cost, b.p_b, b.act))
-}
-
-fn better_cand(a: &PsCandidate, b: &PsCandidate) -> bool {
-    better(
-        (a.cost, a.p_b, a.p_em1.abs() + a.p_em2.abs()),
-        (b.cost, b.p_b, b.p_em1.abs() + b.p_em2.abs()),
-    )
-}
-
-/// Slope `dP_e/dP_em` of a machine at `p_em`.
-#[inline]
-fn slope(m: &ElectricMachine, p_em: f64) -> f64 {
-    if p_em >= 0.0 {
-        m.eta_gm
-    } else {
-        1.0 / m.eta_mm
-    }
-}
-
-/// The highest torque the search takes below `τ_max = t` \[N·m\] (the
-/// engine margin inside the limit).
-#[inline]
-fn below_tau_max(t: f64) -> f64 {
-    t - ENGINE_MARGIN * (1.0 + t.abs())
-}
-
-/// The lowest torque the search takes above `τ_drag = t` \[N·m\].
-#[inline]
-fn above_tau_drag(t: f64) -> f64 {
-    t + ENGINE_MARGIN * (1.0 + t.abs())
 }
 
 /// The fuel map at one speed: `f(τ)` on the torque grid, `τ_drag`, `τ_max`.
@@ -774,82 +645,6 @@ impl PowerSplitModel<'_> {
         }
         best
     }
-
-    /// (max τ_max, min τ_drag) over `[ω_idle, ω_max]`.
-    fn torque_range_all(&self) -> (f64, f64) {
-        let map = self.map;
-        let (ws, ts) = map.max_torque_curve();
-        let mut tmax = map
-            .tau_max(map.omega_idle())
-            .max(map.tau_max(map.omega_max()));
-        for (w, t) in ws.iter().zip(ts) {
-            if *w >= map.omega_idle() && *w <= map.omega_max() {
-                tmax = tmax.max(*t);
-            }
-        }
-        let td = map
-            .tau_drag(map.omega_idle())
-            .min(map.tau_drag(map.omega_max()));
-        (tmax, td)
-    }
-
-    /// The constants of a call for `step`; `None` where `Q` is empty by
-    /// the machines' and the engine's limits alone (or for arguments
-    /// [`PowerSplitModel::evaluate`] refuses).
-    fn context(&self, step: &Step) -> Option<Ctx> {
-        if !step.valid() {
-            return None;
-        }
-        let Step {
-            p_pt,
-            omega_r,
-            p_l,
-            p_b_lo: lo,
-            p_b_hi: hi,
-            lambda,
-        } = *step;
-        let (mg1, mg2, map) = (self.mg1, self.mg2, self.map);
-        let k = self.z / (self.z + 1.0) * omega_r;
-        let t2lo = (mg2.p_em_min + p_pt) / k;
-        let t2hi = (mg2.p_em_max + p_pt) / k;
-        let (tmax_all, td_all) = self.torque_range_all();
-        let tlo = t2lo.max(td_all);
-        let thi = t2hi.min(tmax_all);
-        if tlo > thi {
-            return None;
-        }
-        let margin = ENGINE_MARGIN * map.omega_max();
-        let mut wlo = map.omega_idle() + margin;
-        let mut whi = map.omega_max() - margin;
-        // P_em1 = τ (ω − K) within MG1's limits: with τ bounded away from 0
-        // the speed is bounded too (widest at the τ nearest to 0).
-        if tlo > 0.0 {
-            wlo = wlo.max(k + mg1.p_em_min / tlo);
-            whi = whi.min(k + mg1.p_em_max / tlo);
-        } else if thi < 0.0 {
-            wlo = wlo.max(k + mg1.p_em_max / thi);
-            whi = whi.min(k + mg1.p_em_min / thi);
-        }
-        if wlo > whi {
-            return None;
-        }
-        Some(Ctx {
-            p_pt,
-            omega_r,
-            p_l,
-            lo,
-            hi,
-            lambda,
-            k,
-            t2lo,
-            t2hi,
-            t2zero: p_pt / k,
-            tlo,
-            thi,
-            wlo,
-            whi,
-        })
-    }
 }
 
 /// A value per curve of the problem that a floor of `J` can close: the
@@ -1092,13 +887,6 @@ impl Search<'_, '_> {
         best
     }
 
-    /// `P_b` at `τ` for `c_w = ω − K`.
-    #[inline]
-    fn p_b(&self, c_w: f64, tau: f64) -> f64 {
-        let c = &self.c;
-        self.m.mg1.p_e_of_p_em(c_w * tau) + self.m.mg2.p_e_of_p_em(c.k * tau - c.p_pt) - c.p_l
-    }
-
     /// The fuel map at speed `omega`, written into `row` (built in place:
     /// a `Row` is large).
     #[inline]
@@ -1141,46 +929,6 @@ impl Search<'_, '_> {
         } else {
             row.f[0] * (tau - row.td) / -row.td
         }
-    }
-
-    /// `(J, P_b)` at `(τ, ω)` (the plant's fuel rate) when the point lies
-    /// in `Q` within `eps` (relative to the torque, to MG1's limit, and for
-    /// `P_b` to the powers it sums), else `None`.
-    fn point_cost(&self, tau: f64, omega: f64, eps: f64) -> Option<(f64, f64)> {
-        self.point_cost_below(tau, omega, eps, f64::INFINITY)
-    }
-
-    /// [`Search::point_cost`], `None` also where a floor of `J` (the fuel
-    /// floor φ at `P_m = τ ω`) is above `limit` before the map is read.
-    fn point_cost_below(&self, tau: f64, omega: f64, eps: f64, limit: f64) -> Option<(f64, f64)> {
-        let (c, map, mg1) = (&self.c, self.m.map, self.m.mg1);
-        if !(tau.is_finite() && omega >= c.wlo && omega <= c.whi) {
-            return None;
-        }
-        let within = |x: f64, lo: f64, hi: f64, scale: f64| {
-            x >= lo - eps * (scale + lo.abs()) && x <= hi + eps * (scale + hi.abs())
-        };
-        let (p1, p2) = (tau * (omega - c.k), c.k * tau - c.p_pt);
-        if !(within(tau, c.t2lo, c.t2hi, 1.0) && within(p1, mg1.p_em_min, mg1.p_em_max, 1.0)) {
-            return None;
-        }
-        let p_b = self.p_b(omega - c.k, tau);
-        if !within(p_b, c.lo, c.hi, 1.0 + p1.abs() + p2.abs() + c.p_l.abs()) {
-            return None;
-        }
-        let battery = c.lambda * self.p_s(p_b);
-        if limit < f64::INFINITY {
-            let phi = map
-                .fuel_floor()
-                .at(tau * omega)
-                .unwrap_or(f64::NEG_INFINITY);
-            if phi - battery > limit {
-                return None;
-            }
-        }
-        let at = map.at_speed(omega);
-        within(tau, at.tau_drag, at.tau_max, 1.0)
-            .then(|| (map.fuel_rate_at(&at, tau) - battery, p_b))
     }
 
     /// The speeds in `[s0, s1]` where the torque line `τ = p + qω` crosses
@@ -1564,17 +1312,6 @@ impl Search<'_, '_> {
         }
     }
 
-    /// `P_s(P_b)` as [`Battery::p_s_of_p_b`] (up to rounding for a battery
-    /// without quadratic losses, which takes the reciprocal efficiency).
-    #[inline]
-    fn p_s(&self, p_b: f64) -> f64 {
-        match self.inv_eta_minus {
-            Some(r) if p_b < 0.0 => p_b * r,
-            Some(_) => self.m.battery.eta_plus * p_b,
-            None => self.m.battery.p_s_of_p_b(p_b),
-        }
-    }
-
     /// Candidates of one piece `[s, t]` on which `P_b` is linear in `τ`.
     fn piece(&self, row: &Row, cw: f64, s: f64, t: f64, best: &mut Pt) {
         let c = &self.c;
@@ -1762,11 +1499,6 @@ enum Hyperbola {
     /// The battery at a level, on the side of the kinks of these modes.
     Level(Modes),
 }
-
-/// Slopes `(s1, s2, σ)` of one side of the kinks: `P_b = s1·P_em1 +
-/// s2·P_em2 − P_L` and `P_s = σ·P_b` where `P_em1`, `P_em2` and `P_b` have
-/// the signs these slopes belong to.
-type Modes = (f64, f64, f64);
 
 /// `J = a + b·τ + c·ω + d·τ·ω` \[g/s\]: `J` in one cell of the fuel map
 /// (`τ ≥ 0`) for one set of [`Modes`], without the constant `a` (no
@@ -1958,7 +1690,8 @@ impl Search<'_, '_> {
             for s1 in s1s {
                 for s2 in s2s {
                     let curve = (l + c.p_l + s2 * c.p_pt, s1, (s2 - s1) * k);
-                    self.hyperbola(curve, Hyperbola::Level((s1, s2, sg)), best);
+                    let md = Modes { s1, s2, sigma: sg };
+                    self.hyperbola(curve, Hyperbola::Level(md), best);
                 }
             }
         }
@@ -1980,7 +1713,7 @@ impl Search<'_, '_> {
         for s1 in s1s {
             for s2 in s2s {
                 for sg in sigmas {
-                    self.drag_curve((s1, s2, sg), best);
+                    self.drag_curve(Modes { s1, s2, sigma: sg }, best);
                 }
             }
         }
@@ -2070,41 +1803,13 @@ impl Search<'_, '_> {
         let (fu, fv) = ((f10 - f00) * du, (f01 - f00) * dv);
         let fuv = (f11 - f10 - f01 + f00) * du * dv;
         // − λ σ P_b, P_b = s1 τ ω + (s2 − s1) K τ − s2 p_pt − P_L.
-        let (s1, s2, sg) = md;
+        let Modes { s1, s2, sigma: sg } = md;
         let ls = c.lambda * sg;
         Bilinear {
             b: fv - fuv * w0 - ls * (s2 - s1) * c.k,
             c: fu - fuv * t0,
             d: fuv - ls * s1,
         }
-    }
-
-    /// `J` with modes `md` at `(τ, ω)` (the plant's fuel rate, `P_b` and
-    /// `P_s` of those modes; outside `Q` too).
-    fn j_modes(&self, tau: f64, omega: f64, md: Modes) -> f64 {
-        self.m.map.fuel_rate(tau, omega) - self.c.lambda * md.2 * self.p_b_modes(tau, omega, md)
-    }
-
-    /// `P_b = s1 τ (ω − K) + s2 (K τ − p_pt) − P_L` \[W\] with the slopes of
-    /// modes `md` (the plant's `P_b` on their side of the kinks).
-    fn p_b_modes(&self, tau: f64, omega: f64, (s1, s2, _): Modes) -> f64 {
-        let c = &self.c;
-        s1 * tau * (omega - c.k) + s2 * (c.k * tau - c.p_pt) - c.p_l
-    }
-
-    /// The modes at `(τ, ω)`.
-    fn modes_at(&self, tau: f64, omega: f64) -> Modes {
-        let c = &self.c;
-        let p_b = self.p_b(omega - c.k, tau);
-        let sg = match self.inv_eta_minus {
-            Some(r) if p_b < 0.0 => r,
-            _ => self.m.battery.eta_plus,
-        };
-        (
-            slope(self.m.mg1, tau * (omega - c.k)),
-            slope(self.m.mg2, c.k * tau - c.p_pt),
-            sg,
-        )
     }
 
     /// The hyperbola `τ = n/(αω + β)` of `kind`, per piece between the
@@ -2160,7 +1865,7 @@ impl Search<'_, '_> {
             }
             let mut md = self.modes_at(tm, wm);
             if let Hyperbola::Level(f) = kind {
-                if (f.0, f.1) != (md.0, md.1) {
+                if (f.s1, f.s2) != (md.s1, md.s2) {
                     continue;
                 }
                 md = f;
@@ -2202,7 +1907,7 @@ impl Search<'_, '_> {
     /// `(ws, we)` where the engine is dragged, by [`brent_min`]; skipped
     /// where `J ≥ −λ σ P_b` (fuel ≥ 0) cannot improve on `best`.
     fn numeric(&self, tau: impl Fn(f64) -> f64, (ws, we): (f64, f64), md: Modes, best: &mut Pt) {
-        let battery = |w: f64| -self.c.lambda * md.2 * self.p_b_modes(tau(w), w, md);
+        let battery = |w: f64| -self.c.lambda * md.sigma * self.p_b_modes(tau(w), w, md);
         if battery(ws).min(battery(we)) >= best.cost {
             return;
         }
@@ -2257,7 +1962,7 @@ impl Search<'_, '_> {
     fn drag_curve(&self, md: Modes, best: &mut Pt) {
         let (c, map) = (&self.c, self.m.map);
         let (c1, c2) = map.drag_polynomial();
-        let (s1, s2, _) = md;
+        let Modes { s1, s2, .. } = md;
         let b0 = (s2 - s1) * c.k;
         let roots = quadratic_roots(3.0 * c2 * s1, 2.0 * (c2 * b0 + c1 * s1), c1 * b0);
         for w in roots.into_iter().flatten() {
@@ -2306,9 +2011,9 @@ impl Search<'_, '_> {
         let c = &self.c;
         let at = self.modes_at(tau, omega);
         let side = |s: f64, s_at: f64, p: f64| s == s_at || p.abs() <= SMALL;
-        let on_side = side(md.0, at.0, tau * (omega - c.k))
-            && side(md.1, at.1, c.k * tau - c.p_pt)
-            && side(md.2, at.2, p_b);
+        let on_side = side(md.s1, at.s1, tau * (omega - c.k))
+            && side(md.s2, at.s2, c.k * tau - c.p_pt)
+            && side(md.sigma, at.sigma, p_b);
         if on_side && cost < best.cost - (TIE * cost.abs().max(best.cost.abs()) + TIE_ABS) {
             let p = self.best_at(omega);
             if better_pt(&p, best) {
