@@ -246,7 +246,7 @@ impl Search<'_, '_> {
         self.m.mg1.p_e_of_p_em(c_w * tau) + self.m.mg2.p_e_of_p_em(c.k * tau - c.p_pt) - c.p_l
     }
 
-    /// `P_s(P_b)` as [`Battery::p_s_of_p_b`] (up to rounding for a battery
+    /// `P_s(P_b)` as [`Battery::p_s_of_p_b`](crate::battery::Battery::p_s_of_p_b) (up to rounding for a battery
     /// without quadratic losses, which takes the reciprocal efficiency).
     #[inline]
     pub(super) fn p_s(&self, p_b: f64) -> f64 {
