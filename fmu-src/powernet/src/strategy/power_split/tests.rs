@@ -1,5 +1,6 @@
 //! Tests of the S/P-HEV minimisation (`strategy::power_split`).
 
+use super::curves::{Breaks, GridCrossings};
 use super::frame::better;
 use super::*;
 use crate::drivetrain::Segment;
