@@ -129,18 +129,20 @@
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
-use crate::engine::{locate, pwl_at, EngineMap, RowFloor};
+use crate::engine::EngineMap;
 use crate::machine::ElectricMachine;
 use crate::numeric::brent_min;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
 use curves::MAX_BREAKS;
 use exact::MAX_TORQUES;
+use floors::{CurveFloors, Open};
 use frame::{better_cand, better_pt, Ctx, Pt};
 use vertices::{Speeds, SPEEDS};
 
 mod curves;
 mod exact;
+mod floors;
 mod frame;
 mod vertices;
 
@@ -376,106 +378,6 @@ impl PowerSplitModel<'_> {
         self.minimize_with(&c, &Params::DEFAULT, cutoff)
     }
 
-    /// A floor of `J = f − λ P_s` over `Q` \[g/s\] for the step's
-    /// powertrain share `p_pt` \[W\], load `p_l` \[W\], battery bound
-    /// `p_b_hi` \[W\] and `λ` \[g/J\]: no point of `Q` costs less (up to
-    /// rounding); `−∞` where none is derived (`λ ≤ 0`, a battery with
-    /// quadratic losses, non-finite arguments).
-    ///
-    /// With `P_em1 + P_em2 = P_m − p_pt` (Table 3.1) and each machine's
-    /// `P_e = min(P_em/η_mm, η_gm P_em)` concave with a kink at 0, the pair's
-    /// electric power is at most `ê(P_m − p_pt)`, `ê` the better machine's
-    /// curve (`e1(a) + e2(x − a)` is concave in `a`, largest at a kink, where
-    /// one machine carries all of `x`); so
-    /// `P_b ≤ min(p_b_hi, ê(P_m − p_pt) − P_L)`, and with `f ≥ φ(P_m)`
-    /// ([`EngineMap::fuel_floor`], the dragged and the fuelled engine
-    /// apart) and `P_s` increasing,
-    /// `J ≥ φ(P_m) − λ P_s(min(p_b_hi, ê(P_m − p_pt) − P_L))`: on each part a
-    /// convex piecewise-linear function of `P_m` alone, least at a
-    /// breakpoint (φ's vertices, `ê`'s kink, `P_b = 0`, `P_b = p_b_hi`).
-    pub fn cost_floor(&self, p_pt: f64, p_l: f64, p_b_hi: f64, lambda: f64) -> f64 {
-        if !(p_pt.is_finite() && p_l.is_finite()) {
-            return f64::NEG_INFINITY;
-        }
-        let floor = self.map.fuel_floor();
-        self.pair_floor(
-            &[&floor.dragged, &floor.fuelled],
-            (p_pt, p_l, p_b_hi),
-            lambda,
-        )
-    }
-
-    /// [`PowerSplitModel::cost_floor`] over the engine points of the fuel
-    /// floors `parts`, for `(p_pt, p_l, p_b_hi)` \[W\].
-    fn pair_floor(
-        &self,
-        parts: &[&[(f64, f64)]],
-        (p_pt, p_l, p_b_hi): (f64, f64, f64),
-        lambda: f64,
-    ) -> f64 {
-        let e_hat = |p_m: f64| self.e_hat(p_m - p_pt);
-        // ê's kink, P_b = 0 and P_b = p_b_hi.
-        let breaks = [0.0, p_l, p_b_hi + p_l].map(|y| p_pt + self.e_hat_inv(y));
-        self.floor_of(parts, |p_m| e_hat(p_m) - p_l, breaks, (p_b_hi, lambda))
-    }
-
-    /// `ê(x)` \[W\]: the most electric power MG1 and MG2 together make of
-    /// the mechanical power `x` \[W\] — the better machine's curve
-    /// (`e1(a) + e2(x − a)` is concave in `a`, largest where one machine
-    /// carries all of `x`).
-    fn e_hat(&self, x: f64) -> f64 {
-        self.mg1.p_e_of_p_em(x).max(self.mg2.p_e_of_p_em(x))
-    }
-
-    /// `ê⁻¹(y)` \[W\]: the least mechanical power that gives `y` \[W\].
-    fn e_hat_inv(&self, y: f64) -> f64 {
-        let (m1, m2) = (self.mg1, self.mg2);
-        if y >= 0.0 {
-            y / m1.eta_gm.max(m2.eta_gm)
-        } else {
-            y * m1.eta_mm.max(m2.eta_mm)
-        }
-    }
-
-    /// The least of `φ(P_m) − λ P_s(min(p_b_hi, P̂_b(P_m)))` over the
-    /// engine powers of the fuel floors `parts` (\[W\], `(P_m, f)`) for an
-    /// upper bound `p_b_max` = `P̂_b(P_m)` of the battery power \[W\],
-    /// piecewise linear with its kinks and its crossings of `P_b = 0` and
-    /// `P_b = p_b_hi` at `breaks` (\[W\] of `P_m`): least at one of those
-    /// or at a vertex of φ. `−∞` where no floor is derived (`λ ≤ 0`, a
-    /// battery with quadratic losses, non-finite arguments).
-    fn floor_of(
-        &self,
-        parts: &[&[(f64, f64)]],
-        p_b_max: impl Fn(f64) -> f64,
-        breaks: [f64; 3],
-        (p_b_hi, lambda): (f64, f64),
-    ) -> f64 {
-        let bat = self.battery;
-        let usable = lambda > 0.0
-            && lambda.is_finite()
-            && bat.beta == 0.0
-            && breaks.iter().all(|b| !b.is_nan())
-            && !p_b_hi.is_nan();
-        if !usable {
-            return f64::NEG_INFINITY;
-        }
-        let j = |p_m: f64, f: f64| f - lambda * bat.p_s_of_p_b(p_b_max(p_m).min(p_b_hi));
-        let mut best = f64::INFINITY;
-        for part in parts {
-            best = part.iter().fold(best, |b, &(p, f)| b.min(j(p, f)));
-            let (Some(first), Some(last)) = (part.first(), part.last()) else {
-                continue;
-            };
-            for p_m in breaks {
-                if p_m > first.0 && p_m <= last.0 {
-                    best = best.min(j(p_m, pwl_at(part, p_m)));
-                }
-            }
-        }
-        best
-    }
-
     /// [`Self::minimize`] with the search's parameters `p`.
     fn minimize_with(&self, c: &Ctx, p: &Params, cutoff: f64) -> Option<PsCandidate> {
         let search = self.search(c, p);
@@ -575,50 +477,6 @@ impl PowerSplitModel<'_> {
         best
     }
 }
-
-/// A value per curve of the problem that a floor of `J` can close: the
-/// dragged engine, the battery levels `[p_b_lo, p_b_hi, 0]` and MG1's
-/// limits `[P_em1,min, P_em1,max]` — their floors \[g/s\]
-/// ([`CurveFloors`]) or whether they can hold a point better than the best
-/// one so far ([`Open`]: a vertex on a closed curve, and the curve, are not
-/// searched).
-#[derive(Clone, Copy, Debug)]
-struct PerCurve<T> {
-    drag: T,
-    levels: [T; 3],
-    mg1: [T; 2],
-}
-
-type Open = PerCurve<bool>;
-type CurveFloors = PerCurve<f64>;
-
-impl<T: Copy> PerCurve<T> {
-    /// MG1's limits, then the battery levels.
-    fn limits_then_levels(&self) -> [T; 5] {
-        let (m, l) = (self.mg1, self.levels);
-        [m[0], m[1], l[0], l[1], l[2]]
-    }
-}
-
-impl CurveFloors {
-    /// No floors (`−∞`): every curve open.
-    const NONE: CurveFloors = PerCurve {
-        drag: f64::NEG_INFINITY,
-        levels: [f64::NEG_INFINITY; 3],
-        mg1: [f64::NEG_INFINITY; 2],
-    };
-
-    /// The curves that can hold a point better than `best` (beyond a tie).
-    fn open(&self, best: &Pt) -> Open {
-        let limit = best.cost + TIE * best.cost.abs() + TIE_ABS;
-        PerCurve {
-            drag: self.drag <= limit,
-            levels: self.levels.map(|f| f <= limit),
-            mg1: self.mg1.map(|f| f <= limit),
-        }
-    }
-}
-
 /// One call's search: the model, the call's constants and the fuel table.
 struct Search<'s, 'a> {
     m: &'s PowerSplitModel<'a>,
@@ -816,57 +674,6 @@ impl Search<'_, '_> {
         best
     }
 
-    /// A floor of `J` over `Q` at the grid's speed `r` (`omega` \[rad/s\]):
-    /// the least of `φ(τ) − λ P_s(min(p_b_hi, P_b(τ)))` over the torques of
-    /// `Q` there, `φ` the row's lower hull ([`RowFloor`]) and `P_b` exact
-    /// (linear between its kinks `τ = 0` and `P_em2 = 0`); least at a
-    /// vertex of `φ`, a kink, where `P_b` crosses 0 or `p_b_hi`, or an end.
-    /// `+∞` where `Q` has no torque at that speed.
-    fn row_floor_cost(&self, r: &RowFloor, omega: f64) -> f64 {
-        let (c, hull) = (&self.c, &r.hull);
-        let cw = omega - c.k;
-        let inf = f64::INFINITY;
-        let Some((a, b)) = self.tau_box(cw, (r.tau_drag, r.tau_max), (-inf, inf)) else {
-            return inf;
-        };
-        if hull.len() < 2 {
-            return f64::NEG_INFINITY;
-        }
-        let phi = |t: f64| r.at(t);
-        let j = |p_b: f64, f: f64| f - c.lambda * self.p_s(p_b.min(c.hi));
-        let mut ends = [a, c.t2zero, if cw != 0.0 { 0.0 } else { a }, b];
-        for t in &mut ends[1..3] {
-            if !(*t > a && *t < b) {
-                *t = a;
-            }
-        }
-        ends.sort_by(f64::total_cmp);
-        let mut k = hull.partition_point(|v| v.0 <= a);
-        let mut pu = self.p_b(cw, a);
-        let mut floor = j(pu, phi(a));
-        for w in ends.windows(2) {
-            let (u, v) = (w[0], w[1]);
-            if v <= u {
-                continue;
-            }
-            let pv = self.p_b(cw, v);
-            let slope = (pv - pu) / (v - u);
-            while k < hull.len() && hull[k].0 < v {
-                let (t, f) = hull[k];
-                floor = floor.min(j(pu + slope * (t - u), f));
-                k += 1;
-            }
-            for level in [0.0, c.hi] {
-                if (pu - level) * (pv - level) < 0.0 {
-                    floor = floor.min(j(level, phi(u + (level - pu) / slope)));
-                }
-            }
-            floor = floor.min(j(pv, phi(v)));
-            pu = pv;
-        }
-        floor
-    }
-
     /// Brent's minimisation of `J*(ω) = min_τ J` over `[a, b]` from the
     /// point `px` (with `J*` there no worse than at `a` and `b`) to a
     /// bracket about `tol` wide ([`brent_min`]).
@@ -929,72 +736,7 @@ impl Search<'_, '_> {
     }
 }
 
-impl Search<'_, '_> {
-    /// The floors of `J` on the curves of [`Open`] (none for a battery
-    /// with quadratic losses): over the dragged
-    /// engine [`PowerSplitModel::cost_floor`] on its part; on a battery
-    /// level `L` the fuel at the least engine power that level needs (the
-    /// better machine making `P_b = L` out of `P_m − p_pt`; φ does not fall
-    /// with `P_m`, and not below the band's corners) less `λ P_s(L)`; on
-    /// MG1's limit `m` the floor with `P_b = e1(m) + e2(P_m − p_pt − m) −
-    /// P_L` exactly.
-    /// `f_low` is [`Search::fuel_floor`].
-    fn curve_floors(&self, f_low: f64) -> CurveFloors {
-        let Some(inv_eta_minus) = self.inv_eta_minus else {
-            return CurveFloors::NONE;
-        };
-        let (c, m) = (&self.c, self.m);
-        let (mg1, mg2) = (m.mg1, m.mg2);
-        let floor = m.map.fuel_floor();
-        let drag = if c.tlo < 0.0 {
-            m.pair_floor(&[&floor.dragged], (c.p_pt, c.p_l, c.hi), c.lambda)
-        } else {
-            f64::INFINITY
-        };
-        let levels = [c.lo, c.hi, 0.0].map(|l| {
-            let p_m = c.p_pt + m.e_hat_inv(l + c.p_l);
-            let sg = if l < 0.0 {
-                inv_eta_minus
-            } else {
-                m.battery.eta_plus
-            };
-            let f = floor.at(p_m).map_or(f64::INFINITY, |f| f.max(f_low));
-            f - c.lambda * sg * l
-        });
-        let mg1 = [mg1.p_em_min, mg1.p_em_max].map(|p1| {
-            let e1 = mg1.p_e_of_p_em(p1);
-            let at = |p_b: f64| c.p_pt + p1 + mg2.p_em_of_p_e(p_b + c.p_l - e1);
-            let p_b = |p: f64| e1 + mg2.p_e_of_p_em(p - c.p_pt - p1) - c.p_l;
-            let parts: [&[(f64, f64)]; 2] = [&floor.dragged, &floor.fuelled];
-            let breaks = [c.p_pt + p1, at(0.0), at(c.hi)];
-            m.floor_of(&parts, p_b, breaks, (c.hi, c.lambda))
-        });
-        PerCurve { drag, levels, mg1 }
-    }
-
-    /// A lower bound of the fuel rate over the torque band and speed
-    /// range \[g/s\]: 0 where the engine may be dragged, else the least
-    /// fuel at the corners of the map cells that cover them (a bilinear
-    /// cell is least at a corner).
-    fn fuel_floor(&self) -> f64 {
-        let (c, map) = (&self.c, self.m.map);
-        let (ws, ts, g) = (map.speeds(), map.torques(), map.fuel_grid());
-        let nt = ts.len();
-        // (Beyond the last torque the map is extrapolated: no bound.)
-        if c.tlo <= 0.0 || c.thi > ts[nt - 1] {
-            return 0.0;
-        }
-        let (i0, i1) = (locate(ws, c.wlo).0, locate(ws, c.whi).0 + 1);
-        let (j0, j1) = (locate(ts, c.tlo).0, locate(ts, c.thi).0 + 1);
-        let mut f = f64::INFINITY;
-        for i in i0..=i1 {
-            for &x in &g[i * nt + j0..=i * nt + j1] {
-                f = f.min(x);
-            }
-        }
-        f.max(0.0)
-    }
-}
+impl Search<'_, '_> {}
 
 /// Index of the lowest local minimum of `js` not yet in `picked`.
 fn best_local_min(js: &[f64], picked: &[usize]) -> Option<usize> {
