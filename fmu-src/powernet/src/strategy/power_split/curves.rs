@@ -8,8 +8,10 @@
 //! between the map's grid lines and the kinks in closed form or, where the
 //! engine is dragged, by Brent's method.
 
+use super::floors::CurveFloors;
 use super::frame::{better_pt, Modes, Pt};
-use super::{CurveFloors, Search, SMALL, TIE, TIE_ABS};
+use super::search::Search;
+use super::{SMALL, TIE, TIE_ABS};
 use crate::engine::{locate, walk_to, EngineMap};
 use crate::numeric::{brent_min, quadratic_roots};
 

@@ -11,7 +11,8 @@
 //! linear stretch).
 
 use super::frame::{above_tau_drag, below_tau_max, better_pt, slope, Pt};
-use super::{Search, SMALL, TIE, TIE_ABS};
+use super::search::Search;
+use super::{SMALL, TIE, TIE_ABS};
 use crate::engine::walk_to;
 
 /// Fuel maps with up to this many torques use the fast evaluation (one

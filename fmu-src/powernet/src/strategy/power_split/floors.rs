@@ -6,7 +6,8 @@
 //! hull of its row of the map) and of the fuel over the torque band.
 
 use super::frame::Pt;
-use super::{PowerSplitModel, Search, TIE, TIE_ABS};
+use super::search::Search;
+use super::{PowerSplitModel, TIE, TIE_ABS};
 use crate::engine::{locate, pwl_at, RowFloor};
 
 impl PowerSplitModel<'_> {

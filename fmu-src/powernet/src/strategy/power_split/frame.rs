@@ -4,7 +4,7 @@
 //! battery power, its internal power and `J` at a point (Table 3.1:
 //! `P_em2 = K τ − p_pt`, `P_em1 = τ (ω − K)`, `K = Z/(Z + 1)·ω_r`).
 
-use super::Search;
+use super::search::Search;
 use super::{PowerSplitModel, PsCandidate, Step, ENGINE_MARGIN, SMALL, TIE, TIE_ABS};
 use crate::machine::ElectricMachine;
 

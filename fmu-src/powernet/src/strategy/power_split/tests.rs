@@ -1,7 +1,7 @@
 //! Tests of the S/P-HEV minimisation (`strategy::power_split`).
 
 use super::curves::{Breaks, GridCrossings};
-use super::frame::better;
+use super::frame::{better, Ctx};
 use super::*;
 use crate::drivetrain::Segment;
 use crate::plant::{Plant, Setpoints};

@@ -6,8 +6,10 @@
 //! with MG1's limits, the battery levels, `τ_max(ω)` and `τ_drag(ω)`, and
 //! of those curves with each other, and the max-torque curve's kinks.
 
+use super::floors::Open;
 use super::frame::{above_tau_drag, below_tau_max, slope, Pt};
-use super::{Open, Params, Search, ENGINE_MARGIN, SMALL};
+use super::search::{Params, Search};
+use super::{ENGINE_MARGIN, SMALL};
 use crate::numeric::{bisect, quadratic_roots};
 
 /// Speeds to scan (with `J*` and its point at each), and vertices `(ω, τ)`
