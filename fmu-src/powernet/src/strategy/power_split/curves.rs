@@ -38,7 +38,7 @@ pub(super) struct Bilinear {
 
 /// Most breakpoints of one curve: its ends, the map's speeds and torques
 /// and at most 10 kinks and poles (maps with more grid lines take Brent's
-/// method, [`Params::curves`](super::Params::curves)).
+/// method, [`Params::exact`](super::search::Params::exact)).
 pub(super) const MAX_BREAKS: usize = 64;
 
 /// Most coarse breakpoints of a hyperbola (nine: its ends, the pole and
@@ -69,7 +69,7 @@ impl<const N: usize> Breaks<N> {
 
     pub(super) fn push(&mut self, w: f64) {
         if w > self.lo && w < self.hi {
-            // Room by the bound on the map's grid lines (`Search::curves`)
+            // Room by the bound on the map's grid lines (`Search::exact`)
             // or on a hyperbola's coarse breakpoints.
             self.w[self.n] = w;
             self.n += 1;

@@ -34,14 +34,16 @@ pub(super) struct Params {
     pub(super) n_refine_local: usize,
     /// Bracket width at which Brent's method stops \[rad/s\].
     pub(super) tol: f64,
-    /// Whether the vertices on lines `τ = const` are evaluated near their
-    /// `τ` only (else they join the scan).
+    /// On the scan-and-refine path: whether the vertices on lines
+    /// `τ = const` are evaluated near their `τ` only (else they join the
+    /// scan). The exact path evaluates every vertex near its own torque.
     pub(super) line_points: bool,
-    /// Whether step 3 takes the stationary points of `J` along the curves
-    /// ([`Search::curve_minima`]; for a battery without quadratic losses
-    /// and a map of at most [`MAX_BREAKS`] − 12 speeds and torques) instead
-    /// of refining the scan's minima by Brent's method.
-    pub(super) curves: bool,
+    /// Whether the search takes the exact path where it applies (a battery
+    /// without quadratic losses and a map of at most [`MAX_BREAKS`] − 12
+    /// speeds and torques: step 3 takes the stationary points of `J` along
+    /// the curves, [`Search::curve_minima`]), else scan and refinement by
+    /// Brent's method.
+    pub(super) exact: bool,
 }
 
 impl Params {
@@ -54,7 +56,7 @@ impl Params {
         n_refine_local: 2,
         tol: 2e-4,
         line_points: true,
-        curves: true,
+        exact: true,
     };
 
     /// A far denser search, the reference of the tests.
@@ -68,7 +70,7 @@ impl Params {
         n_refine_local: 4,
         tol: 1e-5,
         line_points: false,
-        curves: false,
+        exact: false,
     };
 }
 
@@ -90,7 +92,7 @@ impl PowerSplitModel<'_> {
                 && self.map.speeds().len() >= 2,
             inv_eta_minus: (bat.beta == 0.0).then(|| 1.0 / bat.eta_minus),
             tol: p.tol,
-            curves: p.curves
+            exact: p.exact
                 && bat.beta == 0.0
                 && self.map.speeds().len() + self.map.torques().len() + 12 <= MAX_BREAKS,
         }
@@ -107,14 +109,17 @@ pub(super) struct Search<'s, 'a> {
     pub(super) inv_eta_minus: Option<f64>,
     /// Bracket width at which Brent's method stops \[rad/s\].
     pub(super) tol: f64,
-    /// Whether step 3 takes the stationary points along the curves (a
+    /// Whether the search takes the exact path ([`Search::exact`]: a
     /// battery without quadratic losses, and a map whose grid lines fit a
-    /// curve's [`Breaks`](super::curves::Breaks)), else Brent's method.
-    pub(super) curves: bool,
+    /// curve's [`Breaks`](super::curves::Breaks)), else scan and
+    /// refinement ([`Search::scan_and_refine`]).
+    pub(super) exact: bool,
 }
 
 impl Search<'_, '_> {
-    /// Steps 2 and 3 of the method: the best point found.
+    /// Steps 2 and 3 of the method: the best point found, by the exact path
+    /// where it applies ([`Search::exact`]), else by scan and refinement
+    /// ([`Search::scan_and_refine`]).
     pub(super) fn run(&self, pa: &Params, cutoff: f64) -> Pt {
         SPEEDS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut s) => self.run_with(pa, cutoff, &mut s),
@@ -122,125 +127,135 @@ impl Search<'_, '_> {
         })
     }
 
-    pub(super) fn run_with(&self, pa: &Params, cutoff: f64, s: &mut Speeds) -> Pt {
-        let n_refine = pa.n_refine;
+    fn run_with(&self, pa: &Params, cutoff: f64, s: &mut Speeds) -> Pt {
+        if self.exact {
+            self.exact(pa, cutoff, s)
+        } else {
+            self.scan_and_refine(pa, s)
+        }
+    }
+
+    /// The exact path (a battery without quadratic losses, `β = 0`): the
+    /// exact minima at the scan speeds, then the other vertices near their
+    /// own torque, then the stationary points along the curves (step 3),
+    /// each skipped where a floor of `J` is above the best point so far,
+    /// which starts at `cutoff` \[g/s\]. Only the best point is kept.
+    fn exact(&self, pa: &Params, cutoff: f64, s: &mut Speeds) -> Pt {
         let c = &self.c;
         s.w.clear();
         s.pts.clear();
-        (s.line_points, s.lo, s.hi) = (pa.line_points, c.wlo, c.whi);
-        s.curve_points = self.curves;
-        // Where every vertex is a point of its own (not a scan speed), the
-        // vertices come after the scan: its best point tells whether the
-        // dragged engine can improve on it.
-        let deferred = s.line_points && s.curve_points;
+        // Every vertex is a point of its own (not a scan speed), and the
+        // vertices come after the scan: its best point tells which curves
+        // can improve on it.
+        (s.line_points, s.curve_points) = (true, true);
+        (s.lo, s.hi) = (c.wlo, c.whi);
         self.scan_speeds(pa, s);
-        if !deferred {
-            self.vertices(pa, s, CurveFloors::NONE.open(&Pt::NONE));
-        }
         s.w.sort_unstable_by(f64::total_cmp);
-        let n = s.w.len();
-        s.js.clear();
-        s.ps.clear();
-        // With the curves searched, the best point starts at `cutoff`.
-        let mut best = if self.curves && cutoff.is_finite() {
+        let mut best = if cutoff.is_finite() {
             Pt::above(cutoff)
         } else {
             Pt::NONE
         };
-        if deferred && self.curves && c.lo < c.hi {
-            // (Only the best point is of use.) The speeds off the map's
-            // grid first, then the grid's by increasing floor of J, each
-            // skipped where its floor is above the best point. (With P_b
-            // fixed a speed's minimum is a few points, as cheap as a floor.)
-            let map = self.m.map;
-            let mut later = std::mem::take(&mut s.later);
-            later.clear();
-            for i in 0..n {
-                let w = s.w[i];
+        if c.lo < c.hi {
+            self.scan_by_floor(s, &mut best);
+        } else {
+            // With P_b fixed a speed's minimum is a few points, as cheap
+            // as a floor.
+            for (i, &w) in s.w.iter().enumerate() {
                 if i > 0 && w == s.w[i - 1] {
                     continue;
-                }
-                let on_grid = map.speeds().binary_search_by(|g| g.total_cmp(&w)).ok();
-                match on_grid.and_then(|g| map.row_floor(g)) {
-                    Some(r) => later.push((self.row_floor_cost(r, w), w)),
-                    None => {
-                        let p = self.best_at(w);
-                        if better_pt(&p, &best) {
-                            best = p;
-                        }
-                    }
-                }
-            }
-            later.sort_by(|x, y| x.0.total_cmp(&y.0));
-            for &(floor, w) in &later {
-                if floor > best.cost + TIE * best.cost.abs() + TIE_ABS {
-                    break;
                 }
                 let p = self.best_at(w);
                 if better_pt(&p, &best) {
                     best = p;
                 }
             }
-            s.later = later;
-        } else {
-            // `J*` and its point at each speed (for the refinement).
-            s.js.resize(n, f64::INFINITY);
-            s.ps.resize(n, Pt::NONE);
-            let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
-            for i in 0..n {
-                if i > 0 && ws[i] == ws[i - 1] {
-                    (js[i], ps[i]) = (js[i - 1], ps[i - 1]);
-                    continue;
-                }
-                let p = self.best_at(ws[i]);
-                (js[i], ps[i]) = (p.cost, p);
-                if better_pt(&p, &best) {
-                    best = p;
-                }
-            }
         }
         // The least fuel over the torque band (for the curves' floors).
-        let f_low = if deferred || self.curves {
-            self.fuel_floor()
-        } else {
-            0.0
-        };
-        let floors = if deferred || self.curves {
-            self.curve_floors(f_low)
-        } else {
-            CurveFloors::NONE
-        };
-        if deferred {
-            self.vertices(pa, s, floors.open(&best));
+        let f_low = self.fuel_floor();
+        let floors = self.curve_floors(f_low);
+        self.vertices(pa, s, floors.open(&best));
+        self.near_vertices(&s.pts, &mut best);
+        if best.cost.is_finite() {
+            self.curve_minima(&mut best, &floors, f_low);
         }
-        let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
-        // The other vertices: J near `τ` at their speed, where their J (in
-        // `Q` within 10⁻⁵) can come near the best.
-        for &(w, tau) in &s.pts {
-            // `near(j)` rises with `j`: a floor that is not near rules J out.
-            let near = |j: f64| j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS;
-            // Every near `j` is at most `limit`.
-            let limit = if best.cost.is_finite() {
-                let b = best.cost + 1e-5 * best.cost.abs() + TIE_ABS;
-                (b / (1.0 - 1e-5)).max(b / (1.0 + 1e-5))
-            } else {
-                f64::INFINITY
-            };
-            match self.point_cost_below(tau, w, 1e-5, limit) {
-                Some((j, _)) if near(j) => {}
-                _ => continue,
+        best
+    }
+
+    /// The exact minima at the scan speeds `s.w` (sorted) into `best`: the
+    /// speeds off the map's grid first, then the grid's by increasing floor
+    /// of `J` ([`Search::row_floor_cost`]), each skipped where its floor is
+    /// above the best point.
+    fn scan_by_floor(&self, s: &mut Speeds, best: &mut Pt) {
+        let map = self.m.map;
+        let mut later = std::mem::take(&mut s.later);
+        later.clear();
+        for (i, &w) in s.w.iter().enumerate() {
+            if i > 0 && w == s.w[i - 1] {
+                continue;
             }
-            let d = 1e-6 * (1.0 + tau.abs());
-            let p = self.best_in(w, tau - d, tau + d);
+            let on_grid = map.speeds().binary_search_by(|g| g.total_cmp(&w)).ok();
+            match on_grid.and_then(|g| map.row_floor(g)) {
+                Some(r) => later.push((self.row_floor_cost(r, w), w)),
+                None => {
+                    let p = self.best_at(w);
+                    if better_pt(&p, best) {
+                        *best = p;
+                    }
+                }
+            }
+        }
+        later.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for &(floor, w) in &later {
+            if floor > best.cost + TIE * best.cost.abs() + TIE_ABS {
+                break;
+            }
+            let p = self.best_at(w);
+            if better_pt(&p, best) {
+                *best = p;
+            }
+        }
+        s.later = later;
+    }
+
+    /// The scan-and-refine path (a battery with quadratic losses, `β > 0`,
+    /// or a map with more grid lines than a curve's breakpoints hold; the
+    /// dense reference of the tests): `J* = min_τ J` at the scan speeds
+    /// and at the vertices (as scan speeds, or near their own torque with
+    /// [`Params::line_points`]), then the best local minima of `J*`
+    /// refined by Brent's method, and with [`Params::n_local`] a local
+    /// scan around the best speed refined in turn.
+    fn scan_and_refine(&self, pa: &Params, s: &mut Speeds) -> Pt {
+        let n_refine = pa.n_refine;
+        let c = &self.c;
+        s.w.clear();
+        s.pts.clear();
+        (s.line_points, s.curve_points) = (pa.line_points, false);
+        (s.lo, s.hi) = (c.wlo, c.whi);
+        self.scan_speeds(pa, s);
+        self.vertices(pa, s, CurveFloors::NONE.open(&Pt::NONE));
+        s.w.sort_unstable_by(f64::total_cmp);
+        let n = s.w.len();
+        s.js.clear();
+        s.ps.clear();
+        let mut best = Pt::NONE;
+        // `J*` and its point at each speed (for the refinement).
+        s.js.resize(n, f64::INFINITY);
+        s.ps.resize(n, Pt::NONE);
+        let (ws, js, ps) = (&s.w, &mut s.js, &mut s.ps);
+        for i in 0..n {
+            if i > 0 && ws[i] == ws[i - 1] {
+                (js[i], ps[i]) = (js[i - 1], ps[i - 1]);
+                continue;
+            }
+            let p = self.best_at(ws[i]);
+            (js[i], ps[i]) = (p.cost, p);
             if better_pt(&p, &best) {
                 best = p;
             }
         }
+        self.near_vertices(&s.pts, &mut best);
         if !best.cost.is_finite() {
-            return best;
-        }
-        if self.curves {
-            self.curve_minima(&mut best, &floors, f_low);
             return best;
         }
         // Refine the best local minima of the scan.
@@ -292,6 +307,32 @@ impl Search<'_, '_> {
             }
         }
         best
+    }
+
+    /// The vertices `pts` evaluated near their own torque (`J` exact
+    /// within `τ ± 10⁻⁶(1 + |τ|)` at their speed) into `best`, where their
+    /// `J` (in `Q` within 10⁻⁵) can come near the best point.
+    fn near_vertices(&self, pts: &[(f64, f64)], best: &mut Pt) {
+        for &(w, tau) in pts {
+            // `near(j)` rises with `j`: a floor that is not near rules J out.
+            let near = |j: f64| j <= best.cost + 1e-5 * (j.abs() + best.cost.abs()) + TIE_ABS;
+            // Every near `j` is at most `limit`.
+            let limit = if best.cost.is_finite() {
+                let b = best.cost + 1e-5 * best.cost.abs() + TIE_ABS;
+                (b / (1.0 - 1e-5)).max(b / (1.0 + 1e-5))
+            } else {
+                f64::INFINITY
+            };
+            match self.point_cost_below(tau, w, 1e-5, limit) {
+                Some((j, _)) if near(j) => {}
+                _ => continue,
+            }
+            let d = 1e-6 * (1.0 + tau.abs());
+            let p = self.best_in(w, tau - d, tau + d);
+            if better_pt(&p, best) {
+                *best = p;
+            }
+        }
     }
 
     /// Brent's minimisation of `J*(ω) = min_τ J` over `[a, b]` from the
