@@ -5,7 +5,7 @@
 //! `P_em2 = K τ − p_pt`, `P_em1 = τ (ω − K)`, `K = Z/(Z + 1)·ω_r`).
 
 use super::search::Search;
-use super::{PowerSplitModel, PsCandidate, Step, ENGINE_MARGIN, SMALL, TIE, TIE_ABS};
+use super::{PowerSplitModel, Step, ENGINE_MARGIN, SMALL, TIE, TIE_ABS};
 use crate::machine::ElectricMachine;
 
 /// Constants of one call.
@@ -113,13 +113,6 @@ pub(super) fn better(a: (f64, f64, f64), b: (f64, f64, f64)) -> bool {
 
 pub(super) fn better_pt(a: &Pt, b: &Pt) -> bool {
     better((a.cost, a.p_b, a.act), (b.cost, b.p_b, b.act))
-}
-
-pub(super) fn better_cand(a: &PsCandidate, b: &PsCandidate) -> bool {
-    better(
-        (a.cost, a.p_b, a.p_em1.abs() + a.p_em2.abs()),
-        (b.cost, b.p_b, b.p_em1.abs() + b.p_em2.abs()),
-    )
 }
 
 /// Slope `dP_e/dP_em` of a machine at `p_em`.

@@ -109,7 +109,7 @@
 //! random ones the default is worse by more than 10⁻⁷ (relative) on 1.4 %
 //! of them and by at most 6.6·10⁻⁷ — the tolerances of the two searches
 //! (`cargo test --release -p powernet power_split_min_against --
-//! --ignored`). Against the 10 W grid of [`PowerSplitModel::minimize_grid`]
+//! --ignored`). Against the 10 W grid of `PowerSplitModel::minimize_grid`
 //! it is never worse by more than 10⁻¹⁰ on the 2000 points of the
 //! acceptance test (tests).
 //!
@@ -125,7 +125,7 @@
 //! vertex) and a few hundred closed-form stationary points; no allocation
 //! once a thread's buffers of vertices have grown to what its calls need;
 //! `benches/power_split_min.rs` times a call against the 10 W grid
-//! ([`PowerSplitModel::minimize_grid`]), the thesis' own method ("a dense
+//! (`PowerSplitModel::minimize_grid`), the thesis' own method ("a dense
 //! grid … for P_em1 and P_em2").
 
 use crate::battery::Battery;
@@ -133,13 +133,14 @@ use crate::engine::EngineMap;
 use crate::machine::ElectricMachine;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
-use frame::better_cand;
 use search::Params;
 
 mod curves;
 mod exact;
 mod floors;
 mod frame;
+#[cfg(any(test, feature = "reference"))]
+mod reference;
 mod search;
 mod vertices;
 
@@ -314,82 +315,6 @@ impl PowerSplitModel<'_> {
     pub fn minimize_below(&self, step: &Step, cutoff: f64) -> Option<PsCandidate> {
         let c = self.context(step)?;
         self.minimize_with(&c, &Params::DEFAULT, cutoff)
-    }
-
-    /// Reference: a dense grid over `(P_em1, P_em2)` with step `dp` \[W\]
-    /// (e.g. 10 W), anchored at 0 and including the machine limits; for
-    /// every `P_em1` the grid of `P_em2` is completed with the `P_em2` that
-    /// put `P_b` exactly on `p_b_lo`, `p_b_hi` and 0 (so equality and
-    /// tight battery bounds have grid points). Grid points the battery
-    /// bounds or the engine torque range exclude are skipped before
-    /// evaluation; every other point is [`PowerSplitModel::evaluate`]d.
-    /// Ties as in [`PowerSplitModel::minimize`]. For tests and the
-    /// benchmark.
-    pub fn minimize_grid(&self, step: &Step, dp: f64) -> Option<PsCandidate> {
-        let usable = step.valid() && dp.is_finite() && dp > 0.0;
-        if !usable {
-            return None;
-        }
-        let Step {
-            p_pt,
-            omega_r,
-            p_l,
-            p_b_lo,
-            p_b_hi,
-            ..
-        } = *step;
-        let (mg1, mg2) = (self.mg1, self.mg2);
-        let k = self.z / (self.z + 1.0) * omega_r;
-        // P_em2 of the engine's torque range over all speeds.
-        let (tmax_all, td_all) = self.torque_range_all();
-        let p2_eng_lo = k * td_all - p_pt;
-        let p2_eng_hi = k * tmax_all - p_pt;
-        let mut best: Option<PsCandidate> = None;
-        let mut consider = |p1: f64, p2: f64| {
-            if let Some(c) = self.evaluate(step, p1, p2) {
-                let take = match &best {
-                    None => true,
-                    Some(b) => better_cand(&c, b),
-                };
-                if take {
-                    best = Some(c);
-                }
-            }
-        };
-        let k1_lo = (mg1.p_em_min / dp).ceil() as i64;
-        let k1_hi = (mg1.p_em_max / dp).floor() as i64;
-        let p1s = std::iter::once(mg1.p_em_min)
-            .chain((k1_lo..=k1_hi).map(|i| i as f64 * dp))
-            .chain(std::iter::once(mg1.p_em_max));
-        for p1 in p1s {
-            let e1 = mg1.p_e_of_p_em(p1);
-            let b_lo = mg2.p_em_of_p_e(p_b_lo + p_l - e1);
-            let b_hi = mg2.p_em_of_p_e(p_b_hi + p_l - e1);
-            let r_lo = b_lo.max(mg2.p_em_min);
-            let r_hi = b_hi.min(mg2.p_em_max);
-            if r_lo > r_hi + SMALL {
-                continue;
-            }
-            // Grid of P_em2, restricted to what the battery and the engine
-            // torque range allow (with a margin; evaluate decides).
-            let margin = 1e-6 * (1.0 + r_lo.abs().max(r_hi.abs()));
-            let g_lo = (r_lo - margin).max(p2_eng_lo - margin);
-            let g_hi = (r_hi + margin).min(p2_eng_hi + margin);
-            if g_lo <= g_hi {
-                let k2_lo = (g_lo / dp).ceil() as i64;
-                let k2_hi = (g_hi / dp).floor() as i64;
-                for i in k2_lo..=k2_hi {
-                    consider(p1, i as f64 * dp);
-                }
-            }
-            consider(p1, r_lo);
-            consider(p1, r_hi);
-            let b_zero = mg2.p_em_of_p_e(p_l - e1);
-            if b_zero > r_lo && b_zero < r_hi {
-                consider(p1, b_zero);
-            }
-        }
-        best
     }
 }
 

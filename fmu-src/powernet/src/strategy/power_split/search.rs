@@ -58,20 +58,6 @@ impl Params {
         line_points: true,
         exact: true,
     };
-
-    /// A far denser search, the reference of the tests.
-    #[cfg(test)]
-    pub(super) const DENSE: Params = Params {
-        n_uniform: 400,
-        n_drag: 400,
-        n_refine: 12,
-        n_local: 41,
-        local_half_width: 10.0,
-        n_refine_local: 4,
-        tol: 1e-5,
-        line_points: false,
-        exact: false,
-    };
 }
 
 impl PowerSplitModel<'_> {
