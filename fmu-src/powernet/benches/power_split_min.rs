@@ -6,7 +6,7 @@
 //! S/P-HEV; plain `std::time::Instant`.
 
 use powernet::engine::EngineMap;
-use powernet::strategy::power_split::{PowerSplitModel, PsCandidate, Step};
+use powernet::strategy::power_split::{MapFloors, PowerSplitModel, PsCandidate, Step};
 use powernet::vehicle::{Vehicle, VehicleClass};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -58,7 +58,8 @@ fn main() {
     let map = EngineMap::saturn_1_9(&data)
         .expect("engine map")
         .scaled_to_power(v.engine.p_max);
-    let m = PowerSplitModel::of(&v, &map).expect("an S/P-HEV");
+    let floors = MapFloors::of(&map);
+    let m = PowerSplitModel::of(&v, &map, &floors).expect("an S/P-HEV");
     let mut rng = Rng(0xBE7C_0001);
     let cases: Vec<Step> = (0..100).map(|_| random_case(&mut rng)).collect();
 

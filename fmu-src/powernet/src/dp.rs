@@ -23,7 +23,7 @@ use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
 use crate::plant::{Plant, Setpoints};
 use crate::schedule::Schedule;
-use crate::strategy::power_split::{PowerSplitModel, Step};
+use crate::strategy::power_split::{MapFloors, PowerSplitModel, Step};
 use crate::vehicle::VehicleClass;
 use crate::Clampf;
 use std::time::Instant;
@@ -149,6 +149,9 @@ pub fn problem(plant: &Plant, cycle: &Cycle, h: f64, opts: &DpOptions) -> Result
         cycle.segments_into(t0, t1, &mut segments);
         demands.push(model.vehicle().drivetrain.step(&segments));
     }
+    // The S/P-HEV search's floors of the engine map, derived once.
+    let floors = (model.vehicle().class == VehicleClass::PowerSplitHev)
+        .then(|| MapFloors::of(model.engine()));
     let threads = opts.threads.max(1).min(n);
     let chunk = n.div_ceil(threads);
     let mut inputs: Vec<Vec<Input>> = Vec::with_capacity(n);
@@ -156,10 +159,10 @@ pub fn problem(plant: &Plant, cycle: &Cycle, h: f64, opts: &DpOptions) -> Result
         let handles: Vec<_> = demands
             .chunks(chunk)
             .map(|ds| {
-                let model = &model;
+                let (model, floors) = (&model, floors.as_ref());
                 s.spawn(move || {
                     ds.iter()
-                        .map(|d| step_inputs(model, d, opts.dp))
+                        .map(|d| step_inputs(model, floors, d, opts.dp))
                         .collect::<Vec<_>>()
                 })
             })
@@ -183,8 +186,9 @@ fn meets_demand(r: &crate::plant::StepReport) -> bool {
     (r.flows.p_unmet + r.flows.p_unmet_load) * r.demand.h <= 1e-6
 }
 
-/// The admissible inputs of one step (module doc).
-fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
+/// The admissible inputs of one step (module doc); `floors` those of the
+/// S/P-HEV's engine map ([`MapFloors::of`]).
+fn step_inputs(model: &Plant, floors: Option<&MapFloors>, d: &StepDemand, dp: f64) -> Vec<Input> {
     let v = model.vehicle();
     let p_l = v.loads.p_l;
     let p_pt = model.powertrain_share(d.p_d);
@@ -239,8 +243,9 @@ fn step_inputs(model: &Plant, d: &StepDemand, dp: f64) -> Vec<Input> {
             }
         }
         VehicleClass::PowerSplitHev => {
-            let ps =
-                PowerSplitModel::of(v, model.engine()).expect("validated: MG1, MG2, planetary");
+            let floors = floors.expect("derived for the S/P-HEV");
+            let ps = PowerSplitModel::of(v, model.engine(), floors)
+                .expect("validated: MG1, MG2, planetary");
             let mg2 = ps.mg2;
             let w_r = model.gear_speed_of(d).unwrap_or(0.0);
             if w_r > 0.0 {

@@ -185,24 +185,6 @@ pub struct EngineMap {
     omega_p_max: f64,
     /// Torque (and fuel) scale factor relative to the loaded map \[-\].
     torque_scale: f64,
-    /// The fuel-over-power floor ([`EngineMap::fuel_floor`]).
-    floor: FuelFloor,
-    /// Per grid speed the fuel's lower hull over torque and the torque
-    /// range ([`EngineMap::row_floor`]).
-    row_floors: Vec<RowFloor>,
-}
-
-/// The fuel at one of the map's grid speeds ([`EngineMap::row_floor`]):
-/// there [`EngineMap::fuel_rate`] is piecewise linear in `τ` through the
-/// row's points, `(τ_drag, 0)` and the extrapolation to `max τ_max` (no
-/// interpolation between speeds), and `hull` is the lower convex hull of
-/// those points, `(τ [N·m], f [g/s])` by increasing torque.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RowFloor {
-    pub hull: Vec<(f64, f64)>,
-    /// τ_drag and τ_max at that speed \[N·m\].
-    pub tau_drag: f64,
-    pub tau_max: f64,
 }
 
 /// An engine map's look-ups at one speed ([`EngineMap::at_speed`]).
@@ -214,73 +196,6 @@ pub(crate) struct AtSpeed {
     /// τ_drag(ω) and τ_max(ω) \[N·m\].
     pub tau_drag: f64,
     pub tau_max: f64,
-}
-
-/// A floor of the fuel rate over crankshaft power: for the dragged engine
-/// (`τ < 0`) and the fuelled engine (`τ ≥ 0`) apart, the vertices
-/// `(P_m [W], f [g/s])`, by increasing `P_m`, of a convex piecewise-linear
-/// φ(P_m) with `f(τ, ω) ≥ φ(τ ω)` at every operating point of that part
-/// (`ω ∈ [ω_idle, ω_max]`, `τ_drag(ω) ≤ τ < 0` or `0 ≤ τ ≤ τ_max(ω)`); the
-/// part has no operating point outside the `P_m` of its first and last
-/// vertex.
-///
-/// Each is the lower convex hull of points `(τ ω, f)` at the speeds
-/// `ω_idle`, the grid's speeds in between and `ω_max`. Fuelled: at the
-/// grid's torques below `max τ_max` and `max τ_max` itself (bilinear, as
-/// [`EngineMap::fuel_rate`] extrapolates) — on a rectangle of consecutive
-/// such speeds and torques `f` is bilinear and `τ ω` the same bilinear blend
-/// of its corners' `τ ω` (the weights factor in `ω` and `τ`), so every point
-/// `(τ ω, f)` is a convex combination of the corners' points. Dragged:
-/// `(0, f(0, ω))` and `(τ_drag ω, 0)` — a dragged engine's `(τ ω, f)` lies
-/// between the two, `f(0, ω)` is linear between the speeds and
-/// `τ_drag(ω) ω` falls with `ω`.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FuelFloor {
-    /// φ of the dragged engine: `(P_m [W], f [g/s])`, `P_m ≤ 0`.
-    pub dragged: Vec<(f64, f64)>,
-    /// φ of the fuelled engine: `(P_m [W], f [g/s])`, `P_m ≥ 0`.
-    pub fuelled: Vec<(f64, f64)>,
-}
-
-impl FuelFloor {
-    /// φ(P_m) \[g/s\] at crankshaft power `p_m` \[W\] on the part that
-    /// holds it (`0` below the dragged part, `None` above the fuelled part
-    /// or for NaN). φ does not fall with `P_m` (the dragged part rises from
-    /// fuel cut-off to the least zero-torque fuel, where the fuelled part
-    /// starts), so `φ(P)` also bounds the fuel at every power above `P`.
-    pub fn at(&self, p_m: f64) -> Option<f64> {
-        let part = if p_m <= 0.0 {
-            &self.dragged
-        } else {
-            &self.fuelled
-        };
-        let (first, last) = (part.first()?.0, part.last()?.0);
-        if p_m.is_nan() {
-            return None;
-        }
-        if p_m <= first {
-            return (p_m <= 0.0).then_some(0.0);
-        }
-        (p_m <= last && part.len() >= 2).then(|| pwl_at(part, p_m))
-    }
-}
-
-impl RowFloor {
-    /// φ(τ) \[g/s\] at torque `tau` \[N·m\] in `[τ_drag, τ_max]`.
-    #[inline]
-    pub fn at(&self, tau: f64) -> f64 {
-        pwl_at(&self.hull, tau)
-    }
-}
-
-/// The piecewise-linear function through `pts` (by increasing abscissa, at
-/// least two) at `x`: linear between the vertices around it, extended
-/// linearly beyond the first and the last.
-#[inline]
-pub(crate) fn pwl_at(pts: &[(f64, f64)], x: f64) -> f64 {
-    let k = pts.partition_point(|v| v.0 < x).clamp(1, pts.len() - 1);
-    let ((x0, y0), (x1, y1)) = (pts[k - 1], pts[k]);
-    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }
 
 /// The interval of [`locate`] for `x` (not NaN), walked to from the
@@ -308,28 +223,6 @@ pub(crate) fn locate(xs: &[f64], x: f64) -> (usize, f64) {
         .saturating_sub(1)
         .min(xs.len() - 2);
     (k, (x - xs[k]) / (xs[k + 1] - xs[k]))
-}
-
-/// The lower convex hull of `pts` (Andrew's monotone chain): its vertices
-/// by strictly increasing first coordinate.
-fn lower_hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
-    for p in pts {
-        // Of the points with one abscissa the first is the lowest.
-        if hull.last().is_some_and(|l| l.0 == p.0) {
-            continue;
-        }
-        while let [.., o, a] = hull[..] {
-            // Keep `a` only where o → a → p turns left.
-            if (a.0 - o.0) * (p.1 - o.1) - (a.1 - o.1) * (p.0 - o.0) > 0.0 {
-                break;
-            }
-            hull.pop();
-        }
-        hull.push(p);
-    }
-    hull
 }
 
 /// Linear interpolation `a + t (b − a)` written so that `t = 0` gives `a`
@@ -521,8 +414,6 @@ impl EngineMap {
             p_max: 0.0,
             omega_p_max: omega_max,
             torque_scale: 1.0,
-            floor: FuelFloor::default(),
-            row_floors: Vec::new(),
         };
         map.derive();
         Ok(map)
@@ -615,7 +506,7 @@ impl EngineMap {
     /// Bilinear interpolation at speed interval `i`, fraction `u`, torque
     /// `tau ≥ 0` (extrapolated linearly beyond the last torque column).
     #[inline]
-    fn bilinear(&self, i: usize, u: f64, tau: f64) -> f64 {
+    pub(crate) fn bilinear(&self, i: usize, u: f64, tau: f64) -> f64 {
         let nt = self.torques.len();
         let (j, v) = locate(&self.torques, tau);
         let row = |i: usize| {
@@ -720,75 +611,9 @@ impl EngineMap {
         p_m <= self.tau_max_clamped(w) * w
     }
 
-    /// The fuel-over-power floor φ(P_m) over the whole operating range
-    /// (see [`FuelFloor`]).
-    pub fn fuel_floor(&self) -> &FuelFloor {
-        &self.floor
-    }
-
-    /// The fuel's floor over torque at the grid's speed `i` (`None` off
-    /// the grid).
-    pub fn row_floor(&self, i: usize) -> Option<&RowFloor> {
-        self.row_floors.get(i)
-    }
-
-    /// What the map's tables give: the rated power and its speed, the
-    /// fuel floors.
+    /// What the map's tables give: the rated power and its speed.
     fn derive(&mut self) {
         (self.p_max, self.omega_p_max) = self.compute_p_max();
-        self.floor = self.compute_floor();
-        self.row_floors = self.compute_row_floors();
-    }
-
-    /// The torques of the floors' points: the grid's below the highest
-    /// max torque, and that one (where [`EngineMap::fuel_rate`]
-    /// extrapolates).
-    fn floor_torques(&self) -> Vec<f64> {
-        let t_top = self.tmax.iter().fold(0.0_f64, |a, &b| a.max(b));
-        let mut torques: Vec<f64> = self
-            .torques
-            .iter()
-            .copied()
-            .filter(|&t| t < t_top)
-            .collect();
-        torques.push(t_top);
-        torques
-    }
-
-    /// [`EngineMap::row_floor`] of every grid speed.
-    fn compute_row_floors(&self) -> Vec<RowFloor> {
-        let torques = self.floor_torques();
-        self.speeds
-            .iter()
-            .map(|&w| {
-                let a = self.at_speed(w);
-                let mut pts = vec![(a.tau_drag, 0.0)];
-                pts.extend(torques.iter().map(|&t| (t, self.bilinear(a.i, a.u, t))));
-                RowFloor {
-                    hull: lower_hull(pts),
-                    tau_drag: a.tau_drag,
-                    tau_max: a.tau_max,
-                }
-            })
-            .collect()
-    }
-
-    /// [`EngineMap::fuel_floor`].
-    fn compute_floor(&self) -> FuelFloor {
-        let (lo, hi) = (self.omega_idle, self.omega_max);
-        let torques = self.floor_torques();
-        let inner = self.speeds.iter().copied().filter(|&w| w > lo && w < hi);
-        let (mut fuelled, mut dragged) = (Vec::new(), Vec::new());
-        for w in std::iter::once(lo).chain(inner).chain([hi]) {
-            let (i, u) = locate(&self.speeds, w);
-            fuelled.extend(torques.iter().map(|&t| (t * w, self.bilinear(i, u, t))));
-            dragged.push((0.0, self.bilinear(i, u, 0.0)));
-            dragged.push((self.tau_drag_clamped(w) * w, 0.0));
-        }
-        FuelFloor {
-            dragged: lower_hull(dragged),
-            fuelled: lower_hull(fuelled),
-        }
     }
 
     /// Speed grid ω_i \[rad/s\].

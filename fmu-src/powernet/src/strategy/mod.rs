@@ -62,6 +62,7 @@ use crate::schedule::Schedule;
 use crate::vehicle::{Vehicle, VehicleClass};
 use crate::Clampf;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Operating mode of a step (thesis 3.1.2, 3.2.2, ch. 6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -340,6 +341,9 @@ pub struct Controller {
     candidates: Vec<Setpoints>,
     /// The candidates evaluated (a buffer as `candidates`).
     evals: Vec<Evaluated>,
+    /// The floors of the control model's engine map for the S/P-HEV's
+    /// engine-on search, derived once (none for another class).
+    ps_floors: Option<Arc<power_split::MapFloors>>,
 }
 
 /// Intervals of the P-HEV's grid of ISG powers between its limits, on top of
@@ -377,6 +381,8 @@ impl Controller {
         let e_cap = vehicle.battery.e_cap;
         let rec_table = SpeedTable::new(|v| recoverable_soe(&vehicle, v));
         let model = Plant::new(vehicle, data_dir)?;
+        let ps_floors = (model.vehicle().class == VehicleClass::PowerSplitHev)
+            .then(|| Arc::new(power_split::MapFloors::of(model.engine())));
         Ok(Controller {
             model,
             kind,
@@ -397,11 +403,19 @@ impl Controller {
             rec_table,
             candidates: Vec::with_capacity(64),
             evals: Vec::with_capacity(64),
+            ps_floors,
         })
     }
 
     pub fn vehicle(&self) -> &Vehicle {
         self.model.vehicle()
+    }
+
+    /// The S/P-HEV's engine-on search on the control model (none for
+    /// another class).
+    fn power_split_model(&self) -> Option<power_split::PowerSplitModel<'_>> {
+        let floors = self.ps_floors.as_deref()?;
+        power_split::PowerSplitModel::of(self.model.vehicle(), self.model.engine(), floors)
     }
 
     /// The SOE the PI controller aims at for speed `v` \[m/s\]:
@@ -810,7 +824,8 @@ impl Controller {
                 }
             }
             VehicleClass::PowerSplitHev => {
-                let model = power_split::PowerSplitModel::of(v, self.model.engine())
+                let model = self
+                    .power_split_model()
                     .expect("validated: MG1, MG2, planetary gear");
                 let (lo, hi) = self.model.battery_bounds(d.h);
                 let w_r = m.w_d;

@@ -161,8 +161,7 @@ impl Controller {
         m: &Measurement,
         lambda: f64,
     ) -> Option<Setpoints> {
-        let v = self.model.vehicle();
-        let model = power_split::PowerSplitModel::of(v, self.model.engine())?;
+        let model = self.power_split_model()?;
         let (lo, hi) = self.model.battery_bounds(d.h);
         let (w_r, p_pt) = (m.w_d, self.model.powertrain_share(m.p_d));
         if !(w_r > 0.0 && p_pt > 0.0) {

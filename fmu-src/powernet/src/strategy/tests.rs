@@ -84,7 +84,7 @@ fn screened_decides_as_unscreened(class: VehicleClass, seed: u64) -> ([usize; 3]
             let c = &screened;
             let d = c.demand(&m, h);
             let p_pt = c.model.powertrain_share(m.p_d);
-            let model = power_split::PowerSplitModel::of(&v, c.model.engine()).unwrap();
+            let model = c.power_split_model().unwrap();
             let regen = model.mg2.regen_of(p_pt);
             let hi = c.model.battery_bounds(h).1;
             let off = Setpoints {

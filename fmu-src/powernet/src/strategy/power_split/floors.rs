@@ -8,7 +8,7 @@
 use super::frame::Pt;
 use super::search::Search;
 use super::{PowerSplitModel, TIE, TIE_ABS};
-use crate::engine::{locate, pwl_at, RowFloor};
+use crate::engine::{locate, EngineMap};
 
 impl PowerSplitModel<'_> {
     /// A floor of `J = f − λ P_s` over `Q` \[g/s\] for the step's
@@ -23,16 +23,16 @@ impl PowerSplitModel<'_> {
     /// curve (`e1(a) + e2(x − a)` is concave in `a`, largest at a kink, where
     /// one machine carries all of `x`); so
     /// `P_b ≤ min(p_b_hi, ê(P_m − p_pt) − P_L)`, and with `f ≥ φ(P_m)`
-    /// ([`EngineMap::fuel_floor`](crate::engine::EngineMap::fuel_floor), the
-    /// dragged and the fuelled engine apart) and `P_s` increasing,
-    /// `J ≥ φ(P_m) − λ P_s(min(p_b_hi, ê(P_m − p_pt) − P_L))`: on each part a
-    /// convex piecewise-linear function of `P_m` alone, least at a
+    /// ([`MapFloors::fuel`], the dragged and the fuelled engine apart) and
+    /// `P_s` increasing,
+    /// `J ≥ φ(P_m) − λ P_s(min(p_b_hi, ê(P_m − p_pt) − P_L))`: on each part
+    /// a convex piecewise-linear function of `P_m` alone, least at a
     /// breakpoint (φ's vertices, `ê`'s kink, `P_b = 0`, `P_b = p_b_hi`).
     pub fn cost_floor(&self, p_pt: f64, p_l: f64, p_b_hi: f64, lambda: f64) -> f64 {
         if !(p_pt.is_finite() && p_l.is_finite()) {
             return f64::NEG_INFINITY;
         }
-        let floor = self.map.fuel_floor();
+        let floor = &self.floors.fuel;
         self.pair_floor(
             &[&floor.dragged, &floor.fuelled],
             (p_pt, p_l, p_b_hi),
@@ -172,7 +172,7 @@ impl Search<'_, '_> {
         };
         let (c, m) = (&self.c, self.m);
         let (mg1, mg2) = (m.mg1, m.mg2);
-        let floor = m.map.fuel_floor();
+        let floor = &m.floors.fuel;
         let drag = if c.tlo < 0.0 {
             m.pair_floor(&[&floor.dragged], (c.p_pt, c.p_l, c.hi), c.lambda)
         } else {
@@ -272,4 +272,200 @@ impl Search<'_, '_> {
         }
         floor
     }
+}
+
+/// The floors of an engine map's fuel that the search prunes with, derived
+/// once per map ([`MapFloors::of`]; a lower convex hull over crankshaft
+/// power and one per grid speed over torque).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapFloors {
+    /// φ(P_m) over the whole operating range.
+    pub fuel: FuelFloor,
+    /// Per grid speed `speeds()[i]` of the map the fuel's lower hull over
+    /// torque and the torque range there.
+    pub rows: Vec<RowFloor>,
+    /// The map's maximum power \[W\]: it tells the floors of a map from
+    /// those of a copy scaled to another power.
+    p_max: f64,
+}
+
+impl MapFloors {
+    /// The floors of `map`.
+    pub fn of(map: &EngineMap) -> MapFloors {
+        let torques = floor_torques(map);
+        MapFloors {
+            fuel: fuel_floor_of(map, &torques),
+            rows: row_floors_of(map, &torques),
+            p_max: map.p_max(),
+        }
+    }
+
+    /// Whether these are the floors of `map` (as far as its grid and its
+    /// power tell).
+    pub fn is_of(&self, map: &EngineMap) -> bool {
+        self.rows.len() == map.speeds().len() && self.p_max == map.p_max()
+    }
+
+    /// The floor over torque at the grid's speed `i` (`None` off the
+    /// grid).
+    pub fn row(&self, i: usize) -> Option<&RowFloor> {
+        self.rows.get(i)
+    }
+}
+
+/// A floor of the fuel rate over crankshaft power: for the dragged engine
+/// (`τ < 0`) and the fuelled engine (`τ ≥ 0`) apart, the vertices
+/// `(P_m [W], f [g/s])`, by increasing `P_m`, of a convex piecewise-linear
+/// φ(P_m) with `f(τ, ω) ≥ φ(τ ω)` at every operating point of that part
+/// (`ω ∈ [ω_idle, ω_max]`, `τ_drag(ω) ≤ τ < 0` or `0 ≤ τ ≤ τ_max(ω)`); the
+/// part has no operating point outside the `P_m` of its first and last
+/// vertex.
+///
+/// Each is the lower convex hull of points `(τ ω, f)` at the speeds
+/// `ω_idle`, the grid's speeds in between and `ω_max`. Fuelled: at the
+/// grid's torques below `max τ_max` and `max τ_max` itself (bilinear, as
+/// [`EngineMap::fuel_rate`] extrapolates) — on a rectangle of consecutive
+/// such speeds and torques `f` is bilinear and `τ ω` the same bilinear blend
+/// of its corners' `τ ω` (the weights factor in `ω` and `τ`), so every point
+/// `(τ ω, f)` is a convex combination of the corners' points. Dragged:
+/// `(0, f(0, ω))` and `(τ_drag ω, 0)` — a dragged engine's `(τ ω, f)` lies
+/// between the two, `f(0, ω)` is linear between the speeds and
+/// `τ_drag(ω) ω` falls with `ω`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FuelFloor {
+    /// φ of the dragged engine: `(P_m [W], f [g/s])`, `P_m ≤ 0`.
+    pub dragged: Vec<(f64, f64)>,
+    /// φ of the fuelled engine: `(P_m [W], f [g/s])`, `P_m ≥ 0`.
+    pub fuelled: Vec<(f64, f64)>,
+}
+
+impl FuelFloor {
+    /// φ(P_m) \[g/s\] at crankshaft power `p_m` \[W\] on the part that
+    /// holds it (`0` below the dragged part, `None` above the fuelled part
+    /// or for NaN). φ does not fall with `P_m` (the dragged part rises from
+    /// fuel cut-off to the least zero-torque fuel, where the fuelled part
+    /// starts), so `φ(P)` also bounds the fuel at every power above `P`.
+    pub fn at(&self, p_m: f64) -> Option<f64> {
+        let part = if p_m <= 0.0 {
+            &self.dragged
+        } else {
+            &self.fuelled
+        };
+        let (first, last) = (part.first()?.0, part.last()?.0);
+        if p_m.is_nan() {
+            return None;
+        }
+        if p_m <= first {
+            return (p_m <= 0.0).then_some(0.0);
+        }
+        (p_m <= last && part.len() >= 2).then(|| pwl_at(part, p_m))
+    }
+}
+
+/// The fuel at one of the map's grid speeds ([`MapFloors::rows`]): there
+/// [`EngineMap::fuel_rate`] is piecewise linear in `τ` through the
+/// row's points, `(τ_drag, 0)` and the extrapolation to `max τ_max` (no
+/// interpolation between speeds), and `hull` is the lower convex hull of
+/// those points, `(τ [N·m], f [g/s])` by increasing torque.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RowFloor {
+    /// The lower convex hull, `(τ [N·m], f [g/s])`.
+    pub hull: Vec<(f64, f64)>,
+    /// τ_drag and τ_max at that speed \[N·m\].
+    pub tau_drag: f64,
+    pub tau_max: f64,
+}
+
+impl RowFloor {
+    /// φ(τ) \[g/s\] at torque `tau` \[N·m\] in `[τ_drag, τ_max]`.
+    #[inline]
+    pub fn at(&self, tau: f64) -> f64 {
+        pwl_at(&self.hull, tau)
+    }
+}
+
+/// The torques \[N·m\] of the floors' points: the grid's below the highest
+/// max torque, and that one (where [`EngineMap::fuel_rate`] extrapolates).
+fn floor_torques(map: &EngineMap) -> Vec<f64> {
+    let t_top = map
+        .max_torque_curve()
+        .1
+        .iter()
+        .fold(0.0_f64, |a, &b| a.max(b));
+    let mut torques: Vec<f64> = map
+        .torques()
+        .iter()
+        .copied()
+        .filter(|&t| t < t_top)
+        .collect();
+    torques.push(t_top);
+    torques
+}
+
+/// [`MapFloors::rows`] of every grid speed of `map`, with the floors'
+/// `torques` \[N·m\].
+fn row_floors_of(map: &EngineMap, torques: &[f64]) -> Vec<RowFloor> {
+    map.speeds()
+        .iter()
+        .map(|&w| {
+            let a = map.at_speed(w);
+            let mut pts = vec![(a.tau_drag, 0.0)];
+            pts.extend(torques.iter().map(|&t| (t, map.bilinear(a.i, a.u, t))));
+            RowFloor {
+                hull: lower_hull(pts),
+                tau_drag: a.tau_drag,
+                tau_max: a.tau_max,
+            }
+        })
+        .collect()
+}
+
+/// [`MapFloors::fuel`] of `map`, with the floors' `torques` \[N·m\].
+fn fuel_floor_of(map: &EngineMap, torques: &[f64]) -> FuelFloor {
+    let (lo, hi) = (map.omega_idle(), map.omega_max());
+    let speeds = map.speeds();
+    let inner = speeds.iter().copied().filter(|&w| w > lo && w < hi);
+    let (mut fuelled, mut dragged) = (Vec::new(), Vec::new());
+    for w in std::iter::once(lo).chain(inner).chain([hi]) {
+        let (i, u) = locate(speeds, w);
+        fuelled.extend(torques.iter().map(|&t| (t * w, map.bilinear(i, u, t))));
+        dragged.push((0.0, map.bilinear(i, u, 0.0)));
+        dragged.push((map.tau_drag(w) * w, 0.0));
+    }
+    FuelFloor {
+        dragged: lower_hull(dragged),
+        fuelled: lower_hull(fuelled),
+    }
+}
+
+/// The lower convex hull of `pts` (Andrew's monotone chain): its vertices
+/// by strictly increasing first coordinate.
+fn lower_hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut hull: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
+    for p in pts {
+        // Of the points with one abscissa the first is the lowest.
+        if hull.last().is_some_and(|l| l.0 == p.0) {
+            continue;
+        }
+        while let [.., o, a] = hull[..] {
+            // Keep `a` only where o → a → p turns left.
+            if (a.0 - o.0) * (p.1 - o.1) - (a.1 - o.1) * (p.0 - o.0) > 0.0 {
+                break;
+            }
+            hull.pop();
+        }
+        hull.push(p);
+    }
+    hull
+}
+
+/// The piecewise-linear function through `pts` (by increasing abscissa, at
+/// least two) at `x`: linear between the vertices around it, extended
+/// linearly beyond the first and the last.
+#[inline]
+pub(super) fn pwl_at(pts: &[(f64, f64)], x: f64) -> f64 {
+    let k = pts.partition_point(|v| v.0 < x).clamp(1, pts.len() - 1);
+    let ((x0, y0), (x1, y1)) = (pts[k - 1], pts[k]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
 }

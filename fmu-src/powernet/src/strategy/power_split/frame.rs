@@ -283,8 +283,7 @@ impl Search<'_, '_> {
         }
         let battery = c.lambda * self.p_s(p_b);
         if limit < f64::INFINITY {
-            let phi = map
-                .fuel_floor()
+            let phi = (self.m.floors.fuel)
                 .at(tau * omega)
                 .unwrap_or(f64::NEG_INFINITY);
             if phi - battery > limit {

@@ -62,7 +62,7 @@
 //!    `Q` within 10⁻⁵) cannot come near the best point so far is skipped.
 //!    Evaluating the vertices also finds every piece of `Q`, however
 //!    small. The map's grid speeds are taken by increasing floor of `J`
-//!    (their row's lower convex hull over `τ`, [`crate::engine::RowFloor`],
+//!    (their row's lower convex hull over `τ`, [`RowFloor`],
 //!    with `P_b` exact at that speed) after the other scan speeds, and
 //!    skipped where the floor is above the best point (unless `P_b` is
 //!    fixed). The vertices follow
@@ -135,6 +135,8 @@ use crate::vehicle::Vehicle;
 use crate::Clampf;
 use search::Params;
 
+pub use floors::{FuelFloor, MapFloors, RowFloor};
+
 mod curves;
 mod exact;
 mod floors;
@@ -165,6 +167,8 @@ pub struct PowerSplitModel<'a> {
     pub mg2: &'a ElectricMachine,
     pub battery: &'a Battery,
     pub z: f64,
+    /// The floors of `map`'s fuel ([`MapFloors::of`] of `map`).
+    pub floors: &'a MapFloors,
 }
 
 /// An engine-on operating point of the S/P-HEV and its cost.
@@ -219,14 +223,22 @@ impl Step {
 }
 impl<'a> PowerSplitModel<'a> {
     /// The model of an S/P-HEV `v` with the engine map `map` (the vehicle's,
-    /// scaled); `None` for a vehicle without MG1, MG2 or planetary gear.
-    pub fn of(v: &'a Vehicle, map: &'a EngineMap) -> Option<PowerSplitModel<'a>> {
+    /// scaled) and its `floors` ([`MapFloors::of`] of `map`, derived once
+    /// for every step); `None` for a vehicle without MG1, MG2 or planetary
+    /// gear.
+    pub fn of(
+        v: &'a Vehicle,
+        map: &'a EngineMap,
+        floors: &'a MapFloors,
+    ) -> Option<PowerSplitModel<'a>> {
+        debug_assert!(floors.is_of(map), "the floors of another map");
         Some(PowerSplitModel {
             map,
             mg1: v.machine1.as_ref()?,
             mg2: v.machine2.as_ref()?,
             battery: &v.battery,
             z: v.planetary.as_ref()?.z,
+            floors,
         })
     }
 }

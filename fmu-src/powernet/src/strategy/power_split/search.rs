@@ -181,7 +181,7 @@ impl Search<'_, '_> {
                 continue;
             }
             let on_grid = map.speeds().binary_search_by(|g| g.total_cmp(&w)).ok();
-            match on_grid.and_then(|g| map.row_floor(g)) {
+            match on_grid.and_then(|g| self.m.floors.row(g)) {
                 Some(r) => later.push((self.row_floor_cost(r, w), w)),
                 None => {
                     let p = self.best_at(w);

@@ -16,6 +16,7 @@ mod references;
 struct Fixture {
     v: Vehicle,
     map: EngineMap,
+    floors: MapFloors,
 }
 
 impl Fixture {
@@ -24,11 +25,12 @@ impl Fixture {
         let map = EngineMap::saturn_1_9(&data())
             .unwrap()
             .scaled_to_power(v.engine.p_max);
-        Fixture { v, map }
+        let floors = MapFloors::of(&map);
+        Fixture { v, map, floors }
     }
 
     fn model(&self) -> PowerSplitModel<'_> {
-        PowerSplitModel::of(&self.v, &self.map).unwrap()
+        PowerSplitModel::of(&self.v, &self.map, &self.floors).unwrap()
     }
 }
 

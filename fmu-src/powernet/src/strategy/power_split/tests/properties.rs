@@ -1,6 +1,7 @@
 //! Properties of the S/P-HEV search and its parts: the evaluation is the
 //! plant's, the floors are below the minimum, the crossings are every
-//! crossing, the cutoff, empty feasible sets and ties.
+//! crossing, the cutoff, empty feasible sets and ties; the engine map's
+//! floors are below its fuel.
 
 use super::*;
 use crate::drivetrain::Segment;
@@ -86,7 +87,7 @@ fn a_grid_speeds_floor_is_below_its_exact_minimum_and_near_it() {
             if w < ctx.wlo || w > ctx.whi {
                 continue;
             }
-            let floor = s.row_floor_cost(m.map.row_floor(i).unwrap(), w);
+            let floor = s.row_floor_cost(m.floors.row(i).unwrap(), w);
             let exact = s.best_at(w).cost;
             if !exact.is_finite() {
                 continue;
@@ -325,5 +326,91 @@ fn power_split_ties_go_to_the_lowest_battery_activity() {
         assert!(c.tau_m < 0.0, "{c:?}");
         let g = m.minimize_grid(&s, 100.0).unwrap();
         assert!(c.p_b.abs() <= g.p_b.abs() + 1e-3, "{c:?} {g:?}");
+    }
+}
+
+/// The engine map as loaded and scaled to 100 kW.
+fn maps() -> [EngineMap; 2] {
+    let raw = EngineMap::saturn_1_9(&data()).unwrap();
+    let map100 = raw.try_scaled_to_power(100e3).unwrap();
+    [raw, map100]
+}
+
+#[test]
+fn the_fuel_floor_is_below_every_operating_point_and_touches_the_map() {
+    for map in maps() {
+        let floors = MapFloors::of(&map);
+        let fl = &floors.fuel;
+        // φ of a part at P_m (None outside its vertices' range).
+        let phi = |part: &[(f64, f64)], p: f64| {
+            let inside = p >= part[0].0 && p <= part[part.len() - 1].0;
+            inside.then(|| fl.at(p)).flatten()
+        };
+        for part in [&fl.dragged, &fl.fuelled] {
+            assert!(part.len() >= 2, "{part:?}");
+            // Convex: slopes increase.
+            let s: Vec<f64> = part
+                .windows(2)
+                .map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+                .collect();
+            assert!(s.windows(2).all(|w| w[1] > w[0]), "{s:?}");
+        }
+        assert!(fl.dragged.last().unwrap().0 == 0.0 && fl.fuelled[0].0 == 0.0);
+        let mut rng = crate::testing::Rng(0xF100);
+        let (mut tight, mut n) = (0.0_f64, 0);
+        for _ in 0..20_000 {
+            let w = rng.range(map.omega_idle(), map.omega_max());
+            let (td, tm) = (map.tau_drag(w), map.tau_max(w));
+            let tau = if rng.next() < 0.2 {
+                rng.range(td, 0.0)
+            } else {
+                rng.range(0.0, tm)
+            };
+            let part = if tau < 0.0 { &fl.dragged } else { &fl.fuelled };
+            let f = map.fuel_rate(tau, w);
+            let floor = phi(part, tau * w).unwrap_or_else(|| panic!("τ {tau} ω {w} outside"));
+            assert!(
+                floor <= f + 1e-12 * f.max(1.0),
+                "τ {tau} ω {w}: φ {floor} > f {f}"
+            );
+            if tau > 0.0 {
+                tight = tight.max(floor / f);
+                n += 1;
+            }
+        }
+        // The floor is the map's own lower hull: it comes within 1 % of the
+        // fuel somewhere (the best-efficiency points lie on it).
+        assert!(n > 10_000 && tight > 0.99, "{tight}");
+        // Fuel cut-off at the idle speed's drag torque is on the floor.
+        let wi = map.omega_idle();
+        let p_d = map.tau_drag(wi) * wi;
+        assert_eq!(phi(&fl.dragged, p_d), Some(0.0));
+    }
+}
+
+#[test]
+fn a_rows_floor_is_below_its_fuel_and_on_it_at_its_vertices() {
+    for map in maps() {
+        let floors = MapFloors::of(&map);
+        let mut rng = crate::testing::Rng(0x20F2);
+        for (i, &w) in map.speeds().iter().enumerate() {
+            if w < map.omega_idle() {
+                continue;
+            }
+            let r = floors.row(i).unwrap();
+            let h = &r.hull;
+            assert!(h.len() >= 3 && h[0] == (r.tau_drag, 0.0), "{h:?}");
+            let phi = |t: f64| r.at(t);
+            for _ in 0..500 {
+                let t = rng.range(r.tau_drag, r.tau_max);
+                let f = map.fuel_rate(t, w);
+                assert!(phi(t) <= f + 1e-12, "ω {w} τ {t}: {} > {f}", phi(t));
+            }
+            // The hull's vertices up to τ_max are points of the row.
+            for &(t, f) in h.iter().filter(|v| v.0 <= r.tau_max) {
+                assert!((map.fuel_rate(t, w) - f).abs() <= 1e-12, "ω {w} τ {t}");
+            }
+        }
+        assert!(floors.row(map.speeds().len()).is_none());
     }
 }
