@@ -1,6 +1,9 @@
 //! The S/P-HEV's minimisation (3.102)–(3.103) with the engine on: the MG1
 //! and MG2 setpoints `(P_em1, P_em2)` in the feasible set `Q` that minimise
-//! `J = f(τ_m, ω_m) − λ·P_s` for one step (thesis 3.3.4).
+//! `J = f(τ_m, ω_m) − λ·P_s` for one step (thesis 3.3.4). The method step
+//! by step, a sketch of the engine's `(ω, τ)` plane with the problem's
+//! curves and the search's accuracy against its references are in
+//! `docs/power_split.md`.
 //!
 //! # Physics (the plant's, [`crate::plant`])
 //!
@@ -17,116 +20,62 @@
 //! * Limits: `P_em1`, `P_em2` within the machines' limits and
 //!   `P_b = P_e1 + P_e2 − P_L` within `[p_b_lo, p_b_hi]` (each with the
 //!   plant's tolerance of 10⁻⁹ W), `ω_m ∈ [ω_idle, ω_max]` and
-//!   `τ_m ∈ [τ_drag(ω_m), τ_max(ω_m)]` — the plant clamps the engine torque to
-//!   that range, so a dragged engine (`τ_drag ≤ τ_m < 0`, fuel going linearly
-//!   to 0 at `τ_drag`, Fig. 2.3) is part of `Q` (in braking it often is the
-//!   optimum: fuel cut-off).
+//!   `τ_m ∈ [τ_drag(ω_m), τ_max(ω_m)]` — the plant clamps the engine torque
+//!   to that range, so a dragged engine (`τ_drag ≤ τ_m < 0`, fuel going
+//!   linearly to 0 at `τ_drag`, Fig. 2.3) is part of `Q` (in braking it
+//!   often is the optimum: fuel cut-off).
 //! * `f = EngineMap::fuel_rate`, `P_e = ElectricMachine::p_e_of_p_em`,
 //!   `P_s = Battery::p_s_of_p_b`. Signs: generator-positive machines,
 //!   charging-positive battery.
 //!
-//! # Method of [`PowerSplitModel::minimize`]
+//! # Contract of [`PowerSplitModel::minimize`]
 //!
-//! In engine coordinates `(τ, ω) = (τ_m, ω_m)`, with `K = Z/(Z + 1)·ω_r`:
+//! The point of least `J` over `Q` for the [`Step`], or `None` where `Q` is
+//! empty (or for arguments [`PowerSplitModel::evaluate`] refuses): for a
+//! battery without quadratic losses (the thesis' S/P-HEV) the least `J` up
+//! to rounding; for one with quadratic losses the best of the scan's three
+//! best local minima of `J*(ω) = min_τ J`, refined by Brent's method to
+//! 2·10⁻⁴ rad/s. Ties (costs within
+//! 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go to the lowest
+//! `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the thesis' grid selects
+//! "the solution with the lowest battery activity" (3.3.4). The result is
+//! [`PowerSplitModel::evaluate`] at its `(P_em1, P_em2)`; points on the
+//! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them,
+//! so the plant applies the setpoint unclamped.
+//! [`PowerSplitModel::minimize_below`] is the same search pruned against a
+//! cutoff from its start. No allocation once a thread's buffers have grown
+//! to what its calls need.
+//!
+//! # The method, file by file
+//!
+//! In engine coordinates `(ω, τ) = (ω_m, τ_m)`, with `K = Z/(Z + 1)·ω_r`:
 //! `P_em2 = K τ − p_pt` (independent of `ω`), `P_em1 = τ (ω − K)`,
 //! `P_m = τ ω = p_pt + P_em1 + P_em2`.
 //!
-//! 1. **Exact in `τ` at fixed `ω`.** The fuel map is bilinear, so at fixed
-//!    `ω` the fuel is piecewise linear in `τ` with kinks at the map's torque
-//!    grid (and linear from `τ_drag` to 0 below zero); `P_em1`, `P_em2` are
-//!    linear in `τ`, `P_e` has a kink at `P_em = 0` (`τ = 0`, `τ = p_pt/K`),
-//!    `P_s` a kink at `P_b = 0`. The box constraints (machine limits, engine
-//!    torque range) give one `τ` interval; on each piece between the `P_em`
-//!    kinks `P_b` is linear, so the battery bounds cut it to a sub-interval.
-//!    `J` is linear between consecutive breakpoints, hence its exact minimum
-//!    over the feasible set at this `ω` is at one of: the sub-interval ends,
-//!    the `τ` of `P_b = 0`, the torque-grid values inside. All are
-//!    enumerated (≈ 10–25 evaluations, no allocation). For a battery with
-//!    quadratic losses (`β > 0`, not the thesis' S/P-HEV) the stationary
-//!    point of `f − λ P_s` on each linear stretch is added.
-//! 2. **Vertices.** Step 1 at the speeds where `J` has a kink along every
-//!    `τ`: the ends of the speed range the machine limits allow (`ω_idle`,
-//!    `ω_max` or where MG1's limits close it), the map's speed grid and
-//!    `ω = K` (`P_em1 = 0` for every `τ`). Step 1 restricted to
-//!    `τ ± 10⁻⁶(1 + |τ|)` at the other vertices `(ω, τ)` of the arrangement
-//!    of the problem's curves: the intersections of the lines `τ = const`
-//!    (MG2 limits, `P_em2 = 0`, the map's torque grid) with the curves
-//!    `P_em1 = P_em1,min/max`, `P_b = p_b_lo/p_b_hi/0`, `τ_max(ω)`,
-//!    `τ_drag(ω)`, and of those curves with each other (`P_em1` limit ∩
-//!    battery level in closed form, `P_em1` limit or battery level ∩
-//!    `τ_max` by the quadratics per segment of the max-torque curve (for a
-//!    level, per stretch between the machines' kinks with its slopes), ∩
-//!    `τ_drag` by bisection between 24 uniform speeds), and the max-torque
-//!    curve's kinks; a vertex on `τ_max` or `τ_drag` is taken on the
-//!    limit as the search bounds it (10⁻⁹ inside); a vertex whose `J` (in
-//!    `Q` within 10⁻⁵) cannot come near the best point so far is skipped.
-//!    Evaluating the vertices also finds every piece of `Q`, however
-//!    small. The map's grid speeds are taken by increasing floor of `J`
-//!    (their row's lower convex hull over `τ`, [`RowFloor`],
-//!    with `P_b` exact at that speed) after the other scan speeds, and
-//!    skipped where the floor is above the best point (unless `P_b` is
-//!    fixed). The vertices follow
-//!    the exact minima at the scan speeds, and none is generated on a curve
-//!    whose floor of `J` is above the best of those: the dragged engine ([`PowerSplitModel::cost_floor`] on its
-//!    part), a battery level `L` (φ at the least engine power that gives
-//!    `P_b = L`, less `λ P_s(L)`), an MG1 limit `m` (the floor with
-//!    `P_b = e1(m) + e2(P_m − p_pt − m) − P_L`).
-//! 3. **Curved edges** (a battery without quadratic losses, the thesis'
-//!    S/P-HEV): at fixed `ω` `J` is linear in `τ` between the breakpoints
-//!    of step 1 (also where the engine is dragged: its fuel is linear in
-//!    `τ` down to `τ_drag`), so no point inside a cell of the arrangement
-//!    is a strict minimum, and on a line `τ = const ≥ 0` `J` is linear in
-//!    `ω` between the map's speeds. A minimum that is no vertex therefore
-//!    lies inside a curved edge — MG1 at a limit and the battery at a level
-//!    (hyperbolas `τ = n/(αω + β)`), the max-torque curve, the drag-torque
-//!    curve, a line `τ = const < 0` (where the dragged engine's fuel is not
-//!    linear in `ω`) — at a stationary point of `J` along it. On each piece
-//!    of such a curve between the map's grid lines and the kinks (`ω = K`,
-//!    `P_em2 = 0`, `P_b = 0`) `J` is smooth, and its stationary points are
-//!    found in closed form — on a hyperbola in a cell of the bilinear map
-//!    `(αω + β)² = n(α b − d β)/c` for `J = a + bτ + cω + dτω`, on a segment
-//!    of `τ_max` a quadratic, on `τ_drag` (fuel cut off) the roots of a
-//!    quadratic — or, where the engine is dragged, by Brent's method on the
-//!    curve (skipped where `J ≥ −λ P_s` already cannot improve). A
-//!    stationary point in `Q` (within 10⁻⁹, relative) that improves on the
-//!    best vertex is replaced by the exact minimum of step 1 at its speed.
-//!    The curves are skipped where a floor of `J` cannot improve on the
-//!    best vertex (the least fuel at the corners of the map cells over the
-//!    torque band, a bilinear cell being least at a corner, minus the most
-//!    `λ P_s` the battery bounds allow; the floors of step 2 for the
-//!    dragged engine, the battery levels and MG1's limits); with `P_b` fixed (`p_b_lo = p_b_hi`) `Q` lies on one
-//!    battery level and only that level's curve is searched.
-//!    The result is the least `J` over `Q`, up to rounding. For a battery
-//!    with quadratic losses (`β > 0`) the speeds of step 2 are scanned with
-//!    two uniform ones and the three best local minima of `J*(ω) = min_τ J`
-//!    refined by Brent's method (parabolic steps where `J*` is smooth,
-//!    golden sections elsewhere) down to 2·10⁻⁴ rad/s.
+//! * `frame`: the constants of a call, a point and the ties, the engine's
+//!   limits as the search bounds them, `P_b`, `P_s` and `J` at a point.
+//! * `exact`, step 1: the exact minimum of `J` over `τ` at one speed (`J`
+//!   is piecewise linear in `τ` there: least at a breakpoint).
+//! * `vertices`, step 2: the scan speeds and the vertices of the
+//!   arrangement of the problem's curves.
+//! * `curves`, step 3: the stationary points of `J` along the curved edges
+//!   (MG1's limits, the battery levels, `τ_max`, `τ_drag`, the lines
+//!   `τ = const < 0`), where the minima that are no vertex lie.
+//! * `floors`: the lower bounds of `J` that skip what cannot improve on the
+//!   best point ([`PowerSplitModel::cost_floor`]; the engine map's
+//!   [`MapFloors`]).
+//! * `search`: the two paths — exact (a battery without quadratic losses:
+//!   steps 1–3 with the floors) and scan-and-refine (with quadratic losses:
+//!   the minima of `J*(ω) = min_τ J` refined by Brent's method) — and the
+//!   finish.
+//! * `reference` (tests, feature `reference`): the 10 W grid over
+//!   `(P_em1, P_em2)` (`PowerSplitModel::minimize_grid`), the thesis' own
+//!   method, and the same search made far denser.
+//! * `tests`: the search against its references and the properties of its
+//!   parts.
 //!
-//! Against the same search made far denser (400 uniform speeds, 12 refined
-//! minima of `J*` by Brent's method to 10⁻⁵ rad/s, a local scan of 41
-//! speeds over ±10 rad/s around the best speed with 4 more refined minima,
-//! every vertex a full scan speed): on the 12 691 feasible points of 16 000
-//! random ones the default is worse by more than 10⁻⁷ (relative) on 1.4 %
-//! of them and by at most 6.6·10⁻⁷ — the tolerances of the two searches
-//! (`cargo test --release -p powernet power_split_min_against --
-//! --ignored`). Against the 10 W grid of `PowerSplitModel::minimize_grid`
-//! it is never worse by more than 10⁻¹⁰ on the 2000 points of the
-//! acceptance test (tests).
-//!
-//! Ties (costs within 10⁻¹² relative, or 10⁻⁹ g/s where `J` is near 0) go
-//! to the lowest `|P_b|`, then the lowest `|P_em1| + |P_em2|`, as the
-//! thesis' grid selects "the solution with the lowest battery activity"
-//! (3.3.4). The result is re-evaluated
-//! with [`PowerSplitModel::evaluate`] at its `(P_em1, P_em2)`; points on the
-//! engine's speed and torque limits are kept 10⁻⁹ (relative) inside them, so
-//! the plant applies the setpoint unclamped.
-//!
-//! Cost: some tens of evaluations of step 1 (most of them restricted to a
-//! vertex) and a few hundred closed-form stationary points; no allocation
-//! once a thread's buffers of vertices have grown to what its calls need;
-//! `benches/power_split_min.rs` times a call against the 10 W grid
-//! (`PowerSplitModel::minimize_grid`), the thesis' own method ("a dense
-//! grid … for P_em1 and P_em2").
+//! The root finders (bisection, Brent's method) and the real roots of a
+//! quadratic are the crate's (`crate::numeric`).
 
 use crate::battery::Battery;
 use crate::engine::EngineMap;
