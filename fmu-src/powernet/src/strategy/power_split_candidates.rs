@@ -32,8 +32,8 @@ impl Controller {
         evaluated: &mut Option<(Setpoints, StepReport)>,
         out: &mut Vec<Setpoints>,
     ) {
-        let v = self.model.vehicle();
-        let model = power_split::PowerSplitModel::of(v, self.model.engine())
+        let model = self
+            .power_split_model()
             .expect("validated: MG1, MG2, planetary gear");
         let (lo, hi) = self.model.battery_bounds(s.d.h);
         let w_r = s.m.w_d;
@@ -54,18 +54,37 @@ impl Controller {
             };
             let skip = screen.is_some_and(|o| o.beats_floor);
             let cutoff = screen.map_or(f64::INFINITY, |o| o.cutoff);
+            let step = power_split::Step {
+                p_pt: s.p_pt,
+                omega_r: w_r,
+                p_l: s.p_l,
+                p_b_lo: lo,
+                p_b_hi: hi,
+                lambda: s.lambda,
+            };
             if !skip {
-                if let Some(c) = model.minimize_below(s.p_pt, w_r, s.p_l, lo, hi, s.lambda, cutoff)
-                {
+                if let Some(c) = model.minimize_below(&step, cutoff) {
                     out.push(s.on(c.p_em1, c.p_em2));
                 }
             }
         } else if w_r > 0.0 {
             // Zero battery power where feasible, else the least battery use.
             let zero = 0.0_f64.clampf(lo, hi);
-            let bl = model
-                .minimize(s.p_pt, w_r, s.p_l, zero, zero, 0.0)
-                .or_else(|| model.minimize(s.p_pt, w_r, s.p_l, lo, hi, 0.0));
+            let step = power_split::Step {
+                p_pt: s.p_pt,
+                omega_r: w_r,
+                p_l: s.p_l,
+                p_b_lo: zero,
+                p_b_hi: zero,
+                lambda: 0.0,
+            };
+            let bl = model.minimize(&step).or_else(|| {
+                model.minimize(&power_split::Step {
+                    p_b_lo: lo,
+                    p_b_hi: hi,
+                    ..step
+                })
+            });
             if let Some(c) = bl {
                 out.push(s.on(c.p_em1, c.p_em2));
             }
