@@ -28,7 +28,10 @@ const LOGGED_EVENTS: u32 = 5;
 /// The strategy parameters every controller FMU shares.
 #[derive(Clone, Copy, Debug)]
 pub struct StrategyParams {
+    /// The parameter `strategy`.
     pub strategy: i32,
+    /// What `strategy` selects (`None`: not a `StrategyKind`).
+    pub kind: Option<StrategyKind>,
     pub lambda: f64,
     pub pi: PiTuning,
     pub mu: f64,
@@ -54,16 +57,10 @@ pub struct ControllerCore {
     bad_inputs: u32,
 }
 
-fn kind_of(strategy: i32) -> Result<StrategyKind, ModelError> {
-    match strategy {
-        1 => Ok(StrategyKind::Baseline),
-        2 => Ok(StrategyKind::Ecms),
-        3 => Ok(StrategyKind::EcmsPi),
-        4 => Ok(StrategyKind::Schedule),
-        k => Err(ModelError::error(format!(
-            "strategy = {k} is not a StrategyKind"
-        ))),
-    }
+fn kind_of(p: &StrategyParams) -> Result<StrategyKind, ModelError> {
+    p.kind.ok_or_else(|| {
+        ModelError::error(format!("strategy = {} is not a StrategyKind", p.strategy))
+    })
 }
 
 impl ControllerCore {
@@ -86,8 +83,7 @@ impl ControllerCore {
         let data = ctx.resources.ok_or_else(|| {
             ModelError::error("the engine map is read from the FMU's resources folder, but the host gave no fmuResourceLocation")
         })?;
-        let mut c =
-            Controller::new(vehicle, data, kind_of(p.strategy)?).map_err(ModelError::error)?;
+        let mut c = Controller::new(vehicle, data, kind_of(p)?).map_err(ModelError::error)?;
         c.pi = p.pi;
         c.bl_r_mo_only = p.bl_r_mo_only;
         if c.kind == StrategyKind::Schedule {
@@ -203,9 +199,7 @@ impl ControllerCore {
             let same = match (&self.ctl, &vehicle) {
                 // A schedule is read again from its file.
                 (Some(c), Ok(v)) => {
-                    c.vehicle() == v
-                        && c.kind != StrategyKind::Schedule
-                        && kind_of(p.strategy).is_ok_and(|k| k == c.kind)
+                    c.vehicle() == v && c.kind != StrategyKind::Schedule && p.kind == Some(c.kind)
                 }
                 _ => false,
             };
@@ -228,9 +222,12 @@ impl ControllerCore {
     }
 }
 
-/// Defines a controller FMU type over its generated `Vars`.
+/// Defines a controller FMU type over its generated module `crate::md::$md`
+/// (its `Vars`, `StrategyKind` and `ModeKind`). The matches name every item
+/// of the model description's enumerations, so an item that the XML adds
+/// without a meaning here fails the build.
 macro_rules! controller_fmu {
-    ($name:ident, $vars:ty, $vehicle:expr) => {
+    ($name:ident, $md:ident, $vehicle:expr) => {
         #[derive(Clone, Default)]
         pub struct $name {
             core: $crate::controller::ControllerCore,
@@ -238,9 +235,20 @@ macro_rules! controller_fmu {
 
         impl $name {
             /// The strategy parameters the variables set.
-            pub fn params(v: &$vars) -> $crate::controller::StrategyParams {
+            pub fn params(v: &$crate::md::$md::Vars) -> $crate::controller::StrategyParams {
                 $crate::controller::StrategyParams {
                     strategy: v.strategy,
+                    kind: {
+                        use ::powernet::strategy::StrategyKind;
+                        use $crate::md::$md::StrategyKind as K;
+                        match K::from_i32(v.strategy) {
+                            Some(K::baseline) => Some(StrategyKind::Baseline),
+                            Some(K::ecms) => Some(StrategyKind::Ecms),
+                            Some(K::ecms_pi) => Some(StrategyKind::EcmsPi),
+                            Some(K::schedule) => Some(StrategyKind::Schedule),
+                            None => None,
+                        }
+                    },
                     lambda: v.lambda,
                     pi: ::powernet::strategy::PiTuning {
                         lambda_0: v.lambda_0,
@@ -258,7 +266,7 @@ macro_rules! controller_fmu {
                 }
             }
 
-            fn inputs(v: &$vars) -> $crate::controller::CtlInputs {
+            fn inputs(v: &$crate::md::$md::Vars) -> $crate::controller::CtlInputs {
                 $crate::controller::CtlInputs {
                     a: v.a,
                     m: ::powernet::strategy::Measurement {
@@ -275,12 +283,19 @@ macro_rules! controller_fmu {
             }
 
             /// The control model the parameters describe.
-            pub fn vehicle(v: &$vars) -> Result<::powernet::vehicle::Vehicle, String> {
-                let f: fn(&$vars) -> Result<::powernet::vehicle::Vehicle, String> = $vehicle;
+            pub fn vehicle(
+                v: &$crate::md::$md::Vars,
+            ) -> Result<::powernet::vehicle::Vehicle, String> {
+                let f: fn(&$crate::md::$md::Vars) -> Result<::powernet::vehicle::Vehicle, String> =
+                    $vehicle;
                 f(v)
             }
 
-            fn write_outputs(&mut self, v: &mut $vars, ctx: &mut ::fmi2_export::Context) {
+            fn write_outputs(
+                &mut self,
+                v: &mut $crate::md::$md::Vars,
+                ctx: &mut ::fmi2_export::Context,
+            ) {
                 self.core.apply_tunables(&Self::params(v));
                 let inputs = Self::inputs(v);
                 if let Some(d) = self.core.decide(&inputs, ctx) {
@@ -289,7 +304,18 @@ macro_rules! controller_fmu {
                     v.P_em2 = d.setpoints.p_em2;
                     v.P_L_set = d.setpoints.p_l;
                     v.lambda_used = d.lambda;
-                    v.mode = d.mode as i32;
+                    v.mode = {
+                        use ::powernet::strategy::Mode;
+                        use $crate::md::$md::ModeKind as K;
+                        (match d.mode {
+                            Mode::BL => K::BL,
+                            Mode::MO => K::MO,
+                            Mode::MA => K::MA,
+                            Mode::C => K::C,
+                            Mode::PSM => K::PSM,
+                            Mode::R => K::R,
+                        }) as i32
+                    };
                     v.P_s_exp = d.p_s;
                     v.fuel_rate_exp = d.fuel_rate;
                     v.cost = d.cost;
@@ -299,21 +325,21 @@ macro_rules! controller_fmu {
         }
 
         impl ::fmi2_export::Model for $name {
-            type Vars = $vars;
+            type Vars = $crate::md::$md::Vars;
 
             fn instantiate(
                 _: &::fmi2_export::InstantiateArgs,
-                _: &mut $vars,
+                _: &mut $crate::md::$md::Vars,
             ) -> Result<Self, String> {
                 Ok(Self::default())
             }
 
             fn exit_initialization(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::ModelError> {
-                let h = <$vars as ::fmi2_export::Variables>::model_info()
+                let h = <$crate::md::$md::Vars as ::fmi2_export::Variables>::model_info()
                     .default_step_size
                     .unwrap_or(1.0);
                 self.core.initialize(
@@ -329,7 +355,7 @@ macro_rules! controller_fmu {
 
             fn update_outputs(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::ModelError> {
                 self.write_outputs(v, ctx);
@@ -338,7 +364,7 @@ macro_rules! controller_fmu {
 
             fn do_step(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
                 h: f64,
             ) -> Result<(), ::fmi2_export::ModelError> {
@@ -354,7 +380,7 @@ macro_rules! controller_fmu {
             fn read_state(
                 &mut self,
                 r: &mut ::fmi2_export::StateReader,
-                v: &$vars,
+                v: &$crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::StateError> {
                 self.core

@@ -5,7 +5,7 @@ use crate::plant::plant_fmu;
 use crate::plant_params::{alternator_from_vars, vehicle_from_vars};
 use powernet::vehicle::VehicleClass;
 
-plant_fmu!(ConventionalPlant, Vars, |v: &Vars| Ok(
+plant_fmu!(ConventionalPlant, conventional_plant, |v: &Vars| Ok(
     vehicle_from_vars!(v, VehicleClass::Conventional,
     name: "Conventional vehicle (thesis ch. 6, Mondeo-like)", g_r: vec![v.g_r1, v.g_r2, v.g_r3, v.g_r4, v.g_r5],
     machine1: None, machine2: None, generator: None,

@@ -1,7 +1,7 @@
 //! The `cycle` enumeration shared by every FMU that plays a driving cycle
-//! (`CycleKind` in the model descriptions: 1 NEDC, 2 WLTC class 3b,
-//! 3 FTP-75, 4 UDDS, 5 HWFET, 6 file, 8 the mountain trip of thesis 5.3;
-//! the plants' 7 is `external`), and where its data comes from.
+//! (`CycleKind` in the model descriptions, which give its values: NEDC,
+//! WLTC class 3b, FTP-75, UDDS, HWFET, a CSV file, the mountain trip of
+//! thesis 5.3, and the plants' `external`), and where its data comes from.
 
 use fmi2_export::{Context, ModelError};
 use powernet::cycle::{BuiltinCycle, Cycle};
@@ -9,26 +9,56 @@ use powernet::cycle::{BuiltinCycle, Cycle};
 /// Sub-folder of the FMU's `resources/` that holds the cycle tables.
 pub const RESOURCE_FOLDER: &str = "cycles";
 
-/// Value of `CycleKind` that reads `cycle_file`.
-pub const KIND_FILE: i32 = 6;
-
-/// The built-in cycle of a `CycleKind` value (`None` for `file`).
-pub fn builtin(kind: i32) -> Option<BuiltinCycle> {
-    match kind {
-        1 => Some(BuiltinCycle::Nedc),
-        2 => Some(BuiltinCycle::Wltc3b),
-        3 => Some(BuiltinCycle::Ftp75),
-        4 => Some(BuiltinCycle::Udds),
-        5 => Some(BuiltinCycle::Hwfet),
-        8 => Some(BuiltinCycle::MountainTrip),
-        _ => None,
-    }
+/// Where a `CycleKind` value takes the cycle from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CycleChoice {
+    /// A built-in cycle from the FMU's resources.
+    Builtin(BuiltinCycle),
+    /// The CSV table `cycle_file`.
+    File,
+    /// The inputs `v_ext`, `a_ext`, `alpha_ext`, `gear_ext` (plants only).
+    External,
 }
+
+/// The [`CycleChoice`] of a `cycle` value, through the `CycleKind`
+/// enumeration that `build.rs` generates for the FMU module `$md` from its
+/// model description (`None` for a value that is not a `CycleKind`). The
+/// match names every item of the XML's enumeration: an item added to the
+/// XML without a meaning here fails the build. `$more` gives the items that
+/// only some FMUs declare (the plants' `external`).
+macro_rules! cycle_choice {
+    ($md:ident, $value:expr $(, $item:ident => $choice:expr)* $(,)?) => {{
+        use $crate::cycle_source::CycleChoice;
+        use $crate::md::$md::CycleKind;
+        use ::powernet::cycle::BuiltinCycle;
+        match CycleKind::from_i32($value) {
+            Some(CycleKind::NEDC) => Some(CycleChoice::Builtin(BuiltinCycle::Nedc)),
+            Some(CycleKind::WLTC_3b) => Some(CycleChoice::Builtin(BuiltinCycle::Wltc3b)),
+            Some(CycleKind::FTP_75) => Some(CycleChoice::Builtin(BuiltinCycle::Ftp75)),
+            Some(CycleKind::UDDS) => Some(CycleChoice::Builtin(BuiltinCycle::Udds)),
+            Some(CycleKind::HWFET) => Some(CycleChoice::Builtin(BuiltinCycle::Hwfet)),
+            Some(CycleKind::file) => Some(CycleChoice::File),
+            Some(CycleKind::mountain_trip) => {
+                Some(CycleChoice::Builtin(BuiltinCycle::MountainTrip))
+            }
+            $(Some(CycleKind::$item) => Some($choice),)*
+            None => None,
+        }
+    }};
+}
+pub(crate) use cycle_choice;
 
 /// Loads the cycle that the parameters `cycle` and `cycle_file` select.
 /// Errors name the file and, for a CSV that cannot be used, the line.
-pub fn load(kind: i32, cycle_file: &str, ctx: &Context) -> Result<Cycle, ModelError> {
-    if kind == KIND_FILE {
+/// `kind` is the parameter's value, `choice` what it selects
+/// (`cycle_choice!`).
+pub fn load(
+    kind: i32,
+    choice: Option<CycleChoice>,
+    cycle_file: &str,
+    ctx: &Context,
+) -> Result<Cycle, ModelError> {
+    if choice == Some(CycleChoice::File) {
         if cycle_file.trim().is_empty() {
             return Err(ModelError::error("cycle = file, but cycle_file is empty"));
         }
@@ -36,8 +66,11 @@ pub fn load(kind: i32, cycle_file: &str, ctx: &Context) -> Result<Cycle, ModelEr
         return Cycle::from_csv_file(&path)
             .map_err(|e| ModelError::error(format!("cycle_file: {e}")));
     }
-    let which = builtin(kind)
-        .ok_or_else(|| ModelError::error(format!("cycle = {kind} is not a CycleKind")))?;
+    let Some(CycleChoice::Builtin(which)) = choice else {
+        return Err(ModelError::error(format!(
+            "cycle = {kind} is not a CycleKind"
+        )));
+    };
     let resources = ctx.resources.ok_or_else(|| {
         ModelError::error(format!(
             "cycle {} is read from the FMU's resources folder, but the host gave no fmuResourceLocation",

@@ -8,7 +8,7 @@
 //! the last speed is held (all built-in cycles end at standstill) and one
 //! warning is logged.
 
-use crate::cycle_source;
+use crate::cycle_source::{self, cycle_choice};
 use crate::md::drive_cycle::Vars;
 use fmi2_export::{
     Context, InstantiateArgs, Model, ModelError, StateError, StateReader, StateWriter,
@@ -58,7 +58,12 @@ impl Model for DriveCycle {
         vars: &mut Vars,
         ctx: &mut Context,
     ) -> Result<(), ModelError> {
-        let c = cycle_source::load(vars.cycle, &vars.cycle_file, ctx)?;
+        let c = cycle_source::load(
+            vars.cycle,
+            cycle_choice!(drive_cycle, vars.cycle),
+            &vars.cycle_file,
+            ctx,
+        )?;
         vars.t_end = c.t_end();
         vars.distance_total = c.total_distance();
         self.cycle = Some((Arc::new(c), vars.cycle, vars.cycle_file.clone()));
@@ -94,7 +99,12 @@ impl Model for DriveCycle {
         let same =
             matches!(&self.cycle, Some((_, k, f)) if *k == vars.cycle && *f == vars.cycle_file);
         if !same {
-            let c = cycle_source::load(vars.cycle, &vars.cycle_file, ctx)?;
+            let c = cycle_source::load(
+                vars.cycle,
+                cycle_choice!(drive_cycle, vars.cycle),
+                &vars.cycle_file,
+                ctx,
+            )?;
             self.cycle = Some((Arc::new(c), vars.cycle, vars.cycle_file.clone()));
         }
         Ok(())

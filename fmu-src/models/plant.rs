@@ -22,7 +22,7 @@
 //!   `a_ext·h` (never below 0), with `alpha_ext` and `gear_ext`: fed by the
 //!   DriveCycle FMU, this is exactly the built-in cycle.
 
-use crate::cycle_source;
+use crate::cycle_source::{self, CycleChoice};
 use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
 use powernet::cycle::Cycle;
 use powernet::drivetrain::{Segment, StepDemand};
@@ -31,9 +31,6 @@ use powernet::plant::{clamp, Plant, Setpoints, StepReport};
 use powernet::vehicle::Vehicle;
 use powernet::Clampf;
 use std::sync::Arc;
-
-/// `CycleKind` value of the external mode.
-pub const KIND_EXTERNAL: i32 = 7;
 
 /// Clamp and unmet-demand events logged one by one before only counts are.
 const LOGGED_EVENTS: u32 = 5;
@@ -63,7 +60,10 @@ pub struct PlantCore {
 /// generated `Vars` by `plant_fmu!`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Inputs {
+    /// The parameter `cycle`.
     pub cycle: i32,
+    /// What `cycle` selects (`None`: not a `CycleKind`).
+    pub cycle_choice: Option<CycleChoice>,
     pub external_gear: bool,
     pub flexible_loads: bool,
     pub setpoints: Setpoints,
@@ -142,7 +142,7 @@ impl PlantCore {
         plant.flexible_loads = inputs.flexible_loads;
         self.plant = Some(plant);
         self.profiled = None;
-        self.load_cycle(inputs.cycle, cycle_file, ctx)?;
+        self.load_cycle(inputs, cycle_file, ctx)?;
         self.set_gear_choice(inputs);
         self.h_next = h_default;
         self.clamp_events = 0;
@@ -163,14 +163,20 @@ impl PlantCore {
         }
     }
 
-    fn load_cycle(&mut self, kind: i32, cycle_file: &str, ctx: &Context) -> Result<(), ModelError> {
-        if kind == KIND_EXTERNAL {
+    fn load_cycle(
+        &mut self,
+        inputs: &Inputs,
+        cycle_file: &str,
+        ctx: &Context,
+    ) -> Result<(), ModelError> {
+        let kind = inputs.cycle;
+        if inputs.cycle_choice == Some(CycleChoice::External) {
             self.cycle = None;
             return Ok(());
         }
         let same = matches!(&self.cycle, Some((_, k, f)) if *k == kind && f == cycle_file);
         if !same {
-            let c = cycle_source::load(kind, cycle_file, ctx)?;
+            let c = cycle_source::load(kind, inputs.cycle_choice, cycle_file, ctx)?;
             self.cycle = Some((Arc::new(c), kind, cycle_file.to_owned()));
         }
         Ok(())
@@ -363,7 +369,7 @@ impl PlantCore {
                 *v = r.f64()?;
             }
             p.ledger = ledger_from(values);
-            self.load_cycle(inputs.cycle, cycle_file, ctx)?;
+            self.load_cycle(inputs, cycle_file, ctx)?;
         } else {
             self.plant = None;
             self.cycle = None;
@@ -420,20 +426,26 @@ fn ledger_from(v: [f64; LEDGER_FIELDS]) -> Ledger {
     }
 }
 
-/// Defines a plant FMU type over its generated `Vars`: the shared signals
-/// are the same fields in every plant's model description; `$vehicle` builds
+/// Defines a plant FMU type over its generated module `crate::md::$md` (its
+/// `Vars` and `CycleKind`): the shared signals are the same fields in every
+/// plant's model description; `$vehicle` builds
 /// the [`Vehicle`] from the class's parameters.
 macro_rules! plant_fmu {
-    ($name:ident, $vars:ty, $vehicle:expr) => {
+    ($name:ident, $md:ident, $vehicle:expr) => {
         #[derive(Clone, Default)]
         pub struct $name {
             core: $crate::plant::PlantCore,
         }
 
         impl $name {
-            fn inputs(v: &$vars) -> $crate::plant::Inputs {
+            fn inputs(v: &$crate::md::$md::Vars) -> $crate::plant::Inputs {
                 $crate::plant::Inputs {
                     cycle: v.cycle,
+                    cycle_choice: $crate::cycle_source::cycle_choice!(
+                        $md,
+                        v.cycle,
+                        external => $crate::cycle_source::CycleChoice::External,
+                    ),
                     external_gear: v.external_gear,
                     flexible_loads: v.flexible_loads,
                     setpoints: ::powernet::plant::Setpoints {
@@ -449,7 +461,7 @@ macro_rules! plant_fmu {
                 }
             }
 
-            fn write_measurements(&mut self, v: &mut $vars, t: f64) {
+            fn write_measurements(&mut self, v: &mut $crate::md::$md::Vars, t: f64) {
                 let m = self.core.measure(t, &Self::inputs(v));
                 v.v = m.v;
                 v.a = m.a;
@@ -464,7 +476,7 @@ macro_rules! plant_fmu {
 
             /// The totals up to now: energy, fuel, clamps and the ledger
             /// (they change only with a step).
-            fn write_totals(&self, v: &mut $vars) {
+            fn write_totals(&self, v: &mut $crate::md::$md::Vars) {
                 if let Some(p) = &self.core.plant {
                     let l = &p.ledger;
                     v.E_s = p.e_s;
@@ -489,7 +501,7 @@ macro_rules! plant_fmu {
                 }
             }
 
-            fn write_step(v: &mut $vars, r: &::powernet::plant::StepReport) {
+            fn write_step(v: &mut $crate::md::$md::Vars, r: &::powernet::plant::StepReport) {
                 v.fuel_rate = r.flows.fuel_rate;
                 v.engine_running = r.engine_on;
                 v.P_m = r.flows.p_m;
@@ -506,25 +518,25 @@ macro_rules! plant_fmu {
             }
 
             /// The vehicle the parameters describe.
-            pub fn vehicle(v: &$vars) -> Result<::powernet::vehicle::Vehicle, String> {
-                let f: fn(&$vars) -> Result<::powernet::vehicle::Vehicle, String> = $vehicle;
+            pub fn vehicle(v: &$crate::md::$md::Vars) -> Result<::powernet::vehicle::Vehicle, String> {
+                let f: fn(&$crate::md::$md::Vars) -> Result<::powernet::vehicle::Vehicle, String> = $vehicle;
                 f(v)
             }
         }
 
         impl ::fmi2_export::Model for $name {
-            type Vars = $vars;
+            type Vars = $crate::md::$md::Vars;
 
             fn instantiate(
                 _: &::fmi2_export::InstantiateArgs,
-                _: &mut $vars,
+                _: &mut $crate::md::$md::Vars,
             ) -> Result<Self, String> {
                 Ok(Self::default())
             }
 
             fn exit_initialization(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::ModelError> {
                 let inputs = Self::inputs(v);
@@ -533,7 +545,7 @@ macro_rules! plant_fmu {
                         "parameters make no physical sense: {e}"
                     ))
                 })?;
-                let h = <$vars as ::fmi2_export::Variables>::model_info()
+                let h = <$crate::md::$md::Vars as ::fmi2_export::Variables>::model_info()
                     .default_step_size
                     .unwrap_or(1.0);
                 self.core
@@ -545,7 +557,7 @@ macro_rules! plant_fmu {
 
             fn update_outputs(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::ModelError> {
                 // External inputs feed the measurements directly (the
@@ -556,7 +568,7 @@ macro_rules! plant_fmu {
 
             fn do_step(
                 &mut self,
-                v: &mut $vars,
+                v: &mut $crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
                 h: f64,
             ) -> Result<(), ::fmi2_export::ModelError> {
@@ -576,7 +588,7 @@ macro_rules! plant_fmu {
             fn read_state(
                 &mut self,
                 r: &mut ::fmi2_export::StateReader,
-                v: &$vars,
+                v: &$crate::md::$md::Vars,
                 ctx: &mut ::fmi2_export::Context,
             ) -> Result<(), ::fmi2_export::StateError> {
                 let inputs = Self::inputs(v);

@@ -5,7 +5,7 @@ use crate::md::power_split_hev_em::Vars;
 use crate::plant_params::{machine_from_vars, vehicle_from_vars};
 use powernet::vehicle::VehicleClass;
 
-controller_fmu!(PowerSplitHevEm, Vars, |v: &Vars| Ok(
+controller_fmu!(PowerSplitHevEm, power_split_hev_em, |v: &Vars| Ok(
     vehicle_from_vars!(v, VehicleClass::PowerSplitHev,
     name: "Series/parallel HEV (thesis Table 4.1)", g_r: vec![1.0],
     machine1: machine_from_vars!(v, eta_mm1, eta_gm1, P_em1_min, P_em1_max),

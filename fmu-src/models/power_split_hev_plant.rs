@@ -5,7 +5,7 @@ use crate::plant::plant_fmu;
 use crate::plant_params::{machine_from_vars, vehicle_from_vars};
 use powernet::vehicle::VehicleClass;
 
-plant_fmu!(PowerSplitHevPlant, Vars, |v: &Vars| Ok(
+plant_fmu!(PowerSplitHevPlant, power_split_hev_plant, |v: &Vars| Ok(
     vehicle_from_vars!(v, VehicleClass::PowerSplitHev,
     name: "Series/parallel HEV (thesis Table 4.1)", g_r: vec![1.0],
     machine1: machine_from_vars!(v, eta_mm1, eta_gm1, P_em1_min, P_em1_max),

@@ -5,7 +5,7 @@ use crate::md::series_hev_em::Vars;
 use crate::plant_params::{machine_from_vars, vehicle_from_vars};
 use powernet::vehicle::VehicleClass;
 
-controller_fmu!(SeriesHevEm, Vars, |v: &Vars| Ok(
+controller_fmu!(SeriesHevEm, series_hev_em, |v: &Vars| Ok(
     vehicle_from_vars!(v, VehicleClass::SeriesHev,
     name: "Series HEV (thesis Table 4.1)", g_r: vec![1.0],
     machine1: None,

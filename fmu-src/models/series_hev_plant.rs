@@ -5,7 +5,7 @@ use crate::plant::plant_fmu;
 use crate::plant_params::{machine_from_vars, vehicle_from_vars};
 use powernet::vehicle::VehicleClass;
 
-plant_fmu!(SeriesHevPlant, Vars, |v: &Vars| Ok(
+plant_fmu!(SeriesHevPlant, series_hev_plant, |v: &Vars| Ok(
     vehicle_from_vars!(v, VehicleClass::SeriesHev,
     name: "Series HEV (thesis Table 4.1)", g_r: vec![1.0],
     machine1: None,

@@ -590,6 +590,19 @@ def test_empty_cycle_file_fails_initialization(new_instance):
     assert "cycle_file" in last_error(inst)
 
 
+def test_a_cycle_value_in_the_gap_of_cycle_kind_fails_initialization(new_instance):
+    # 7 is within the range of DriveCycle's CycleKind but names no item
+    # (the plants' `external`): the model, not fmi2SetInteger, refuses it.
+    inst = new_instance()
+    inst.fmu.setupExperiment(startTime=0.0)
+    inst.set("cycle", 7)
+    inst.fmu.enterInitializationMode()
+    with pytest.raises(FMICallException) as e:
+        inst.fmu.exitInitializationMode()
+    failed_with(e, "fmi2ExitInitializationMode")
+    assert "cycle = 7 is not a CycleKind" in last_error(inst)
+
+
 def trapezoid_distance(T, V, t):
     """Integral of the piecewise-linear speed (T, V) from T[0] to t."""
     grid = sorted({x for x in T if x < t} | {t})
