@@ -330,9 +330,8 @@ impl PlantCore {
         if let Some(p) = &self.plant {
             w.f64(p.e_s);
             w.u64(p.clamp_count);
-            let l = &p.ledger;
-            for x in ledger_values(l) {
-                w.f64(x);
+            for (_, get, _) in Ledger::FIELDS {
+                w.f64(get(&p.ledger));
             }
         }
         w.u32(self.clamp_events);
@@ -364,11 +363,11 @@ impl PlantCore {
             p.flexible_loads = inputs.flexible_loads;
             p.e_s = r.f64()?;
             p.clamp_count = r.u64()?;
-            let mut values = [0.0; LEDGER_FIELDS];
-            for v in values.iter_mut() {
-                *v = r.f64()?;
+            let mut ledger = Ledger::default();
+            for (_, _, set) in Ledger::FIELDS {
+                set(&mut ledger, r.f64()?);
             }
-            p.ledger = ledger_from(values);
+            p.ledger = ledger;
             self.load_cycle(inputs, cycle_file, ctx)?;
         } else {
             self.plant = None;
@@ -381,48 +380,6 @@ impl PlantCore {
         self.distance = r.f64()?;
         self.h_next = r.f64()?;
         Ok(())
-    }
-}
-
-const LEDGER_FIELDS: usize = 15;
-
-fn ledger_values(l: &Ledger) -> [f64; LEDGER_FIELDS] {
-    [
-        l.m_fuel,
-        l.e_fuel,
-        l.w_m,
-        l.e_clutch_loss,
-        l.e_machine_loss,
-        l.e_battery_loss,
-        l.de_s,
-        l.e_loads,
-        l.e_inertia,
-        l.e_aero,
-        l.e_roll,
-        l.e_slope,
-        l.e_brake,
-        l.e_unmet,
-        l.e_unmet_load,
-    ]
-}
-
-fn ledger_from(v: [f64; LEDGER_FIELDS]) -> Ledger {
-    Ledger {
-        m_fuel: v[0],
-        e_fuel: v[1],
-        w_m: v[2],
-        e_clutch_loss: v[3],
-        e_machine_loss: v[4],
-        e_battery_loss: v[5],
-        de_s: v[6],
-        e_loads: v[7],
-        e_inertia: v[8],
-        e_aero: v[9],
-        e_roll: v[10],
-        e_slope: v[11],
-        e_brake: v[12],
-        e_unmet: v[13],
-        e_unmet_load: v[14],
     }
 }
 

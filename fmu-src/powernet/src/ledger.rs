@@ -76,7 +76,47 @@ pub struct Ledger {
     pub e_unmet_load: f64,
 }
 
+/// One field of the [`Ledger`]: its name (as the plants' variables spell
+/// it), how to read it and how to set it.
+pub type LedgerField = (&'static str, fn(&Ledger) -> f64, fn(&mut Ledger, f64));
+
 impl Ledger {
+    /// Every field, in the one order that whatever lists them (the plants'
+    /// FMU state) follows.
+    pub const FIELDS: [LedgerField; 15] = [
+        ("m_fuel", |l| l.m_fuel, |l, x| l.m_fuel = x),
+        ("E_fuel", |l| l.e_fuel, |l, x| l.e_fuel = x),
+        ("W_m", |l| l.w_m, |l, x| l.w_m = x),
+        (
+            "E_clutch_loss",
+            |l| l.e_clutch_loss,
+            |l, x| l.e_clutch_loss = x,
+        ),
+        (
+            "E_machine_loss",
+            |l| l.e_machine_loss,
+            |l, x| l.e_machine_loss = x,
+        ),
+        (
+            "E_battery_loss",
+            |l| l.e_battery_loss,
+            |l, x| l.e_battery_loss = x,
+        ),
+        ("dE_s", |l| l.de_s, |l, x| l.de_s = x),
+        ("E_loads", |l| l.e_loads, |l, x| l.e_loads = x),
+        ("E_inertia", |l| l.e_inertia, |l, x| l.e_inertia = x),
+        ("E_aero", |l| l.e_aero, |l, x| l.e_aero = x),
+        ("E_roll", |l| l.e_roll, |l, x| l.e_roll = x),
+        ("E_slope", |l| l.e_slope, |l, x| l.e_slope = x),
+        ("E_brake", |l| l.e_brake, |l, x| l.e_brake = x),
+        ("E_unmet", |l| l.e_unmet, |l, x| l.e_unmet = x),
+        (
+            "E_unmet_load",
+            |l| l.e_unmet_load,
+            |l, x| l.e_unmet_load = x,
+        ),
+    ];
+
     /// Adds one step of length `h` \[s\]: flows from the plant, wheel work from
     /// the drive train. `h_f` is the fuel's lower heating value \[J/g\].
     pub fn add(&mut self, h: f64, h_f: f64, f: &StepFlows, d: &crate::drivetrain::StepDemand) {
@@ -137,5 +177,29 @@ impl Ledger {
         .into_iter()
         .fold(1.0, f64::max);
         self.residual().abs() / scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Ledger;
+
+    #[test]
+    fn fields_name_every_field_once() {
+        assert_eq!(
+            Ledger::FIELDS.len() * std::mem::size_of::<f64>(),
+            std::mem::size_of::<Ledger>()
+        );
+        for (i, (_, _, set)) in Ledger::FIELDS.iter().enumerate() {
+            let mut l = Ledger::default();
+            set(&mut l, 1.0);
+            for (j, (name, get, _)) in Ledger::FIELDS.iter().enumerate() {
+                assert_eq!(get(&l), if i == j { 1.0 } else { 0.0 }, "{name}");
+            }
+        }
+        let mut names: Vec<_> = Ledger::FIELDS.iter().map(|f| f.0).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), Ledger::FIELDS.len());
     }
 }
