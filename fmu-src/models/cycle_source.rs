@@ -24,8 +24,9 @@ pub enum CycleChoice {
 /// enumeration that `build.rs` generates for the FMU module `$md` from its
 /// model description (`None` for a value that is not a `CycleKind`). The
 /// match names every item of the XML's enumeration: an item added to the
-/// XML without a meaning here fails the build. `$more` gives the items that
-/// only some FMUs declare (the plants' `external`).
+/// XML without a meaning here fails the build. The trailing
+/// `item => choice` pairs map the items that only some FMUs declare (the
+/// plants' `external`).
 macro_rules! cycle_choice {
     ($md:ident, $value:expr $(, $item:ident => $choice:expr)* $(,)?) => {{
         use $crate::cycle_source::CycleChoice;
