@@ -171,7 +171,10 @@ impl ControllerCore {
     pub fn write_state(&self, w: &mut StateWriter) {
         w.bool(self.ctl.is_some());
         w.f64(self.ctl.as_ref().map_or(0.0, Controller::integral));
-        w.bool(self.ctl.as_ref().is_none_or(Controller::engine_was_on));
+        w.bool(match &self.ctl {
+            Some(c) => c.engine_was_on(),
+            None => true,
+        });
         let (e, t) = self.ctl.as_ref().map_or((0.0, 0.0), Controller::pdm_state);
         w.f64(e);
         w.f64(t);

@@ -233,7 +233,7 @@ pub fn validate(md: &ModelDescription, source: &str) -> Result<(), String> {
             ));
         }
         if matches!(causality, "parameter" | "input")
-            && v.description.as_deref().is_none_or(|d| d.is_empty())
+            && !matches!(v.description.as_deref(), Some(d) if !d.is_empty())
         {
             err(format!(
                 "variable `{n}`: parameters and inputs need a description (it is the user's documentation)"
