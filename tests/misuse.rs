@@ -32,7 +32,7 @@ fn real_vrs(fmu: &Fmu, causality: Option<&str>) -> Vec<u32> {
         .model_variables
         .variables
         .iter()
-        .filter(|v| causality.is_none_or(|c| v.causality == c))
+        .filter(|v| causality.map_or(true, |c| v.causality == c))
         .filter(|v| matches!(v.kind, fmu_master::schema::VariableKind::Real(_)))
         .map(|v| v.value_reference)
         .collect()

@@ -25,6 +25,7 @@ pub mod schedule;
 pub mod sim;
 pub mod strategy;
 pub(crate) mod table;
+#[doc(hidden)]
 pub mod testing;
 pub mod vehicle;
 
