@@ -95,8 +95,7 @@ mod reference;
 mod search;
 mod vertices;
 
-/// The plant's tolerance on powers \[W\] (`plant::SMALL`).
-const SMALL: f64 = 1e-9;
+use crate::numeric::SMALL;
 /// `|P_em1|` MG1 may be asked for where the sun carries no torque \[W\].
 const P_EM1_UNLOADED: f64 = 1e-6;
 /// Relative inward margin on the engine's speed and torque limits.
