@@ -147,6 +147,39 @@ impl Planetary {
         }
     }
 
+    /// Sun (MG1) torque `τ_s = τ_r/Z` \[N·m\] with the ring torque
+    /// `τ_r = P_r/ω_r` for the power `p_r` \[W\] the ring delivers at speed
+    /// `omega_r` \[rad/s\] (Table 3.1, steps 2–3; (3.87)).
+    pub fn sun_torque(&self, p_r: f64, omega_r: f64) -> f64 {
+        p_r / omega_r / self.z
+    }
+
+    /// Engine (carrier) torque `τ_m = −τ_c = (Z + 1) τ_s` \[N·m\] for the
+    /// sun torque `tau_s` \[N·m\] (3.88).
+    pub fn engine_torque(&self, tau_s: f64) -> f64 {
+        (self.z + 1.0) * tau_s
+    }
+
+    /// Sun torque `τ_s = τ_m/(Z + 1)` \[N·m\] that reacts the engine torque
+    /// `tau_m` \[N·m\] (3.88).
+    pub fn sun_torque_of_engine(&self, tau_m: f64) -> f64 {
+        tau_m / (self.z + 1.0)
+    }
+
+    /// Engine torque `τ_m = (Z + 1)·P_em1/ω_s` \[N·m\] whose sun torque MG1
+    /// reacts with power `p_em1` \[W\] at sun speed `omega_s` \[rad/s\]
+    /// (3.88), Table 3.1 step 4 backwards.
+    pub fn engine_torque_of_mg1(&self, p_em1: f64, omega_s: f64) -> f64 {
+        (self.z + 1.0) * p_em1 / omega_s
+    }
+
+    /// Power the ring delivers `P_r = τ_r ω_r = Z τ_s ω_r` \[W\] for the sun
+    /// torque `tau_s` \[N·m\] at ring speed `omega_r` \[rad/s\] (3.87),
+    /// (3.90): the final drive's and MG2's together.
+    pub fn ring_power(&self, tau_s: f64, omega_r: f64) -> f64 {
+        self.z * tau_s * omega_r
+    }
+
     /// Sun (MG1) speed `ω_s = (Z + 1) ω_m − Z ω_r` \[rad/s\] for engine
     /// (carrier) speed `omega_m` and ring speed `omega_r` \[rad/s\], from
     /// (3.82). NaN counts as 0.
@@ -192,7 +225,7 @@ impl Planetary {
         }
         let p_r = p_d + p_em2;
         let tau_r = p_r / omega_r;
-        let tau_s = tau_r / self.z;
+        let tau_s = self.sun_torque(p_r, omega_r);
         if tau_s == 0.0 {
             return Err(if p_em1 == 0.0 {
                 PlanetaryError::Degenerate
@@ -202,8 +235,8 @@ impl Planetary {
         }
         let omega_s = p_em1 / tau_s;
         let point = GearPoint {
-            tau_m: (self.z + 1.0) * tau_s,
-            omega_m: (omega_s + self.z * omega_r) / (self.z + 1.0),
+            tau_m: self.engine_torque(tau_s),
+            omega_m: self.omega_carrier(omega_s, omega_r),
             tau_s,
             omega_s,
             tau_r,
@@ -228,10 +261,10 @@ impl Planetary {
     /// `τ_r = Z τ_s`, `P_em2 = τ_r ω_r − P_d` (3.87), (3.90). Always defined
     /// (NaN arguments count as 0); `P_em1 + P_em2 + P_d = τ_m ω_m`.
     pub fn machine_powers(&self, tau_m: f64, omega_m: f64, p_d: f64, omega_r: f64) -> (f64, f64) {
-        let tau_s = nan0(tau_m) / (self.z + 1.0);
+        let tau_s = self.sun_torque_of_engine(nan0(tau_m));
         let omega_s = self.omega_sun(omega_m, omega_r);
         let p_em1 = tau_s * omega_s;
-        let p_em2 = self.z * tau_s * nan0(omega_r) - nan0(p_d);
+        let p_em2 = self.ring_power(tau_s, nan0(omega_r)) - nan0(p_d);
         (p_em1, p_em2)
     }
 }

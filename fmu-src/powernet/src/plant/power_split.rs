@@ -12,7 +12,7 @@ impl Plant {
         let v = &self.vehicle;
         let mg1 = v.machine1.as_ref().expect("validated: machine1");
         let mg2 = v.machine2.as_ref().expect("validated: machine2");
-        let z = v.planetary.as_ref().expect("validated: planetary").z;
+        let pg = v.planetary.as_ref().expect("validated: planetary");
         let map = &self.engine;
         let omega_r = self.gear_speed(d).unwrap_or(0.0);
         let mut o = Outcome {
@@ -43,12 +43,11 @@ impl Plant {
                     p_em2,
                     ..Outcome::default()
                 };
-                let tau_r = (c.p_pt + p_em2) / omega_r;
-                let tau_s = tau_r / z;
-                let mut tau_m = (z + 1.0) * tau_s;
+                let tau_s = pg.sun_torque(c.p_pt + p_em2, omega_r);
+                let mut tau_m = pg.engine_torque(tau_s);
                 // MG1 sets the sun's speed, hence the engine's (3.82).
                 let mut omega_m = if tau_s.abs() > SMALL {
-                    (p_em1_set / tau_s + z * omega_r) / (z + 1.0)
+                    pg.omega_carrier(p_em1_set / tau_s, omega_r)
                 } else {
                     map.omega_idle()
                 };
@@ -69,20 +68,20 @@ impl Plant {
                 // (3.82): beyond its power limits it cannot hold the
                 // engine's speed, so the engine's torque is cut to what MG1
                 // can react (not below the drag torque).
-                let omega_s = (z + 1.0) * omega_m - z * omega_r;
-                let p1 = tau_m / (z + 1.0) * omega_s;
+                let omega_s = pg.omega_sun(omega_m, omega_r);
+                let p1 = pg.sun_torque_of_engine(tau_m) * omega_s;
                 let p1_lim = p1.clampf(mg1.p_em_min, mg1.p_em_max);
                 if (p1 - p1_lim).abs() > tol_at(p1) && omega_s.abs() > SMALL {
                     *flags |= clamp::ENGINE;
-                    tau_m = ((z + 1.0) * p1_lim / omega_s).clampf(lo, hi);
+                    tau_m = pg.engine_torque_of_mg1(p1_lim, omega_s).clampf(lo, hi);
                 }
-                let tau_s = tau_m / (z + 1.0);
+                let tau_s = pg.sun_torque_of_engine(tau_m);
                 q.tau_m = tau_m;
                 q.omega_m = omega_m;
                 q.p_m = tau_m * omega_m;
                 q.p_em1 = tau_s * omega_s;
                 // Ring power to the wheels and MG2: P_r = τ_r ω_r = P_wheels + P_em2.
-                q.p_wheels = z * tau_s * omega_r - p_em2;
+                q.p_wheels = pg.ring_power(tau_s, omega_r) - p_em2;
                 q.p_e1 = mg1.p_e_of_p_em(q.p_em1);
                 q.p_e2 = mg2.p_e_of_p_em(p_em2);
                 q.fuel_rate = map.fuel_rate(tau_m, omega_m);

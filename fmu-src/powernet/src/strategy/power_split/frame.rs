@@ -188,7 +188,8 @@ impl PowerSplitModel<'_> {
             lambda,
         } = *step;
         let (mg1, mg2, map) = (self.mg1, self.mg2, self.map);
-        let k = self.z / (self.z + 1.0) * omega_r;
+        let z = self.planetary.z;
+        let k = z / (z + 1.0) * omega_r;
         let t2lo = (mg2.p_em_min + p_pt) / k;
         let t2hi = (mg2.p_em_max + p_pt) / k;
         let (tmax_all, td_all) = self.torque_range_all();

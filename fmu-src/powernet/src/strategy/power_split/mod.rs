@@ -80,6 +80,7 @@
 use crate::battery::Battery;
 use crate::engine::EngineMap;
 use crate::machine::ElectricMachine;
+use crate::planetary::Planetary;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
 use search::Params;
@@ -107,14 +108,14 @@ const TIE: f64 = 1e-12;
 const TIE_ABS: f64 = 1e-9;
 
 /// The S/P-HEV's components for (3.102): engine map, MG1 (sun), MG2 (ring),
-/// battery and the planetary's basic ratio `Z`.
+/// battery and the planetary set (its Table 3.1 in [`Planetary`]).
 #[derive(Clone, Copy, Debug)]
 pub struct PowerSplitModel<'a> {
     pub map: &'a EngineMap,
     pub mg1: &'a ElectricMachine,
     pub mg2: &'a ElectricMachine,
     pub battery: &'a Battery,
-    pub z: f64,
+    pub planetary: &'a Planetary,
     /// The floors of `map`'s fuel ([`MapFloors::of`] of `map`).
     pub floors: &'a MapFloors,
 }
@@ -185,7 +186,7 @@ impl<'a> PowerSplitModel<'a> {
             mg1: v.machine1.as_ref()?,
             mg2: v.machine2.as_ref()?,
             battery: &v.battery,
-            z: v.planetary.as_ref()?.z,
+            planetary: v.planetary.as_ref()?,
             floors,
         })
     }
@@ -212,7 +213,7 @@ impl PowerSplitModel<'_> {
             p_b_hi,
             lambda,
         } = *step;
-        let (mg1, mg2, map, z) = (self.mg1, self.mg2, self.map, self.z);
+        let (mg1, mg2, map, pg) = (self.mg1, self.mg2, self.map, self.planetary);
         if p_em1 < mg1.p_em_min - SMALL
             || p_em1 > mg1.p_em_max + SMALL
             || p_em2 < mg2.p_em_min - SMALL
@@ -222,10 +223,10 @@ impl PowerSplitModel<'_> {
         }
         let p1 = p_em1.clampf(mg1.p_em_min, mg1.p_em_max);
         let p2 = p_em2.clampf(mg2.p_em_min, mg2.p_em_max);
-        let tau_s = (p_pt + p2) / omega_r / z;
-        let tau_m = (z + 1.0) * tau_s;
+        let tau_s = pg.sun_torque(p_pt + p2, omega_r);
+        let tau_m = pg.engine_torque(tau_s);
         let omega_m = if tau_s.abs() > SMALL {
-            (p1 / tau_s + z * omega_r) / (z + 1.0)
+            pg.omega_carrier(p1 / tau_s, omega_r)
         } else {
             map.omega_idle()
         };
@@ -236,7 +237,7 @@ impl PowerSplitModel<'_> {
             return None;
         }
         // What MG1 then converts (the plant recomputes it from the speeds).
-        let p1_eff = tau_m / (z + 1.0) * ((z + 1.0) * omega_m - z * omega_r);
+        let p1_eff = pg.sun_torque_of_engine(tau_m) * pg.omega_sun(omega_m, omega_r);
         if (p1_eff - p1).abs() > P_EM1_UNLOADED {
             return None;
         }

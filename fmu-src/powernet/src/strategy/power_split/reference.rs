@@ -30,7 +30,8 @@ impl PowerSplitModel<'_> {
             ..
         } = *step;
         let (mg1, mg2) = (self.mg1, self.mg2);
-        let k = self.z / (self.z + 1.0) * omega_r;
+        let z = self.planetary.z;
+        let k = z / (z + 1.0) * omega_r;
         // P_em2 of the engine's torque range over all speeds.
         let (tmax_all, td_all) = self.torque_range_all();
         let p2_eng_lo = k * td_all - p_pt;
