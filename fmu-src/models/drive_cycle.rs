@@ -27,6 +27,18 @@ pub struct DriveCycle {
 }
 
 impl DriveCycle {
+    /// Loads the cycle the parameters choose and keeps it with them.
+    fn load(&mut self, vars: &Vars, ctx: &mut Context) -> Result<Arc<Cycle>, ModelError> {
+        let c = Arc::new(cycle_source::load(
+            vars.cycle,
+            cycle_choice!(drive_cycle, vars.cycle),
+            &vars.cycle_file,
+            ctx,
+        )?);
+        self.cycle = Some((Arc::clone(&c), vars.cycle, vars.cycle_file.clone()));
+        Ok(c)
+    }
+
     fn write_outputs(&mut self, vars: &mut Vars, t: f64, ctx: &mut Context) {
         let Some((c, _, _)) = &self.cycle else { return };
         let s = c.sample(t);
@@ -58,15 +70,9 @@ impl Model for DriveCycle {
         vars: &mut Vars,
         ctx: &mut Context,
     ) -> Result<(), ModelError> {
-        let c = cycle_source::load(
-            vars.cycle,
-            cycle_choice!(drive_cycle, vars.cycle),
-            &vars.cycle_file,
-            ctx,
-        )?;
+        let c = self.load(vars, ctx)?;
         vars.t_end = c.t_end();
         vars.distance_total = c.total_distance();
-        self.cycle = Some((Arc::new(c), vars.cycle, vars.cycle_file.clone()));
         self.warned_end = false;
         self.write_outputs(vars, ctx.time, ctx);
         Ok(())
@@ -99,13 +105,7 @@ impl Model for DriveCycle {
         let same =
             matches!(&self.cycle, Some((_, k, f)) if *k == vars.cycle && *f == vars.cycle_file);
         if !same {
-            let c = cycle_source::load(
-                vars.cycle,
-                cycle_choice!(drive_cycle, vars.cycle),
-                &vars.cycle_file,
-                ctx,
-            )?;
-            self.cycle = Some((Arc::new(c), vars.cycle, vars.cycle_file.clone()));
+            self.load(vars, ctx)?;
         }
         Ok(())
     }
