@@ -13,9 +13,10 @@
 //!   than [`MAX_STEP`] is discarded.
 //! * In `external` mode the reference rises from `v_ext` by `a_ext` over
 //!   the step (never below 0), at slope `alpha_ext`, in gear `gear_ext`.
-//! * Where the cycle prescribes no gears, the driver shifts to the highest
-//!   gear that keeps the engine at 1200 rpm or more at the reference speed
-//!   ([`powernet::plant::OMEGA_SHIFT`]).
+//! * Where the cycle prescribes no gears, the driver shifts by the
+//!   quasi-static plants' rule ([`powernet::plant::shift`]) with its own
+//!   hold time and torque reserve (`powernet::dynamic::driver`); `gear` is
+//!   then the gear the driver is in or shifting to.
 
 use crate::contract::{DynamicPlantSignals, PlantSignals};
 use crate::cycle_source::PlayedCycle;
@@ -26,7 +27,6 @@ use powernet::cycle::Cycle;
 use powernet::dynamic::chassis::idx;
 use powernet::dynamic::plant::ForwardConventional;
 use powernet::engine::EngineMap;
-use powernet::plant::OMEGA_SHIFT;
 use powernet::vehicle::Vehicle;
 use powernet::Clampf;
 
@@ -43,9 +43,6 @@ pub const MAX_STEP: f64 = 600.0;
 pub struct DynamicCore {
     plant: Option<ForwardConventional>,
     cycle: PlayedCycle,
-    /// Engine speed per vehicle speed in each gear, `f_r·g_r/w_r` \[rad/m\]:
-    /// what the driver's shift rule reads.
-    gears: Vec<f64>,
     /// Length of the coming step as the measurements assume it \[s\].
     h_next: f64,
     clamp_events: u32,
@@ -61,15 +58,11 @@ pub trait DynamicPlantVehicle: PlantSignals + DynamicPlantSignals {
 }
 
 /// The reference `(v_ref, α, gear_ref)` at time `t` \[s\] of a step that
-/// starts at `t0`.
-fn reference(
-    cycle: Option<&Cycle>,
-    inputs: &Inputs,
-    t0: f64,
-    t: f64,
-    shift: &dyn Fn(f64) -> i32,
-) -> (f64, f64, i32) {
+/// starts at `t0`; `gear_ref` is −1 where neither the cycle nor the inputs
+/// give the gear (the driver shifts by the rule).
+fn reference(cycle: Option<&Cycle>, inputs: &Inputs, t0: f64, t: f64) -> (f64, f64, i32) {
     let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+    let external = |t: f64| (finite(inputs.v_ext) + finite(inputs.a_ext) * (t - t0)).max(0.0);
     let (v, alpha, gear) = match cycle {
         Some(c) => {
             let s = c.sample(t);
@@ -77,16 +70,14 @@ fn reference(
             (s.v, s.alpha, gear)
         }
         None => {
-            let v = (finite(inputs.v_ext) + finite(inputs.a_ext) * (t - t0)).max(0.0);
             let gear = if inputs.external_gear {
                 inputs.gear_ext
             } else {
                 -1
             };
-            (v, finite(inputs.alpha_ext), gear)
+            (external(t), finite(inputs.alpha_ext), gear)
         }
     };
-    let gear = if gear < 0 { shift(v) } else { gear };
     (v, alpha, gear)
 }
 
@@ -109,10 +100,6 @@ impl DynamicCore {
             .map_err(|e| ModelError::error(e.to_string()))?
             .try_scaled_to_power(vehicle.engine.p_max)
             .map_err(|e| ModelError::error(e.to_string()))?;
-        let dt = &vehicle.drivetrain;
-        self.gears = (1..=dt.g_r.len() as i32)
-            .map(|g| dt.gear_ratio(g).map_or(0.0, |r| dt.omega(1.0, r)))
-            .collect();
         let mut plant = ForwardConventional::new(vehicle, map).map_err(ModelError::error)?;
         plant.flexible_loads = inputs.flexible_loads;
         self.plant = Some(plant);
@@ -124,26 +111,13 @@ impl DynamicCore {
         Ok(())
     }
 
-    /// The gear the shift rule picks at speed `v` \[m/s\], for the
-    /// engine speed per vehicle speed of each gear `w_per_v` \[rad/m\].
-    fn shift_rule(w_per_v: &[f64], v: f64) -> i32 {
-        if v <= 0.0 {
-            return 0;
-        }
-        w_per_v
-            .iter()
-            .rposition(|k| k * v >= OMEGA_SHIFT)
-            .map_or(1, |g| g as i32 + 1)
-    }
-
     fn write_measurements(&self, v: &mut impl DynamicPlantVehicle, t: f64) {
         let Some(p) = &self.plant else { return };
         let inputs = inputs(v);
         let cycle = self.cycle.get().map(|c| c.as_ref());
-        let shift = |s: f64| Self::shift_rule(&self.gears, s);
-        let (v_ref, alpha, gear) = reference(cycle, &inputs, t, t, &shift);
-        let (v_end, _, _) = reference(cycle, &inputs, t, t + self.h_next, &shift);
-        let (p_d, w_d) = p.demand(self.h_next, v_end, alpha, gear);
+        let (v_ref, alpha, gear_ref) = reference(cycle, &inputs, t, t);
+        let (v_end, _, _) = reference(cycle, &inputs, t, t + self.h_next);
+        let (p_d, w_d, gear) = p.demand(self.h_next, v_end, alpha, gear_ref);
         let speed = p.car.x[idx::V];
         let loads = &p.vehicle.loads;
         v.set_v(speed);
@@ -216,9 +190,7 @@ impl DynamicCore {
         self.h_next = h;
         self.cycle.warn_past_end(t + h, ctx);
         let cycle = self.cycle.get().map(|c| c.as_ref());
-        let gears = &self.gears;
-        let shift = |s: f64| Self::shift_rule(gears, s);
-        let reference = |tt: f64| reference(cycle, &inputs, t, tt, &shift);
+        let reference = |tt: f64| reference(cycle, &inputs, t, tt);
         let r = p.step(h, &reference, &inputs.setpoints);
         if r.clamped {
             self.clamp_events += 1;

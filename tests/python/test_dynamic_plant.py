@@ -1,7 +1,8 @@
 """The dynamic (forward) plant FMU ConventionalDynamicPlant (thesis 2.2):
 it validates, the unchanged ConventionalEm controller drives it through
-the fmpy master on the NEDC, the driver follows the cycle, the ledger
-closes, and an FMU state restores the run bit for bit."""
+the fmpy master on the NEDC, the WLTC and the FTP-75, the driver follows
+the cycle inside the regulation's band, the ledger closes, and an FMU
+state restores the run bit for bit."""
 
 import math
 
@@ -24,23 +25,42 @@ def test_the_dynamic_plant_validates(fmu_dir):
     assert validate_fmu(str(path(fmu_dir))) == []
 
 
+def beyond_band(t, v, v_ref):
+    """The largest excursion of `v` beyond the regulation's band (±2 km/h
+    around any reference speed within ±1 s) [m/s], on 1 s samples of a
+    piecewise-linear reference."""
+    worst = 0.0
+    for k in range(len(t)):
+        window = v_ref[max(k - 1, 0):k + 2]
+        worst = max(worst, min(window) - 2 / 3.6 - v[k], v[k] - max(window) - 2 / 3.6)
+    return worst
+
+
+# The fuel the forward model burns more than the quasi-static one (rotating
+# masses, gearbox losses, the driver's corrections; off the NEDC the
+# driver's shift rule keeps a torque reserve): a band per cycle.
+GAP = {"NEDC": (0.0, 0.08), "WLTC_3b": (0.0, 0.12), "FTP_75": (0.0, 0.15)}
+
+
+@pytest.mark.parametrize("cycle", ["NEDC", "WLTC_3b", "FTP_75"])
 @pytest.mark.parametrize("strategy", ["baseline", "ecms_pi"])
-def test_the_conventional_controller_drives_the_dynamic_plant_on_the_nedc(fmu_dir, strategy):
+def test_the_conventional_controller_drives_the_dynamic_plant(fmu_dir, strategy, cycle):
     path(fmu_dir)
-    dyn, trace = powernet_fmu.run_system("Conventional", strategy, "NEDC", 1.0, fmu_dir=fmu_dir, plant=PLANT,
+    dyn, trace = powernet_fmu.run_system("Conventional", strategy, cycle, 1.0, fmu_dir=fmu_dir, plant=PLANT,
                                          record=["v_error", "v_ref", "v"], callbacks=quiet_callbacks())
-    qs, _ = powernet_fmu.run_system("Conventional", strategy, "NEDC", 1.0, fmu_dir=fmu_dir,
+    qs, _ = powernet_fmu.run_system("Conventional", strategy, cycle, 1.0, fmu_dir=fmu_dir,
                                     callbacks=quiet_callbacks())
-    # At every communication point within the regulation's 2 km/h.
-    worst = max(abs(e) for e in trace["v_error"])
-    assert worst <= 2 / 3.6, worst
-    assert max(trace["v_ref"]) == pytest.approx(120 / 3.6, abs=1e-9)
+    # Inside the regulation's band (±2 km/h, ±1 s) at every communication point.
+    worst = beyond_band(trace["t"], trace["v"], trace["v_ref"])
+    assert worst <= 0.0, worst
+    assert max(abs(e) for e in trace["v_error"]) > 0.0
+    if cycle == "NEDC":
+        assert max(trace["v_ref"]) == pytest.approx(120 / 3.6, abs=1e-9)
     # Every joule booked.
     assert abs(dyn["ledger.residual"]) < 1e-6, dyn["ledger.residual"]
-    # The forward model burns more (rotating masses, gearbox losses, the
-    # driver's corrections), but not much more.
+    lo, hi = GAP[cycle]
     gap = dyn["m_fuel"] / qs["m_fuel"] - 1
-    assert 0.0 < gap < 0.08, (dyn["m_fuel"], qs["m_fuel"])
+    assert lo < gap < hi, (dyn["m_fuel"], qs["m_fuel"])
     # The controller keeps the 12 V battery where it keeps it on its own model.
     assert abs(dyn["SOE"] - qs["SOE"]) < 0.02, (dyn["SOE"], qs["SOE"])
     assert dyn["bad_input_count"] == 0

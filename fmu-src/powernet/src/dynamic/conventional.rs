@@ -32,6 +32,7 @@ use super::driver::{Driver, DriverMode, Observation};
 use super::midpoint;
 use crate::engine::{EngineMap, H_F};
 use crate::numeric::SMALL;
+use crate::plant::shift::economy_gear;
 
 /// Index of the crankshaft speed `ω_e` \[rad/s\] in the state.
 pub const W_E: usize = idx::N;
@@ -427,6 +428,8 @@ impl ConventionalDynamic {
         let (v_ahead, alpha_ahead, _) = reference(t + self.driver.params.t_preview);
         // The road load of (2.5) at the coming reference, without inertia.
         let f_res = self.chassis.dt.force(v_ahead, 0.0, alpha_ahead);
+        let rule = |v: f64, p: f64| economy_gear(&self.chassis.dt, &self.map, v, p);
+        let w_e = self.x[W_E];
         let obs = Observation {
             t,
             v: self.x[idx::V],
@@ -437,9 +440,12 @@ impl ConventionalDynamic {
             clutch_locked: self.locked,
             engine_low: self.gear > 0
                 && self.ratio(self.gear) * self.x[idx::W_T] < 1.1 * self.map.omega_idle(),
+            engine_high: self.gear > 0
+                && self.ratio(self.gear) * self.x[idx::W_T] > self.map.omega_max(),
+            saturated: self.locked && self.x[TAU_E] >= 0.97 * self.map.tau_max(w_e),
+            rule: Some(&rule),
         };
         let cmd = self.driver.command(&obs, dt);
-        let w_e = self.x[W_E];
         let idle = self.map.omega_idle();
         // Gear and clutch.
         if cmd.gear != self.gear {
@@ -495,7 +501,11 @@ impl ConventionalDynamic {
             // Rev-matching: the speed of the gear engaged or, during a
             // shift, of the gear to come.
             let coming = if self.driver.mode == DriverMode::Shift {
-                self.ratio(gear_ref)
+                self.ratio(if gear_ref >= 0 {
+                    gear_ref
+                } else {
+                    self.driver.target
+                })
             } else {
                 i
             };

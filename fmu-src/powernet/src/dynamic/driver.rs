@@ -42,6 +42,13 @@ pub struct DriverParams {
     pub t_launch: f64,
     /// Torque interruption of a gear shift \[s\].
     pub t_shift: f64,
+    /// Time to let the clutch in again after a shift while moving \[s\].
+    pub t_engage: f64,
+    /// Least time in a gear before the shift rule changes it again \[s\].
+    pub t_hold: f64,
+    /// Torque reserve an upshift by the shift rule keeps \[-\]: the rule
+    /// is asked for this multiple of the force wanted.
+    pub k_reserve: f64,
     /// Below this speed with a zero reference the driver stops \[m/s\].
     pub v_stop: f64,
 }
@@ -60,14 +67,17 @@ impl Default for DriverParams {
             k_launch: 0.5,
             t_launch: 1.0,
             t_shift: 0.5,
+            t_engage: 0.3,
+            t_hold: 2.0,
+            k_reserve: 1.5,
             v_stop: 0.3,
         }
     }
 }
 
 /// What the driver sees at a control instant.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Observation {
+#[derive(Clone, Copy, Default)]
+pub struct Observation<'a> {
     /// Time \[s\].
     pub t: f64,
     /// Vehicle speed \[m/s\].
@@ -78,12 +88,20 @@ pub struct Observation {
     pub v_ref_ahead: f64,
     /// Road load at the coming reference speed, `F_res` \[N\].
     pub f_res: f64,
-    /// Gear the cycle or the shift rule asks for (0: neutral).
+    /// Gear the cycle asks for (0: neutral); negative: the cycle has none,
+    /// the driver shifts by `rule`.
     pub gear_ref: i32,
+    /// The shift rule: the gear at speed `v` \[m/s\] for power `P` \[W\] at
+    /// the wheels ([`crate::plant::shift::economy_gear`]).
+    pub rule: Option<&'a dyn Fn(f64, f64) -> i32>,
     /// Whether the clutch is locked.
     pub clutch_locked: bool,
     /// Whether the engine would fall to idle through the engaged gear.
     pub engine_low: bool,
+    /// Whether the engine turns beyond its top speed in the engaged gear.
+    pub engine_high: bool,
+    /// Whether the propulsion is at its limit (the engine at full torque).
+    pub saturated: bool,
 }
 
 /// The driver's commands.
@@ -112,6 +130,8 @@ pub struct Driver {
     pub since: f64,
     /// Gear engaged.
     pub gear: i32,
+    /// Gear a shift goes to.
+    pub target: i32,
     /// Clutch engagement \[-\].
     pub clutch: f64,
 }
@@ -137,6 +157,7 @@ impl Driver {
         f(&mut self.integral);
         f(&mut self.since);
         super::conventional::visit_i32(&mut self.gear, f);
+        super::conventional::visit_i32(&mut self.target, f);
         f(&mut self.clutch);
     }
 
@@ -149,6 +170,7 @@ impl Driver {
             integral: 0.0,
             since: 0.0,
             gear: 0,
+            target: 0,
             clutch: 0.0,
         }
     }
@@ -160,10 +182,24 @@ impl Driver {
         }
     }
 
+    /// The gear to drive in at force `f` \[N\] at the wheels: the cycle's,
+    /// or the shift rule's at the present speed.
+    fn wanted_gear(o: &Observation, f: f64) -> i32 {
+        if o.gear_ref >= 0 {
+            return o.gear_ref;
+        }
+        let v = o.v.max(0.0);
+        o.rule.map_or(1, |rule| rule(v, v * f).max(1))
+    }
+
     /// The commands for the sub-step `[t, t + h]` \[s\].
     pub fn command(&mut self, o: &Observation, h: f64) -> Command {
         let p = self.params;
         let e = o.v_ref - o.v;
+        // The force the driver would ask for in drive, for the shift rule.
+        let tp = p.t_preview.max(1e-3);
+        let f_ff = self.m_eq * (o.v_ref_ahead - o.v_ref) / tp + o.f_res;
+        let f_drive = f_ff + self.m_eq * (p.k_p * e + p.k_i * self.integral);
         // Mode transitions.
         let standing = o.v_ref_ahead <= 0.0 && o.v_ref <= 0.0 && o.v < p.v_stop;
         if standing {
@@ -171,8 +207,9 @@ impl Driver {
         } else {
             match self.mode {
                 DriverMode::Stop => {
-                    if o.v_ref_ahead > 0.0 && o.gear_ref > 0 {
-                        self.gear = o.gear_ref;
+                    let gear = if o.gear_ref < 0 { 1 } else { o.gear_ref };
+                    if o.v_ref_ahead > 0.0 && gear > 0 {
+                        self.gear = gear;
                         self.clutch = 0.0;
                         self.enter(DriverMode::Launch, o.t);
                     }
@@ -180,11 +217,17 @@ impl Driver {
                 DriverMode::Launch => {
                     if o.clutch_locked && self.clutch >= 1.0 {
                         self.enter(DriverMode::Drive, o.t);
+                    } else if self.clutch <= 0.0 && o.gear_ref < 0 {
+                        // With the clutch out the lever moves freely.
+                        self.gear = Self::wanted_gear(o, f_drive);
                     }
                 }
                 DriverMode::Shift => {
                     if o.t - self.since >= p.t_shift {
-                        self.gear = o.gear_ref;
+                        if o.gear_ref >= 0 {
+                            self.target = o.gear_ref;
+                        }
+                        self.gear = self.target;
                         if self.gear == 0 {
                             self.enter(DriverMode::Drive, o.t);
                         } else {
@@ -200,13 +243,40 @@ impl Driver {
                 self.clutch = 0.0;
                 self.enter(DriverMode::Launch, o.t);
             }
-            if o.gear_ref != self.gear && self.mode != DriverMode::Shift {
-                self.enter(DriverMode::Shift, o.t);
+            // Shifts: to the cycle's gear when it changes; by the rule in
+            // drive with propulsion, after `t_hold` in the gear (at once
+            // down where the engine falls towards idle, up where it
+            // over-revs): up for the force the driver asks, down for the
+            // force the reference asks, so that a speed error alone does
+            // not kick down; up only with `k_reserve` times the force in
+            // hand, so that the coming acceleration does not kick down.
+            let shift_to = if o.gear_ref >= 0 {
+                Some(o.gear_ref)
+            } else if self.mode == DriverMode::Drive && f_drive > 0.0 {
+                let up = Self::wanted_gear(o, p.k_reserve * f_drive.max(f_ff));
+                let down = Self::wanted_gear(o, f_ff);
+                let g = if up > self.gear {
+                    up
+                } else if down < self.gear {
+                    down
+                } else {
+                    self.gear
+                };
+                let due = o.t - self.since >= p.t_hold
+                    || (g < self.gear && o.engine_low)
+                    || (g > self.gear && o.engine_high);
+                due.then_some(g)
+            } else {
+                None
+            };
+            if let Some(g) = shift_to {
+                if g != self.gear && self.mode != DriverMode::Shift {
+                    self.target = g;
+                    self.enter(DriverMode::Shift, o.t);
+                }
             }
         }
         // Commands.
-        let tp = p.t_preview.max(1e-3);
-        let f_ff = self.m_eq * (o.v_ref_ahead - o.v_ref) / tp + o.f_res;
         let gain = match self.mode {
             DriverMode::Drive => 1.0,
             _ => p.k_launch,
@@ -235,14 +305,20 @@ impl Driver {
             }
             DriverMode::Launch | DriverMode::Drive => {
                 if self.mode == DriverMode::Launch {
+                    // Slowly where the engine would fall towards idle
+                    // (pulling away), briskly after a shift.
+                    let t_in = if o.engine_low { p.t_launch } else { p.t_engage };
                     if f_ff + k_p * e > 0.0 {
-                        self.clutch = (self.clutch + h / p.t_launch.max(1e-3)).min(1.0);
+                        self.clutch = (self.clutch + h / t_in.max(1e-3)).min(1.0);
                     }
                 } else {
                     self.clutch = 1.0;
                 }
                 let f = f_ff + k_p * e + k_i * self.integral;
-                self.integral += e * h;
+                // Anti-windup: no integration against a saturated engine.
+                if !(o.saturated && e > 0.0) {
+                    self.integral += e * h;
+                }
                 Command {
                     f_req: f,
                     clutch: self.clutch,

@@ -14,16 +14,17 @@
 //!   driver's: `P_d` is the power of (2.6) that brings the car from its
 //!   speed now to the reference at `t + h` (`F_d` at the mean speed and the
 //!   acceleration that closes the gap, times the mean speed), `w_d` the
-//!   engine speed at that mean speed in the gear.
+//!   engine speed at that mean speed in the gear ([`ForwardConventional::demand`]).
 //! * The battery takes the step's mean `P_b = P_e − P_L` in one exact step.
 
 use super::battery::vrla::Vrla;
 use super::battery::{ImpedanceBattery, Ledger as BatteryLedger};
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::{ConventionalDynamic, DynLedger, PowertrainParams};
-use super::driver::{Driver, DriverParams};
+use super::driver::{Driver, DriverMode, DriverParams};
 use crate::engine::EngineMap;
 use crate::machine::Alternator;
+use crate::plant::shift::economy_gear;
 use crate::plant::Setpoints;
 use crate::vehicle::Vehicle;
 use crate::Clampf;
@@ -215,17 +216,30 @@ impl ForwardConventional {
         }
     }
 
-    /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d)`
-    /// \[W, rad/s\] in gear `gear` (module documentation).
-    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear: i32) -> (f64, f64) {
+    /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d,
+    /// gear)` \[W, rad/s, -\] (module documentation). The gear is the
+    /// cycle's `gear_ref` where it gives one (≥ 0); else the one the driver
+    /// is in or shifting to, or at a standstill the shift rule's at the
+    /// step's mean speed and demand.
+    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
         let dt = &self.vehicle.drivetrain;
         let v = self.car.x[idx::V];
         let h = h.max(1e-6);
         let v_mean = 0.5 * (v + v_ref_end.max(0.0));
         let a = (v_ref_end - v) / h;
         let p_d = v_mean * dt.force(v_mean, a, alpha);
+        let gear = if gear_ref >= 0 {
+            gear_ref
+        } else {
+            match self.car.driver.mode {
+                DriverMode::Shift => self.car.driver.target,
+                _ if self.car.gear > 0 => self.car.gear,
+                _ if v_mean > 0.0 => economy_gear(dt, &self.car.map, v_mean, p_d),
+                _ => 0,
+            }
+        };
         let w_d = dt.gear_ratio(gear).map_or(0.0, |g| dt.omega(v_mean, g));
-        (p_d, w_d)
+        (p_d, w_d, gear)
     }
 
     /// Visits every state of the plant in one order: what an FMU state

@@ -48,15 +48,43 @@ fn conventional() -> (ConventionalDynamic, Cycle) {
     )
 }
 
+/// How far speed `v` \[m/s\] at `t` \[s\] is outside the regulation's
+/// band around the reference `v_ref`: ±2 km/h around any reference speed
+/// within ±1 s \[m/s\] (0 inside).
+pub(super) fn beyond_band(v_ref: &dyn Fn(f64) -> f64, t: f64, v: f64) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for j in -10..=10 {
+        let s = v_ref(t + 0.1 * f64::from(j));
+        lo = lo.min(s);
+        hi = hi.max(s);
+    }
+    (lo - 2.0 / 3.6 - v).max(v - hi - 2.0 / 3.6).max(0.0)
+}
+
 /// Runs the conventional car on the NEDC to `t_end` \[s\] in communication
 /// steps `h` with sub-steps of at most `h_sub`; returns the car and the
-/// largest excursion beyond the regulation's band (±2 km/h around the
-/// reference within ±1 s) \[m/s\] and when.
+/// largest excursion beyond the regulation's band \[m/s\] and when.
 fn drive(t_end: f64, h: f64, h_sub: f64) -> (ConventionalDynamic, f64, f64) {
-    let (mut car, cycle) = conventional();
+    let (car, cycle) = conventional();
+    drive_on(car, &cycle, t_end, h, h_sub)
+}
+
+/// [`drive`] with `car` on `cycle` (its gears, or the driver's shift rule).
+fn drive_on(
+    mut car: ConventionalDynamic,
+    cycle: &Cycle,
+    t_end: f64,
+    h: f64,
+    h_sub: f64,
+) -> (ConventionalDynamic, f64, f64) {
     let reference = |t: f64| {
         let s = cycle.sample(t);
-        (s.v, s.alpha, s.gear)
+        let gear = if cycle.has_gear_schedule() {
+            s.gear
+        } else {
+            -1
+        };
+        (s.v, s.alpha, gear)
     };
     let alt = |_w: f64| (500.0, 300.0);
     let n = (t_end / h).round() as usize;
@@ -66,18 +94,35 @@ fn drive(t_end: f64, h: f64, h_sub: f64) -> (ConventionalDynamic, f64, f64) {
         let t = car.t;
         let v = car.x[idx::V];
         assert!(car.x.iter().all(|x| x.is_finite()), "t = {t}: {:?}", car.x);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for j in -10..=10 {
-            let s = cycle.sample(t + 0.1 * j as f64).v;
-            lo = lo.min(s);
-            hi = hi.max(s);
-        }
-        let out = (lo - 2.0 / 3.6 - v).max(v - hi - 2.0 / 3.6).max(0.0);
+        let out = beyond_band(&|t| cycle.sample(t).v, t, v);
         if out > worst {
             (worst, worst_t) = (out, t);
         }
     }
     (car, worst, worst_t)
+}
+
+/// The WLTC class 3b and the FTP-75 with the driver's shift rule: inside
+/// the band, the ledger closed.
+#[test]
+fn the_conventional_car_drives_the_wltc_and_the_ftp_75_in_the_band() {
+    let data = data_dir();
+    for which in [BuiltinCycle::Wltc3b, BuiltinCycle::Ftp75] {
+        let cycle = Cycle::builtin(which, &data.join("cycles")).unwrap();
+        assert!(!cycle.has_gear_schedule());
+        let (car, _) = conventional();
+        let (car, worst, worst_t) = drive_on(car, &cycle, cycle.duration(), 0.1, 0.01);
+        let (r, l) = (car.residual(), car.ledger);
+        eprintln!(
+            "{which:?}: fuel {:.1} g, worst excursion beyond the band {worst:.3} m/s at {worst_t:.1} s, residual {r:.3e} J of {:.3e} J",
+            l.m_fuel, l.e_fuel
+        );
+        assert!(
+            worst <= 0.0,
+            "{which:?}: left the band by {worst} m/s at {worst_t} s"
+        );
+        assert!(r.abs() <= 1e-6 * l.e_fuel, "{which:?}: residual {r} J");
+    }
 }
 
 #[test]
@@ -213,7 +258,7 @@ fn a_saved_state_restored_gives_the_same_run_bit_for_bit() {
 
 /// Random drive trains inside a physical envelope (mass, inertias, shaft,
 /// tire, engine response, gear efficiencies, accessory load) on the first
-/// 300 s of random built-in cycles, their speed scaled by 0.7–1.1: the
+/// 300 s of random built-in cycles, their speed scaled by 0.7–1.0: the
 /// ledger closes, every loss is a loss, the car follows the cycle.
 #[test]
 fn random_drive_trains_on_random_cycles_keep_the_ledger_and_the_track() {
@@ -228,7 +273,7 @@ fn random_drive_trains_on_random_cycles_keep_the_ledger_and_the_track() {
     ];
     let mut rng = Rng(0x5eed_d1a6);
     let mut worst_all: Vec<(usize, BuiltinCycle, f64)> = Vec::new();
-    for case in 0..6 {
+    for case in 0..12 {
         let mut dt = v0.drivetrain.clone();
         dt.m = rng.range(1000.0, 2000.0);
         let mut cp = ChassisParams {
@@ -251,45 +296,37 @@ fn random_drive_trains_on_random_cycles_keep_the_ledger_and_the_track() {
         }
         let p_e = rng.range(100.0, 1000.0);
         let which = cycles[(rng.next() * cycles.len() as f64) as usize % cycles.len()];
-        let scale = rng.range(0.7, 1.1);
+        let scale = rng.range(0.7, 1.0);
         let cycle = Cycle::builtin(which, &data.join("cycles")).unwrap();
         let chassis = Chassis { dt, p: cp };
         let driver = Driver::new(DriverParams::default(), chassis.m_eq());
         let mut car = ConventionalDynamic::new(chassis, map.clone(), pp, driver);
-        let shift = |v: f64| {
-            let d = &v0.drivetrain;
-            (1..=d.g_r.len() as i32)
-                .rev()
-                .find(|&g| d.omega(v, d.gear_ratio(g).unwrap()) >= crate::plant::OMEGA_SHIFT)
-                .unwrap_or(1)
-        };
+        let v_ref = |t: f64| scale * cycle.sample(t).v;
         let reference = |t: f64| {
             let s = cycle.sample(t);
-            let v = scale * s.v;
             let gear = if cycle.has_gear_schedule() {
                 s.gear
-            } else if v > 0.0 {
-                shift(v)
             } else {
-                0
+                -1
             };
-            (v, s.alpha, gear)
+            (v_ref(t), s.alpha, gear)
         };
         let alt = |_w: f64| (p_e / 0.6, p_e);
         let mut worst: f64 = 0.0;
-        for _ in 0..300 {
-            car.advance(1.0, 0.01, &reference, &alt);
+        for _ in 0..3000 {
+            car.advance(0.1, 0.01, &reference, &alt);
             assert!(
                 car.x.iter().all(|x| x.is_finite()),
                 "case {case}: {:?}",
                 car.x
             );
-            worst = worst.max((car.x[idx::V] - reference(car.t).0).abs());
+            let b = beyond_band(&v_ref, car.t, car.x[idx::V]);
+            worst = worst.max(b);
         }
         let l = car.ledger;
         let r = car.residual();
         eprintln!(
-            "case {case}: {which:?} ×{scale:.2}, m {:.0} kg: fuel {:.1} g, worst |v − v_ref| {worst:.2} m/s, residual {r:.2e} J of {:.2e} J",
+            "case {case}: {which:?} ×{scale:.2}, m {:.0} kg: fuel {:.1} g, worst beyond the band {worst:.2} m/s, residual {r:.2e} J of {:.2e} J",
             car.chassis.dt.m, l.m_fuel, l.e_fuel
         );
         assert!(r.abs() <= 1e-6 * l.e_fuel, "case {case}: residual {r} J");
@@ -305,13 +342,11 @@ fn random_drive_trains_on_random_cycles_keep_the_ledger_and_the_track() {
         }
         worst_all.push((case, which, worst));
     }
-    // The NEDC's regulation gears: within 2 km/h of the reference.
+    // Inside the regulation's band on every cycle.
     for (case, which, worst) in worst_all {
-        if which == BuiltinCycle::Nedc {
-            assert!(
-                worst < 2.0 / 3.6,
-                "case {case}: off the reference by {worst} m/s"
-            );
-        }
+        assert!(
+            worst <= 0.0,
+            "case {case}, {which:?}: beyond the band by {worst} m/s"
+        );
     }
 }

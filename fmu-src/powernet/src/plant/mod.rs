@@ -39,13 +39,8 @@
 //! (fuel cut-off) goes to the friction brakes.
 //!
 //! Where the cycle prescribes no gears ([`Plant::auto_gear`]), the plant
-//! shifts by a simple economy rule: the highest gear that keeps the engine at
-//! or above 1200 rpm with the step's torque within 90 % of the maximum
-//! torque, else first gear (the thesis drives the NEDC's regulation schedule
-//! only; the rule is ours).
-
-/// Lowest engine speed the automatic gear choice shifts up to \[rad/s\] (1200 rpm).
-pub const OMEGA_SHIFT: f64 = 1200.0 * std::f64::consts::PI / 30.0;
+//! shifts by the economy rule of [`shift`] at the step's mean speed and
+//! demand.
 
 use crate::drivetrain::{Segment, StepDemand};
 use crate::engine::{ELine, EngineMap, H_F};
@@ -74,6 +69,9 @@ mod conventional;
 mod parallel;
 mod power_split;
 mod series;
+pub mod shift;
+
+pub use shift::OMEGA_SHIFT;
 
 use clamp::{clamp_to, finite_or, tol_at};
 
@@ -440,24 +438,13 @@ impl Plant {
     }
 
     /// The gear engaged in a step: the cycle's, or with [`Plant::auto_gear`]
-    /// the highest gear that keeps the engine at or above [`OMEGA_SHIFT`]
-    /// (and below its top speed) with the torque within 90 % of its maximum.
+    /// that of [`shift::economy_gear`] at the step's mean speed and demand.
     pub fn gear_of(&self, d: &StepDemand) -> i32 {
         let dt = &self.vehicle.drivetrain;
         if !self.auto_gear || dt.g_r.len() <= 1 || d.v_mean <= 0.0 {
             return d.gear;
         }
-        let map = &self.engine;
-        for (k, r) in dt.g_r.iter().enumerate().rev() {
-            let w = dt.omega(d.v_mean, *r);
-            if w < OMEGA_SHIFT || w > map.omega_max() {
-                continue;
-            }
-            if d.p_d.max(0.0) / w <= 0.9 * map.tau_max(w) {
-                return k as i32 + 1;
-            }
-        }
-        1
+        shift::economy_gear(dt, &self.engine, d.v_mean, d.p_d)
     }
 
     /// The engine on the crank of a manual gearbox with a clutch, driving
