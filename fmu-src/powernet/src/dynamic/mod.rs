@@ -17,6 +17,9 @@
 //! * [`conventional`]: engine, clutch, gearbox and final drive;
 //! * [`plant`]: the conventional vehicle behind the controllers' signals,
 //!   with its alternator, loads and VRLA battery;
+//! * [`series`]: the series HEV's engine–generator set and MG2;
+//! * [`series_plant`]: the series HEV behind the controllers' signals, with
+//!   its NiMH pack and loads;
 //! * [`midpoint`]: the integration scheme.
 
 pub mod battery;
@@ -25,7 +28,11 @@ pub mod conventional;
 pub mod driver;
 pub mod midpoint;
 pub mod plant;
+pub mod series;
+pub mod series_plant;
 pub mod tire;
 
+#[cfg(test)]
+mod series_tests;
 #[cfg(test)]
 mod tests;

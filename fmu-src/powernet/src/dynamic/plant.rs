@@ -54,6 +54,10 @@ pub struct ForwardStep {
     pub p_unmet_load: f64,
     /// Whether a setpoint was held within a limit.
     pub clamped: bool,
+    /// MG2's mean mechanical power `P_em2` and electric power `P_e2` \[W\]
+    /// (generator-positive; 0 without MG2).
+    pub p_em2: f64,
+    pub p_e2: f64,
 }
 
 /// The conventional forward plant.
@@ -212,6 +216,7 @@ impl ForwardConventional {
             p_l: p_l - short,
             p_unmet_load: short,
             clamped,
+            ..ForwardStep::default()
         }
     }
 

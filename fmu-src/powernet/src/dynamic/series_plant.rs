@@ -1,0 +1,393 @@
+//! The series HEV as a forward plant behind the controllers' signals: the
+//! drive train of [`super::series`], the NiMH pack of
+//! [`super::battery::nimh_ecm`] sized for the class' battery, and the loads
+//! on the bus between them.
+//!
+//! * The setpoints are the quasi-static plant's (`plant/series.rs`):
+//!   `engine_on`, `P_em1` the set's mechanical power `P_mg` (within `[0,
+//!   min(P_mg,max, P_max)]`, and at the step's start within what the battery
+//!   can take with the loads), `P_em2` MG2's largest recovery in braking
+//!   (within `[0, P_em,max]`), `P_L_set` the loads when they are flexible.
+//!   Each setpoint held within a limit counts once per step.
+//! * The measurements at `t` for `[t, t + h]` are the driver's, as for the
+//!   conventional plant: `P_d` of (2.6) that closes the gap to the reference
+//!   at `t + h`, `ω_d` MG2's speed at the mean speed.
+//! * The bus: `P_b = P_e,gen − P_e,mg2 − P_L`. By default the battery
+//!   takes each sub-step's mean `P_b` in one exact step ([`Settle::SubStep`]):
+//!   its current follows MG2's traction and its limits bound MG2's torque
+//!   at each sub-step; [`Settle::Step`] takes the step's mean in one battery
+//!   step with the limits of the step's start. What the battery cannot give
+//!   the loads go without (`e_unmet_load`), and what is left of that
+//!   `e_bus_deficit`; what it cannot take is dumped (`e_dumped`).
+
+use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm};
+use super::chassis::{idx, Chassis, ChassisParams};
+use super::conventional::visit_bool;
+use super::driver::{Driver, DriverParams};
+use super::plant::{ForwardStep, H_SUB};
+use super::series::{
+    BusLimits, GensetCommand, SeriesDynamic, SeriesLedger, SeriesParams, TAU_E, W_E,
+};
+use crate::engine::{ELine, EngineMap};
+use crate::plant::Setpoints;
+use crate::vehicle::Vehicle;
+use crate::Clampf;
+
+/// How the battery is integrated over a communication step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Settle {
+    /// Per sub-step, at the sub-step's mean power.
+    SubStep,
+    /// Once per step, at the step's mean power.
+    Step,
+}
+
+/// The series HEV's forward plant.
+#[derive(Clone, Debug)]
+pub struct ForwardSeries {
+    pub vehicle: Vehicle,
+    pub car: SeriesDynamic,
+    pub battery: NimhEcm,
+    /// How the battery is integrated.
+    pub settle: Settle,
+    /// Nominal sub-step of the drive train \[s\] ([`H_SUB`]).
+    pub h_sub: f64,
+    /// Whether `P_L_set` sets the loads.
+    pub flexible_loads: bool,
+    /// The battery's energies since the start.
+    pub battery_ledger: BatteryLedger,
+    /// Loads supplied and short since the start \[J\].
+    pub e_loads: f64,
+    pub e_unmet_load: f64,
+    /// What the battery could not take \[J\]: dumped.
+    pub e_dumped: f64,
+    /// What the battery could not give beyond the loads \[J\] (MG2's
+    /// traction in a sub-step past the limits of its start).
+    pub e_bus_deficit: f64,
+    /// Setpoints held within a limit so far.
+    pub clamp_count: u64,
+    /// Distance driven \[m\].
+    pub distance: f64,
+    /// Mean acceleration of the last step \[m/s²\].
+    pub a: f64,
+    /// Terminal voltage \[V\] and current \[A\] of the last battery step.
+    pub u_b: f64,
+    pub i_b: f64,
+}
+
+/// A step's battery sums.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sums {
+    e_b: f64,
+    e_chem: f64,
+    e_short: f64,
+    clamped: bool,
+}
+
+impl ForwardSeries {
+    /// The plant of `vehicle` (a series HEV) at rest, its battery at
+    /// `vehicle.soe_0`; `map` is its engine map.
+    pub fn new(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        Self::with_params(
+            vehicle,
+            map,
+            ChassisParams::default(),
+            SeriesParams::default(),
+        )
+    }
+
+    /// [`ForwardSeries::new`] with the dynamics' parameters.
+    pub fn with_params(
+        vehicle: Vehicle,
+        map: EngineMap,
+        cp: ChassisParams,
+        p: SeriesParams,
+    ) -> Result<Self, String> {
+        vehicle.validate()?;
+        let generator = vehicle
+            .generator
+            .clone()
+            .ok_or("the series HEV needs a generator")?;
+        let mg2 = vehicle.machine2.clone().ok_or("the series HEV needs MG2")?;
+        let chassis = Chassis {
+            dt: vehicle.drivetrain.clone(),
+            p: cp,
+        };
+        let driver = Driver::new(DriverParams::default(), SeriesDynamic::m_eq(&chassis, &p));
+        let eline = ELine::new(&map, 50.0);
+        let car = SeriesDynamic::new(
+            chassis,
+            map,
+            eline,
+            generator,
+            mg2,
+            vehicle.regen_fraction,
+            p,
+            driver,
+        );
+        let mut battery = NimhEcm::for_battery(&vehicle.battery);
+        battery.set_rest_at_soe(vehicle.soe_0);
+        Ok(ForwardSeries {
+            vehicle,
+            car,
+            battery,
+            settle: Settle::SubStep,
+            h_sub: H_SUB,
+            flexible_loads: false,
+            battery_ledger: BatteryLedger::default(),
+            e_loads: 0.0,
+            e_unmet_load: 0.0,
+            e_dumped: 0.0,
+            e_bus_deficit: 0.0,
+            clamp_count: 0,
+            distance: 0.0,
+            a: 0.0,
+            u_b: 0.0,
+            i_b: 0.0,
+        })
+    }
+
+    /// The drive train's ledger.
+    pub fn ledger(&self) -> &SeriesLedger {
+        &self.car.ledger
+    }
+
+    /// State of energy (the battery's) \[-\].
+    pub fn soe(&self) -> f64 {
+        self.battery.soe()
+    }
+
+    /// The battery's state of charge \[-\].
+    pub fn soc(&self) -> f64 {
+        self.battery.state()[0]
+    }
+
+    /// The loads for setpoint `p_l_set` \[W\], and whether it was clamped.
+    fn loads(&self, p_l_set: f64) -> (f64, bool) {
+        let l = &self.vehicle.loads;
+        if !self.flexible_loads {
+            return (l.p_l, false);
+        }
+        let p = if p_l_set.is_finite() { p_l_set } else { l.p_l };
+        let q = p.clampf(l.p_l_min, l.p_l_max);
+        (q, q != p_l_set)
+    }
+
+    /// The battery's terminal power bounds for a step of `dt` \[s\] from
+    /// now \[W\]: the circuit's limits (current, voltage) at this instant,
+    /// the class' power limits, and the mean power of the constant current
+    /// that reaches the class' SOE window's edge at the step's end.
+    fn bounds(&self, dt: f64) -> (f64, f64) {
+        let b = &self.vehicle.battery;
+        let bat = &self.battery;
+        let x = bat.state();
+        let soc = x[0];
+        let (soc_lo, soc_hi) = (bat.soc_of_soe(b.soe_min), bat.soc_of_soe(b.soe_max));
+        let q = bat.q();
+        let lim = bat.limits();
+        let i_hi = ((soc_hi - soc) * q / (bat.eta_c(1.0) * dt)).clampf(0.0, lim.i_max.max(0.0));
+        let i_lo = (-(soc - soc_lo) * q / dt).clampf(lim.i_min.min(0.0), 0.0);
+        let p_at = |i: f64| bat.advance(&x, i, dt).1.e_term / dt;
+        let hi = bat
+            .current_for_power(1e9)
+            .p_b_met
+            .min(b.p_b_max)
+            .min(p_at(i_hi))
+            .max(0.0);
+        let lo = bat
+            .current_for_power(-1e9)
+            .p_b_met
+            .max(b.p_b_min)
+            .max(p_at(i_lo))
+            .min(0.0);
+        (lo, hi)
+    }
+
+    /// One battery step of `dt` at the bus' mean power `p_bus` \[W\] (the
+    /// machines' electric sum) with loads `p_l` \[W\], within the bounds
+    /// `bus` of its start.
+    fn take(&mut self, p_bus: f64, bus: &BusLimits, dt: f64, s: &mut Sums) {
+        let p_l = bus.p_l;
+        let want = p_bus - p_l;
+        let p_b = want.clampf(bus.p_b_lo, bus.p_b_hi);
+        let r = self.battery.step(p_b, dt);
+        (self.u_b, self.i_b) = (r.u_end, r.i);
+        self.battery_ledger = self.battery_ledger.add(&r.ledger);
+        s.e_b += r.ledger.e_term;
+        s.e_chem += r.ledger.de_chem;
+        let unmet = (want - r.p_b_met) * dt;
+        if unmet > 0.0 {
+            self.e_dumped += unmet;
+        } else {
+            let short = (-unmet).min(p_l * dt);
+            s.e_short += short;
+            self.e_unmet_load += short;
+            self.e_bus_deficit += -unmet - short;
+        }
+        self.e_loads += p_l * dt - (-unmet).clampf(0.0, p_l * dt);
+        s.clamped |= r.clamp.is_some() || p_b != want;
+    }
+
+    /// Simulates `[t, t + h]` with the setpoints held; `reference(t)` gives
+    /// `(v_ref, α, _)` (the gear is ignored: one ratio).
+    pub fn step(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep {
+        let (p_l, mut clamped) = self.loads(sp.p_l);
+        // The battery's bounds over the whole step: the room for the set's
+        // power (and, per step, the bus' bounds).
+        let (lo, hi) = self.bounds(h);
+        let car = &self.car;
+        let p_mg = if sp.engine_on {
+            let top = car.generator.p_max.min(car.eline.p_max());
+            let want = if sp.p_em1.is_finite() { sp.p_em1 } else { 0.0 };
+            // What the battery can take with the loads, MG2 idle.
+            let room = car.generator.p_mg_of_p_g((hi + p_l).max(0.0));
+            let p = want.clampf(0.0, top.min(room));
+            clamped |= p != sp.p_em1;
+            p
+        } else {
+            clamped |= sp.p_em1.is_nan() || sp.p_em1.abs() > 1.0;
+            0.0
+        };
+        let want2 = if sp.p_em2.is_finite() { sp.p_em2 } else { 0.0 };
+        let p_em2 = want2.clampf(0.0, car.mg2.p_em_max);
+        clamped |= p_em2 != sp.p_em2;
+        let cmd = GensetCommand {
+            engine_on: sp.engine_on,
+            p_mg,
+            p_em2,
+        };
+        let l0 = self.car.ledger;
+        let v0 = self.car.x[idx::V];
+        let end = self.car.t + h;
+        let mut sums = Sums::default();
+        let mut bus = BusLimits {
+            p_b_lo: lo,
+            p_b_hi: hi,
+            p_l,
+        };
+        let mut e_bus = 0.0;
+        self.car.mg2_limited = false;
+        while self.car.t < end - 1e-9 * h {
+            let next = self.car.next_time(end, self.h_sub);
+            let dt = next - self.car.t;
+            if self.settle == Settle::SubStep {
+                (bus.p_b_lo, bus.p_b_hi) = self.bounds(dt);
+            }
+            let s = self.car.sub_step(dt, reference, &cmd, &bus);
+            self.car.t = next;
+            let p_bus = (s.e_gen - s.e_mg2) / dt;
+            if self.settle == Settle::SubStep {
+                self.take(p_bus, &bus, dt, &mut sums);
+            } else {
+                e_bus += p_bus * dt;
+            }
+        }
+        self.car.t = end;
+        if self.settle == Settle::Step {
+            self.take(e_bus / h, &bus, h, &mut sums);
+        }
+        clamped |= sums.clamped;
+        if clamped {
+            self.clamp_count += 1;
+        }
+        let v1 = self.car.x[idx::V];
+        self.distance += 0.5 * (v0 + v1) * h;
+        self.a = (v1 - v0) / h;
+        let l1 = self.car.ledger;
+        let short = sums.e_short / h;
+        ForwardStep {
+            fuel_rate: (l1.m_fuel - l0.m_fuel) / h,
+            p_m: (l1.w_e - l0.w_e) / h,
+            tau_m: self.car.x[TAU_E],
+            omega_m: self.car.x[W_E],
+            p_g: (l1.w_gen - l0.w_gen) / h,
+            p_e: (l1.e_gen_out - l0.e_gen_out) / h,
+            p_b: sums.e_b / h,
+            p_s: sums.e_chem / h,
+            p_brake: (l1.e_brake - l0.e_brake) / h,
+            p_l: p_l - short,
+            p_unmet_load: short,
+            clamped,
+            p_em2: -(l1.w_mg2 - l0.w_mg2) / h,
+            p_e2: -(l1.e_mg2_in - l0.e_mg2_in) / h,
+        }
+    }
+
+    /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d)`
+    /// \[W, rad/s\], `ω_d` MG2's speed at the mean speed.
+    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+        let dt = &self.vehicle.drivetrain;
+        let v = self.car.x[idx::V];
+        let h = h.max(1e-6);
+        let v_mean = 0.5 * (v + v_ref_end.max(0.0));
+        let a = (v_ref_end - v) / h;
+        let p_d = v_mean * dt.force(v_mean, a, alpha);
+        (p_d, dt.omega(v_mean, dt.gear_ratio(1).unwrap_or(1.0)))
+    }
+
+    /// Visits every state of the plant in one order: what an FMU state
+    /// saves and restores (the parameters rebuild the rest).
+    pub fn visit_state(&mut self, f: &mut dyn FnMut(&mut f64)) {
+        self.car.visit_state(f);
+        let mut x = self.battery.state();
+        for v in x.iter_mut() {
+            f(v);
+        }
+        self.battery.set_state_unchecked(x);
+        let b = &mut self.battery_ledger;
+        for v in [
+            &mut b.e_term,
+            &mut b.de_chem,
+            &mut b.coulombic,
+            &mut b.ohmic,
+            &mut b.polarisation,
+            &mut b.de_cap,
+        ] {
+            f(v);
+        }
+        let mut clamps = self.clamp_count as f64;
+        for v in [
+            &mut self.e_loads,
+            &mut self.e_unmet_load,
+            &mut self.e_dumped,
+            &mut self.e_bus_deficit,
+            &mut clamps,
+            &mut self.distance,
+            &mut self.a,
+            &mut self.u_b,
+            &mut self.i_b,
+        ] {
+            f(v);
+        }
+        self.clamp_count = if clamps.is_finite() && clamps >= 0.0 {
+            clamps as u64
+        } else {
+            0
+        };
+        visit_bool(&mut self.flexible_loads, f);
+    }
+
+    /// The whole plant's energy balance \[J\]: the drive train's, the
+    /// machines' (input less output less loss), the bus's (machines' sum
+    /// less loads, the battery's terminal energy, what was dumped, plus the
+    /// deficit) and the battery's own; 0 up to rounding.
+    pub fn residual(&self) -> f64 {
+        let l = &self.car.ledger;
+        let b = &self.battery_ledger;
+        let machines =
+            (l.w_gen - l.e_gen_out - l.e_gen_loss) + (l.e_mg2_in - l.w_mg2 - l.e_mg2_loss);
+        let bus =
+            l.e_gen_out - l.e_mg2_in - self.e_loads - b.e_term - self.e_dumped + self.e_bus_deficit;
+        self.car.residual() + machines + bus + b.residual()
+    }
+
+    /// [`ForwardSeries::residual`] relative to the fuel's energy.
+    pub fn relative_residual(&self) -> f64 {
+        self.residual() / self.car.ledger.e_fuel.max(1.0)
+    }
+}
