@@ -150,6 +150,11 @@ pub struct SeriesLedger {
 }
 
 impl SeriesLedger {
+    /// The engine's loss `E_fuel − W_e` \[J\].
+    pub fn e_engine_loss(&self) -> f64 {
+        self.e_fuel - self.w_e
+    }
+
     /// Visits every field in one order.
     pub fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
         for x in [

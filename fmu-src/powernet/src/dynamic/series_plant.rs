@@ -20,7 +20,7 @@
 //!   the loads go without (`e_unmet_load`), and what is left of that
 //!   `e_bus_deficit`; what it cannot take is dumped (`e_dumped`).
 
-use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm};
+use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm, StepResult};
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::visit_bool;
 use super::driver::{Driver, DriverParams};
@@ -176,13 +176,14 @@ impl ForwardSeries {
     /// The battery's terminal power bounds for a step of `dt` \[s\] from
     /// now \[W\]: the circuit's limits (current, voltage) at this instant,
     /// the class' power limits, and the mean power of the constant current
-    /// that reaches the class' SOE window's edge at the step's end.
-    fn bounds(&self, dt: f64) -> (f64, f64) {
+    /// that reaches the class' SOE window's edge at the step's end
+    /// (`window`: the window's SOCs, [`ForwardSeries::soc_window`]).
+    fn bounds(&self, dt: f64, window: (f64, f64)) -> (f64, f64) {
         let b = &self.vehicle.battery;
         let bat = &self.battery;
         let x = bat.state();
         let soc = x[0];
-        let (soc_lo, soc_hi) = (bat.soc_of_soe(b.soe_min), bat.soc_of_soe(b.soe_max));
+        let (soc_lo, soc_hi) = window;
         let q = bat.q();
         let lim = bat.limits();
         let i_hi = ((soc_hi - soc) * q / (bat.eta_c(1.0) * dt)).clampf(0.0, lim.i_max.max(0.0));
@@ -203,6 +204,86 @@ impl ForwardSeries {
         (lo, hi)
     }
 
+    /// The SOCs at the class' `soe_min` and `soe_max` \[-\].
+    pub fn soc_window(&self) -> (f64, f64) {
+        let b = &self.vehicle.battery;
+        (
+            self.battery.soc_of_soe(b.soe_min),
+            self.battery.soc_of_soe(b.soe_max),
+        )
+    }
+
+    /// A battery step of `dt` \[s\] at mean terminal power `p_b` \[W\]:
+    /// what [`ImpedanceBattery::step`] gives, with the constant current found
+    /// by Newton's method on the step's terminal energy (a few steps of the
+    /// circuit instead of bisections of eighty) and the step taken at it
+    /// where it keeps every limit (current, voltage at both ends, SOC);
+    /// where Newton does not converge or a limit would bind, `step` itself.
+    fn battery_step(&mut self, p_b: f64, dt: f64) -> StepResult {
+        let bat = &self.battery;
+        let x = bat.state();
+        let target = p_b * dt;
+        let e = |i: f64| bat.advance(&x, i, dt).1.e_term - target;
+        let tol = 1e-13 * target.abs().max(1.0);
+        let mut i = p_b / bat.u(&x, 0.0).max(1.0);
+        let mut ok = p_b == 0.0;
+        if ok {
+            i = 0.0;
+        }
+        for _ in 0..8 {
+            if ok {
+                break;
+            }
+            let r = e(i);
+            if r.abs() <= tol {
+                ok = true;
+                break;
+            }
+            let d = 1e-6 * (1.0 + i.abs());
+            // The difference towards zero current stays on the step's side
+            // of the resistance tables' switch at 0.
+            let d = if i > 0.0 { -d } else { d };
+            let slope = (e(i + d) - r) / d;
+            if !(slope.is_finite() && slope > 0.0) {
+                break;
+            }
+            let next = i - r / slope;
+            if next.signum() != p_b.signum() {
+                break;
+            }
+            i = next;
+        }
+        if ok {
+            // The step at `i` if it stays within every limit (else `step`).
+            let lim = bat.limits();
+            let (x1, ledger) = bat.advance(&x, i, dt);
+            let (u_start, u_end) = (bat.u(&x, i), bat.u(&x1, i));
+            let within = |u: f64| u >= lim.u_min && u <= lim.u_max;
+            if i >= lim.i_min
+                && i <= lim.i_max
+                && within(u_start)
+                && within(u_end)
+                && x1[0] > 0.0
+                && x1[0] < 1.0
+            {
+                self.battery.set_state(x1);
+                let met = ledger.e_term / dt;
+                return StepResult {
+                    i,
+                    dt,
+                    p_b_request: p_b,
+                    p_b_met: met,
+                    p_b_unmet: p_b - met,
+                    clamp: None,
+                    u_start,
+                    u_end,
+                    ledger,
+                };
+            }
+        }
+        self.battery.step(p_b, dt)
+    }
+
     /// One battery step of `dt` at the bus' mean power `p_bus` \[W\] (the
     /// machines' electric sum) with loads `p_l` \[W\], within the bounds
     /// `bus` of its start.
@@ -210,7 +291,7 @@ impl ForwardSeries {
         let p_l = bus.p_l;
         let want = p_bus - p_l;
         let p_b = want.clampf(bus.p_b_lo, bus.p_b_hi);
-        let r = self.battery.step(p_b, dt);
+        let r = self.battery_step(p_b, dt);
         (self.u_b, self.i_b) = (r.u_end, r.i);
         self.battery_ledger = self.battery_ledger.add(&r.ledger);
         s.e_b += r.ledger.e_term;
@@ -239,7 +320,8 @@ impl ForwardSeries {
         let (p_l, mut clamped) = self.loads(sp.p_l);
         // The battery's bounds over the whole step: the room for the set's
         // power (and, per step, the bus' bounds).
-        let (lo, hi) = self.bounds(h);
+        let window = self.soc_window();
+        let (lo, hi) = self.bounds(h, window);
         let car = &self.car;
         let p_mg = if sp.engine_on {
             let top = car.generator.p_max.min(car.eline.p_max());
@@ -276,7 +358,7 @@ impl ForwardSeries {
             let next = self.car.next_time(end, self.h_sub);
             let dt = next - self.car.t;
             if self.settle == Settle::SubStep {
-                (bus.p_b_lo, bus.p_b_hi) = self.bounds(dt);
+                (bus.p_b_lo, bus.p_b_hi) = self.bounds(dt, window);
             }
             let s = self.car.sub_step(dt, reference, &cmd, &bus);
             self.car.t = next;

@@ -88,7 +88,9 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     let h = 0.5;
     let mut p = ForwardSeries::new(v.clone(), map.clone()).unwrap();
     let soe_0 = p.soe();
+    let clock = std::time::Instant::now();
     let (sps, worst) = run(&mut p, &c, h, None);
+    let secs = clock.elapsed().as_secs_f64();
     let l = *p.ledger();
     let res = p.relative_residual();
     let b = p.battery_ledger;
@@ -128,6 +130,7 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
         ("shaft", l.e_shaft),
         ("roll", l.e_roll),
         ("aero", l.e_aero),
+        ("engine", l.e_engine_loss()),
     ] {
         assert!(e > 0.0, "{name} loss {e} J");
     }
@@ -184,7 +187,10 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     // The battery once per step at the step's mean power, same setpoints.
     let mut s = ForwardSeries::new(v, map).unwrap();
     s.settle = Settle::Step;
+    let clock = std::time::Instant::now();
     let (_, worst_s) = run(&mut s, &c, h, Some(&sps));
+    let secs_s = clock.elapsed().as_secs_f64();
+    eprintln!("run time: {secs:.2} s per sub-step, {secs_s:.2} s per step");
     let bs = s.battery_ledger;
     eprintln!(
         "battery per step: fuel {:.2} g, SOE {:.5} (per sub-step {:.5}), battery losses {:.0} J \
@@ -307,6 +313,10 @@ fn setpoints_beyond_the_limits_are_clamped_and_counted() {
     let (v, map) = parts();
     let mut p = ForwardSeries::new(v, map).unwrap();
     let reference = |_t: f64| (0.0, 0.0, 1);
+    // The measurement at rest towards 1 m/s in 1 s: MG2's speed at 0.5 m/s.
+    let (p_d, w_d) = p.demand(1.0, 1.0, 0.0);
+    let d = &p.vehicle.drivetrain;
+    assert!(p_d > 0.0 && (w_d - d.f_r / d.w_r * 0.5).abs() < 1e-12);
     let cases = [
         (true, 1e6, 0.0),
         (false, 5e3, 0.0),
