@@ -1,7 +1,8 @@
-//! The series HEV's forward drive train (thesis 2.1.2 for the components,
-//! 2.2.1 for the forward structure): the engine–generator set on one shaft,
-//! MG2 on the drive train through the single fixed reduction, then the
-//! shared [`Chassis`]. No clutch, no gearbox: the driver stays in gear 1.
+//! The series HEV's forward drive train (thesis 3.1 and Fig. 3.1 for the
+//! components, 2.2.1 for the forward structure): the engine–generator set
+//! on one shaft, MG2 on the drive train through the single fixed
+//! reduction, then the shared [`Chassis`]. No clutch, no gearbox: the
+//! driver stays in gear 1.
 //!
 //! ```text
 //! dτ_e/dt = (τ_cmd − τ_e)/T_e                                 engine torque response
@@ -53,6 +54,9 @@ pub const N: usize = idx::N + 3;
 
 /// Pieces a sub-step is split into at most when Newton does not converge.
 const MAX_PIECES: usize = 64;
+/// The speed loop's integral is held within `±INTEGRAL_MAX` \[rad\]
+/// (anti-windup, our choice: ±300 N·m of `K_I·∫e` at the defaults).
+const INTEGRAL_MAX: f64 = 20.0;
 
 /// The series powertrain's parameters (all our choice; `docs/dynamic.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -483,7 +487,7 @@ impl SeriesDynamic {
         let drag = self.map.tau_drag(w_e);
         let tau_cmd = tau_op.clamp(drag, self.map.tau_max(w_e));
         let e = self.omega_ref - w_e;
-        self.integral = (self.integral + e * dt).clamp(-20.0, 20.0);
+        self.integral = (self.integral + e * dt).clamp(-INTEGRAL_MAX, INTEGRAL_MAX);
         let tau_g = self.x[TAU_E] - j * step / dt - k_p * e - k_i * self.integral;
         (tau_cmd, tau_g.clamp(-lim, lim), tau_cmd > drag + SMALL)
     }

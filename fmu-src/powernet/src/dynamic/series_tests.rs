@@ -81,6 +81,26 @@ fn run(
     (sps, worst)
 }
 
+/// The quasi-static series plant on `c` in steps of `h` under the setpoints
+/// `sps` of a forward run (MG2's recovery as its rule asks: the
+/// powertrain's share of the step's demand), and MG2's net electric input
+/// \[J\].
+fn quasi_static(v: &Vehicle, c: &Cycle, h: f64, sps: &[Setpoints]) -> (Plant, f64) {
+    let mut q = Plant::new(v.clone(), &data_dir()).unwrap();
+    let (mut segs, mut e_mg2) = (Vec::new(), 0.0);
+    for (k, sp) in sps.iter().enumerate() {
+        let t0 = k as f64 * h;
+        c.segments_into(t0, t0 + h, &mut segs);
+        let d = q.demand_of(&segs);
+        let sq = Setpoints {
+            p_em2: (-q.powertrain_share(d.p_d)).max(0.0),
+            ..*sp
+        };
+        e_mg2 -= q.step_over(&d, &sq).p_e2 * h;
+    }
+    (q, e_mg2)
+}
+
 #[test]
 fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     let (v, map) = parts();
@@ -138,18 +158,7 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
 
     // The quasi-static series plant under the same setpoints (MG2's
     // recovery as its rule asks: the powertrain's share of the demand).
-    let mut q = Plant::new(v.clone(), &data_dir()).unwrap();
-    let mut segs = Vec::new();
-    for (k, sp) in sps.iter().enumerate() {
-        let t0 = k as f64 * h;
-        c.segments_into(t0, t0 + h, &mut segs);
-        let d = q.demand_of(&segs);
-        let sq = Setpoints {
-            p_em2: (-q.powertrain_share(d.p_d)).max(0.0),
-            ..*sp
-        };
-        q.step_over(&d, &sq);
-    }
+    let (q, e_mg2_q) = quasi_static(&v, &c, h, &sps);
     let (fq, sq) = (q.ledger.m_fuel, q.soe());
     // The battery energy left differs: count it at the set's mean cost
     // (fuel per joule on the bus) of the quasi-static run.
@@ -164,6 +173,11 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
         100.0 * (corrected / fq - 1.0)
     );
     let ql = &q.ledger;
+    eprintln!(
+        "  MG2's net electric input {:.0} kJ (quasi-static {:.0} kJ)",
+        l.e_mg2_in / 1e3,
+        e_mg2_q / 1e3
+    );
     eprintln!(
         "  engine work {:.0} kJ (quasi-static {:.0} kJ), generator's input {:.0} kJ, output {:.0} kJ; machine losses {:.0} kJ \
          ({:.0} kJ), battery losses {:.0} kJ ({:.0} kJ), brakes {:.0} kJ ({:.0} kJ)",
@@ -449,4 +463,42 @@ fn the_set_starts_reaches_its_e_line_point_and_stops() {
     eprintln!("stop: at rest after {t_stop:?} s");
     assert!(p.car.set_held && p.car.x[W_E] == 0.0);
     assert!(p.relative_residual().abs() < 1e-9);
+}
+
+/// The same rule on the WLTC (class 3b), the FTP-75 and the UDDS: in the
+/// band, the ledger closed, SOE in its window; fuel and SOE printed
+/// against the quasi-static plant.
+#[test]
+fn the_series_hev_drives_the_wltc_ftp75_and_udds_in_the_band() {
+    let (v, map) = parts();
+    for which in [
+        BuiltinCycle::Wltc3b,
+        BuiltinCycle::Ftp75,
+        BuiltinCycle::Udds,
+    ] {
+        let c = cycle(which);
+        let mut p = ForwardSeries::new(v.clone(), map.clone()).unwrap();
+        let (sps, worst) = run(&mut p, &c, 0.5, None);
+        let (q, e_mg2_q) = quasi_static(&v, &c, 0.5, &sps);
+        let (l, b) = (p.ledger(), p.battery_ledger);
+        eprintln!(
+            "{which:?}: fuel {:.2} g (quasi-static {:.2} g, {:+.2} %), SOE {:.4} ({:.4}); generator's output \
+             {:.0} kJ ({:.0} kJ), MG2's net input {:.0} kJ ({:.0} kJ), battery losses {:.0} kJ ({:.0} kJ); \
+             worst excursion {worst:.3} m/s, residual {:.1e}",
+            l.m_fuel,
+            q.ledger.m_fuel,
+            100.0 * (l.m_fuel / q.ledger.m_fuel - 1.0),
+            p.soe(),
+            q.soe(),
+            l.e_gen_out / 1e3,
+            q.ledger.w_m * v.generator.as_ref().unwrap().eta_g / 1e3,
+            l.e_mg2_in / 1e3,
+            e_mg2_q / 1e3,
+            (b.ohmic + b.polarisation + b.coulombic) / 1e3,
+            q.ledger.e_battery_loss / 1e3,
+            p.relative_residual()
+        );
+        assert!(worst <= 0.0, "{which:?}: left the band by {worst} m/s");
+        assert!(p.relative_residual().abs() <= 1e-6);
+    }
 }
