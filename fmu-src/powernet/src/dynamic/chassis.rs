@@ -117,6 +117,24 @@ pub struct Forces {
     pub f_climb: f64,
 }
 
+/// The chassis' dissipated (and climbing) powers at a state \[W\]: the
+/// flows of a plant's ledger from the drive shaft on.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Dissipation {
+    /// Drive-shaft damper `d_s·(ω_t − ω_w)²`.
+    pub p_shaft: f64,
+    /// Tire slip `F_x·(w_r·ω_w − v)`.
+    pub p_tire: f64,
+    /// Rolling resistance `τ_roll,f·ω_w + F_roll,r·v`.
+    pub p_roll: f64,
+    /// Friction brakes `τ_br,f·ω_w + τ_br,r·v/w_r`.
+    pub p_brake: f64,
+    /// Air drag `F_drag·v`.
+    pub p_aero: f64,
+    /// Climbing `F_climb·v`.
+    pub p_slope: f64,
+}
+
 /// The chassis: the drive train of (2.5) and the parameters above.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chassis {
@@ -174,6 +192,21 @@ impl Chassis {
         dx[idx::W_W] = (f.tau_s - d.w_r * f.f_x - f.tau_roll_f - f.tau_br_f) / p.j_w;
         dx[idx::V] = (f.f_x - f.f_drag - f.f_climb - f.f_roll_r - f.f_br_r) / self.m_eq();
         dx[idx::KAPPA] = p.tire.kappa_rate(x[idx::KAPPA], f.slip, x[idx::V]);
+    }
+
+    /// The dissipated and climbing powers at chassis state `x` under `l`
+    /// (its brake torque and slope).
+    pub fn dissipation(&self, x: &[f64], l: &Loads) -> Dissipation {
+        let c = self.forces(x, l);
+        let (v, w_w, w_t) = (x[idx::V], x[idx::W_W], x[idx::W_T]);
+        Dissipation {
+            p_shaft: self.p.d_s * (w_t - w_w) * (w_t - w_w),
+            p_tire: c.f_x * c.slip,
+            p_roll: c.tau_roll_f * w_w + c.f_roll_r * v,
+            p_brake: c.tau_br_f * w_w + c.f_br_r * v,
+            p_aero: c.f_drag * v,
+            p_slope: c.f_climb * v,
+        }
     }
 
     /// Kinetic energy of the car, its wheels and the shaft's input, and the

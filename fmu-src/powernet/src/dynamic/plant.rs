@@ -22,6 +22,7 @@ use super::battery::{ImpedanceBattery, Ledger as BatteryLedger};
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::{ConventionalDynamic, DynLedger, PowertrainParams};
 use super::driver::{Driver, DriverParams};
+use crate::drivetrain::DriveTrain;
 use crate::engine::EngineMap;
 use crate::machine::Alternator;
 use crate::plant::Setpoints;
@@ -58,6 +59,17 @@ pub struct ForwardStep {
     /// (generator-positive; 0 without MG2).
     pub p_em2: f64,
     pub p_e2: f64,
+}
+
+/// The driver's demand for a coming step of `h` \[s\] from speed `v` to
+/// the reference `v_ref_end` at its end \[m/s\] on slope `alpha` \[rad\]:
+/// `(P_d, v̄)`, the power of (2.6) at the mean speed `v̄ = (v + v_ref_end)/2`
+/// and the acceleration that closes the gap, times `v̄` \[W, m/s\].
+pub fn step_demand(dt: &DriveTrain, v: f64, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+    let h = h.max(1e-6);
+    let v_mean = 0.5 * (v + v_ref_end.max(0.0));
+    let a = (v_ref_end - v) / h;
+    (v_mean * dt.force(v_mean, a, alpha), v_mean)
 }
 
 /// The conventional forward plant.
@@ -224,11 +236,7 @@ impl ForwardConventional {
     /// \[W, rad/s\] in gear `gear` (module documentation).
     pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear: i32) -> (f64, f64) {
         let dt = &self.vehicle.drivetrain;
-        let v = self.car.x[idx::V];
-        let h = h.max(1e-6);
-        let v_mean = 0.5 * (v + v_ref_end.max(0.0));
-        let a = (v_ref_end - v) / h;
-        let p_d = v_mean * dt.force(v_mean, a, alpha);
+        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
         let w_d = dt.gear_ratio(gear).map_or(0.0, |g| dt.omega(v_mean, g));
         (p_d, w_d)
     }

@@ -35,7 +35,7 @@
 //!   setpoint `P_em2` and its limits (the quasi-static rule of
 //!   `Plant::series_p_em2`, per sub-step); the friction brakes take the rest.
 
-use super::chassis::{idx, smooth_sign, Chassis, Loads};
+use super::chassis::{idx, smooth_sign, Chassis, Dissipation, Loads};
 use super::conventional::visit_bool;
 use super::driver::{Driver, Observation};
 use super::midpoint;
@@ -240,12 +240,7 @@ struct Flows {
     p_gen_e: f64,
     p_m2: f64,
     p_m2_e: f64,
-    p_shaft: f64,
-    p_tire: f64,
-    p_roll: f64,
-    p_brake: f64,
-    p_aero: f64,
-    p_slope: f64,
+    chassis: Dissipation,
 }
 
 impl Flows {
@@ -256,12 +251,13 @@ impl Flows {
         self.p_gen_e += f.p_gen_e * dt;
         self.p_m2 += f.p_m2 * dt;
         self.p_m2_e += f.p_m2_e * dt;
-        self.p_shaft += f.p_shaft * dt;
-        self.p_tire += f.p_tire * dt;
-        self.p_roll += f.p_roll * dt;
-        self.p_brake += f.p_brake * dt;
-        self.p_aero += f.p_aero * dt;
-        self.p_slope += f.p_slope * dt;
+        let (a, b) = (&mut self.chassis, &f.chassis);
+        a.p_shaft += b.p_shaft * dt;
+        a.p_tire += b.p_tire * dt;
+        a.p_roll += b.p_roll * dt;
+        a.p_brake += b.p_brake * dt;
+        a.p_aero += b.p_aero * dt;
+        a.p_slope += b.p_slope * dt;
     }
 }
 
@@ -420,14 +416,7 @@ impl SeriesDynamic {
                 alpha: h.alpha,
                 ..Loads::default()
             };
-            let c = self.chassis.forces(x, &l);
-            let (v, w_w, w_t) = (x[idx::V], x[idx::W_W], x[idx::W_T]);
-            f.p_shaft = self.chassis.p.d_s * (w_t - w_w) * (w_t - w_w);
-            f.p_tire = c.f_x * c.slip;
-            f.p_roll = c.tau_roll_f * w_w + c.f_roll_r * v;
-            f.p_brake = c.tau_br_f * w_w + c.f_br_r * v;
-            f.p_aero = c.f_drag * v;
-            f.p_slope = c.f_climb * v;
+            f.chassis = self.chassis.dissipation(x, &l);
         }
         f
     }
@@ -596,12 +585,13 @@ impl SeriesDynamic {
         l.w_mg2 += f.p_m2;
         l.e_mg2_in += f.p_m2_e;
         l.e_mg2_loss += f.p_m2_e - f.p_m2;
-        l.e_shaft += f.p_shaft;
-        l.e_tire += f.p_tire;
-        l.e_roll += f.p_roll;
-        l.e_brake += f.p_brake;
-        l.e_aero += f.p_aero;
-        l.e_slope += f.p_slope;
+        let c = &f.chassis;
+        l.e_shaft += c.p_shaft;
+        l.e_tire += c.p_tire;
+        l.e_roll += c.p_roll;
+        l.e_brake += c.p_brake;
+        l.e_aero += c.p_aero;
+        l.e_slope += c.p_slope;
         self.x = x1;
         self.t = t + dt;
         // A set spinning down is held at rest below ω_stop.

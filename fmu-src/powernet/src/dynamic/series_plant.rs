@@ -24,7 +24,7 @@ use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm, StepRes
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::visit_bool;
 use super::driver::{Driver, DriverParams};
-use super::plant::{ForwardStep, H_SUB};
+use super::plant::{step_demand, ForwardStep, H_SUB};
 use super::series::{
     BusLimits, GensetCommand, SeriesDynamic, SeriesLedger, SeriesParams, TAU_E, W_E,
 };
@@ -404,11 +404,7 @@ impl ForwardSeries {
     /// \[W, rad/s\], `ω_d` MG2's speed at the mean speed.
     pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
         let dt = &self.vehicle.drivetrain;
-        let v = self.car.x[idx::V];
-        let h = h.max(1e-6);
-        let v_mean = 0.5 * (v + v_ref_end.max(0.0));
-        let a = (v_ref_end - v) / h;
-        let p_d = v_mean * dt.force(v_mean, a, alpha);
+        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
         (p_d, dt.omega(v_mean, dt.gear_ratio(1).unwrap_or(1.0)))
     }
 
