@@ -22,6 +22,7 @@ use super::battery::{ImpedanceBattery, Ledger as BatteryLedger};
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::{ConventionalDynamic, DynLedger, PowertrainParams};
 use super::driver::{Driver, DriverMode, DriverParams};
+use crate::drivetrain::DriveTrain;
 use crate::engine::EngineMap;
 use crate::machine::Alternator;
 use crate::plant::shift::economy_gear;
@@ -55,6 +56,21 @@ pub struct ForwardStep {
     pub p_unmet_load: f64,
     /// Whether a setpoint was held within a limit.
     pub clamped: bool,
+    /// MG2's mean mechanical power `P_em2` and electric power `P_e2` \[W\]
+    /// (generator-positive; 0 without MG2).
+    pub p_em2: f64,
+    pub p_e2: f64,
+}
+
+/// The driver's demand for a coming step of `h` \[s\] from speed `v` to
+/// the reference `v_ref_end` at its end \[m/s\] on slope `alpha` \[rad\]:
+/// `(P_d, v̄)`, the power of (2.6) at the mean speed `v̄ = (v + v_ref_end)/2`
+/// and the acceleration that closes the gap, times `v̄` \[W, m/s\].
+pub fn step_demand(dt: &DriveTrain, v: f64, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+    let h = h.max(1e-6);
+    let v_mean = 0.5 * (v + v_ref_end.max(0.0));
+    let a = (v_ref_end - v) / h;
+    (v_mean * dt.force(v_mean, a, alpha), v_mean)
 }
 
 /// The conventional forward plant.
@@ -213,6 +229,7 @@ impl ForwardConventional {
             p_l: p_l - short,
             p_unmet_load: short,
             clamped,
+            ..ForwardStep::default()
         }
     }
 
@@ -223,11 +240,7 @@ impl ForwardConventional {
     /// step's mean speed and demand.
     pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
         let dt = &self.vehicle.drivetrain;
-        let v = self.car.x[idx::V];
-        let h = h.max(1e-6);
-        let v_mean = 0.5 * (v + v_ref_end.max(0.0));
-        let a = (v_ref_end - v) / h;
-        let p_d = v_mean * dt.force(v_mean, a, alpha);
+        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
         let gear = if gear_ref >= 0 {
             gear_ref
         } else {
