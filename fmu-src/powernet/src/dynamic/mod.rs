@@ -33,6 +33,8 @@ pub mod series_plant;
 pub mod tire;
 
 #[cfg(test)]
+mod limit_tests;
+#[cfg(test)]
 mod series_tests;
 #[cfg(test)]
 mod tests;

@@ -107,16 +107,33 @@ impl ForwardConventional {
     /// The plant of `vehicle` (a conventional one, validated) at rest, its
     /// battery at `vehicle.soe_0`; `map` is its engine map.
     pub fn new(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        Self::with_dynamics(
+            vehicle,
+            map,
+            ChassisParams::default(),
+            PowertrainParams::default(),
+            DriverParams::default(),
+        )
+    }
+
+    /// [`ForwardConventional::new`] with the dynamics' parameters given.
+    pub fn with_dynamics(
+        vehicle: Vehicle,
+        map: EngineMap,
+        chassis: ChassisParams,
+        powertrain: PowertrainParams,
+        driver: DriverParams,
+    ) -> Result<Self, String> {
         let alternator = vehicle
             .alternator
             .clone()
             .ok_or("the conventional vehicle needs an alternator")?;
         let chassis = Chassis {
             dt: vehicle.drivetrain.clone(),
-            p: ChassisParams::default(),
+            p: chassis,
         };
-        let driver = Driver::new(DriverParams::default(), chassis.m_eq());
-        let car = ConventionalDynamic::new(chassis, map, PowertrainParams::default(), driver);
+        let driver = Driver::new(driver, chassis.m_eq());
+        let car = ConventionalDynamic::new(chassis, map, powertrain, driver);
         let mut battery = Vrla::for_battery(&vehicle.battery);
         battery.set_rest_at_soe(vehicle.soe_0);
         Ok(ForwardConventional {

@@ -35,16 +35,10 @@ fn thermostat(on: bool, soe: f64, p_on: f64) -> Setpoints {
     }
 }
 
-/// The largest excursion beyond the regulation's band (±2 km/h around
-/// the reference within ±1 s) at `t` for speed `v` \[m/s\].
+/// The largest excursion beyond the regulation's band at `t` for speed
+/// `v` \[m/s\] on `c` with its speed scaled by `scale`.
 fn excursion(c: &Cycle, scale: f64, t: f64, v: f64) -> f64 {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for j in -10..=10 {
-        let s = scale * c.sample(t + 0.1 * j as f64).v;
-        lo = lo.min(s);
-        hi = hi.max(s);
-    }
-    (lo - 2.0 / 3.6 - v).max(v - hi - 2.0 / 3.6).max(0.0)
+    super::tests::beyond_band(&|t| scale * c.sample(t).v, t, v)
 }
 
 /// Runs the plant on `c` in steps of `h` under the thermostat, or replays
