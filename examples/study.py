@@ -6,6 +6,7 @@ the thesis' numbers (NEDC, h = 1 s):
     .venv/bin/python examples/study.py phev        # Tables 4.3 and 4.4, P-HEV
     .venv/bin/python examples/study.py conv        # Table 6.2 and Fig. 6.5, conventional
     .venv/bin/python examples/study.py mountain    # Table 5.1, S-HEV on the mountain trip with the e-horizon
+    .venv/bin/python examples/study.py conv_dyn    # Table 6.2 on the quasi-static and the dynamic plant
     .venv/bin/python examples/study.py all
 
 The causal strategies run as controller FMU + plant FMU through the fmpy
@@ -286,6 +287,55 @@ def conv_study(horizons):
     print(f"plot: {(OUT / 'fig_6.5.png').relative_to(ROOT)}")
 
 
+def conv_dynamic_study():
+    """Table 6.2's strategies on ConventionalPlant and on ConventionalDynamicPlant
+    (the forward plant with its VRLA battery), the QP schedules of `powernet qp`
+    replayed on both, beside the thesis' CarSim savings (6.3: PSM 1.5 %, PDM 1.1 %)."""
+    psm_csv, pdm_csv = OUT / "qp_psm.csv", OUT / "qp_pdm.csv"
+    for path, args in [(psm_csv, []), (pdm_csv, ["--pdm", "250"])]:
+        subprocess.run([str(release_binary("powernet")), "qp", *args, "--schedule-out", str(path)], check=True,
+                       capture_output=True)
+    pdm_plant = {"P_L_base": 470.0}
+    flex = {**pdm_plant, "flexible_loads": True}
+    cases = [  # label, strategy, plant start, controller start, reference row
+        ("BL", "baseline", {}, {}, None),
+        ("PSM on-line (ECMS, PI)", "ecms_pi", {}, {}, "BL"),
+        ("PSM, QP schedule replayed", "schedule", {}, {"schedule_file": str(psm_csv.resolve())}, "BL"),
+        ("BL + 250 W", "baseline", pdm_plant, pdm_plant, None),
+        ("PDM on-line (ECMS, PI)", "ecms_pi", flex, {**pdm_plant, "pdm_extra_load": 250.0}, "BL + 250 W"),
+        ("PDM, QP schedule replayed", "schedule", flex, {"schedule_file": str(pdm_csv.resolve())}, "BL + 250 W"),
+    ]
+    thesis = {"PSM on-line (ECMS, PI)": 1.5, "PDM on-line (ECMS, PI)": 1.1}
+    res = {}
+    for plant in ["ConventionalPlant", "ConventionalDynamicPlant"]:
+        for label, strategy, ps, cs, _ in cases:
+            r, _ = run_system("Conventional", strategy, plant=plant, plant_start=ps, controller_start=cs,
+                              callbacks=quiet_callbacks())
+            res[plant, label] = r
+    print("\nTable 6.2 on both plants: conventional vehicle, NEDC, h = 1 s (saving against BL, PDM against "
+          "BL + 250 W; fuel corrected to SOE(0) with the mean λ where the controller has one)")
+    print(f"{'strategy':<28} {'quasi-static [g]':>16} {'saving':>7} {'dynamic [g]':>12} {'saving':>7} "
+          f"{'CarSim':>7} {'SOE end (qs / dyn)':>19} {'clamps':>6}")
+    out = []
+    for label, _, _, _, ref in cases:
+        row = {"strategy": label}
+        cells = []
+        for plant, tag in [("ConventionalPlant", "qs"), ("ConventionalDynamicPlant", "dyn")]:
+            r = res[plant, label]
+            fuel = r["m_fuel_corrected"]
+            saving = 100 * (1 - fuel / res[plant, ref]["m_fuel_corrected"]) if ref else 0.0
+            cells.append((fuel, saving, r["SOE"], r["clamp_count"]))
+            row.update({f"{tag}_fuel_g": round(fuel, 3), f"{tag}_saving_pct": round(saving, 3),
+                        f"{tag}_soe_end": round(r["SOE"], 5), f"{tag}_clamps": r["clamp_count"]})
+        (fq, sq, eq, _), (fd, sd, ed, cd) = cells
+        carsim = f"{thesis[label]:.1f}%" if label in thesis else ""
+        print(f"{label:<28} {fq:>16.1f} {sq:>6.2f}% {fd:>12.1f} {sd:>6.2f}% {carsim:>7} "
+              f"{100 * eq:>8.2f}% / {100 * ed:.2f}% {cd:>6}")
+        out.append(row)
+    write_csv(OUT / "table_6.2_dynamic.csv", out)
+    print(f"({(OUT / 'table_6.2_dynamic.csv').relative_to(ROOT)})")
+
+
 def mountain_study(dp_w):
     """Table 5.1: the S-HEV on the mountain trip, with and without the e-horizon."""
     vehicle, cycle = "SeriesHev", "mountain_trip"
@@ -324,12 +374,12 @@ def mountain_study(dp_w):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "conv", "mountain", "all"])
+    ap.add_argument("study", choices=["nedc_sp", "shev", "phev", "conv", "mountain", "conv_dyn", "all"])
     ap.add_argument("--horizons", default="1,2,5,10,20,50,100,200,500,1181",
                     help="MPC horizons of Fig. 6.5 (study conv)")
     ap.add_argument("--dp", type=float, default=50.0, help="DP input grid [W] (default 50)")
     args = ap.parse_args()
-    todo = ["nedc_sp", "shev", "phev", "mountain", "conv"] if args.study == "all" else [args.study]
+    todo = ["nedc_sp", "shev", "phev", "mountain", "conv", "conv_dyn"] if args.study == "all" else [args.study]
     for s in todo:
         if s == "nedc_sp":
             _, traces = hev_study("PowerSplitHev", "Table 4.5: S/P-HEV on the NEDC",
@@ -347,6 +397,8 @@ def main():
             mountain_study(args.dp)
         elif s == "conv":
             conv_study(args.horizons)
+        elif s == "conv_dyn":
+            conv_dynamic_study()
 
 
 if __name__ == "__main__":

@@ -5,12 +5,13 @@ the cycle inside the regulation's band, the ledger closes, and an FMU
 state restores the run bit for bit."""
 
 import math
+import subprocess
 
 import pytest
 from fmpy.validation import validate_fmu
 
 import powernet_fmu
-from powernet_fmu import FmuInstance, quiet_callbacks
+from powernet_fmu import FmuInstance, quiet_callbacks, release_binary
 
 PLANT = "ConventionalDynamicPlant"
 
@@ -121,3 +122,29 @@ def test_a_step_longer_than_the_plant_takes_is_discarded_and_changes_nothing(fmu
     assert before[0] > 100.0
     p.terminate()
     p.free()
+
+
+@pytest.mark.parametrize("pdm", [0, 250])
+def test_the_qp_schedule_replays_on_both_plants(fmu_dir, tmp_path, pdm):
+    """`powernet qp --schedule-out` replayed by the controller (`strategy =
+    schedule`): on the quasi-static plant the QP's own fuel, on the dynamic
+    plant charge-sustaining within 1 % of SOE and within 8 % of that fuel."""
+    path(fmu_dir)
+    csv = tmp_path / "qp.csv"
+    args = ["--pdm", str(pdm)] if pdm else []
+    out = subprocess.run([str(release_binary("powernet")), "qp", *args, "--schedule-out", str(csv)], check=True,
+                         capture_output=True, text=True).stdout
+    qp_fuel = float(next(line for line in out.splitlines() if line.split()[:1] == ["cycle"]).split()[1])
+    plant_start = {"P_L_base": 470.0, "flexible_loads": True} if pdm else {}
+    runs = {}
+    for plant in [None, PLANT]:
+        runs[plant], _ = powernet_fmu.run_system("Conventional", "schedule", "NEDC", 1.0, fmu_dir=fmu_dir, plant=plant,
+                                                 plant_start=plant_start,
+                                                 controller_start={"schedule_file": str(csv)},
+                                                 callbacks=quiet_callbacks())
+    assert runs[None]["m_fuel"] == pytest.approx(qp_fuel, abs=0.01)
+    assert runs[None]["clamp_count"] == 0
+    dyn = runs[PLANT]
+    assert abs(dyn["SOE"] - 0.75) < 0.01, dyn["SOE"]
+    assert 0.0 < dyn["m_fuel"] / qp_fuel - 1 < 0.08, (dyn["m_fuel"], qp_fuel)
+    assert abs(dyn["ledger.residual"]) < 1e-6

@@ -109,14 +109,9 @@ pub struct DpResult {
 impl DpResult {
     /// The forward pass as a setpoint schedule for steps of `h` \[s\] from
     /// `t_start` \[s\] (for a controller's `strategy = schedule`).
-    pub fn to_schedule(&self, t_start: f64, h: f64) -> Schedule {
-        let rows = self
-            .schedule
-            .iter()
-            .enumerate()
-            .map(|(k, u)| (t_start + k as f64 * h, u.setpoints))
-            .collect();
-        Schedule::new(rows, false).expect("finite setpoints at increasing times")
+    pub fn to_schedule(&self, t_start: f64, h: f64) -> Result<Schedule, String> {
+        let steps: Vec<_> = self.schedule.iter().map(|u| u.setpoints).collect();
+        Schedule::from_steps(t_start, h, &steps, false)
     }
 }
 

@@ -35,6 +35,7 @@ use crate::cycle::Cycle;
 use crate::drivetrain::StepDemand;
 use crate::numeric::Clampf;
 use crate::plant::{Plant, Setpoints};
+use crate::schedule::Schedule;
 use crate::vehicle::VehicleClass;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -83,6 +84,15 @@ pub struct QpResult {
     pub failures: usize,
     /// Wall time of the solves \[s\].
     pub t_solve: f64,
+}
+
+impl QpResult {
+    /// The setpoints applied as a schedule for periods of `h` \[s\] from
+    /// `t_start` \[s\] (for a controller's `strategy = schedule`); with
+    /// PDM the rows set the loads.
+    pub fn to_schedule(&self, t_start: f64, h: f64, pdm: bool) -> Result<Schedule, String> {
+        Schedule::from_steps(t_start, h, &self.setpoints, pdm)
+    }
 }
 
 /// The reduced model of one period (6.16)–(6.17).

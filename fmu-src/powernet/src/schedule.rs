@@ -55,6 +55,26 @@ impl Schedule {
         Ok(Schedule { t, sp, has_p_l })
     }
 
+    /// The schedule of one setpoint per step of `h` \[s\] from `t_start`
+    /// \[s\]; `has_p_l`: whether the rows' `p_l` is a setpoint. Errors for
+    /// a non-positive step and non-finite values.
+    pub fn from_steps(
+        t_start: f64,
+        h: f64,
+        steps: &[Setpoints],
+        has_p_l: bool,
+    ) -> Result<Schedule, String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("the step ({h} s) must be positive"));
+        }
+        let rows = steps
+            .iter()
+            .enumerate()
+            .map(|(k, sp)| (t_start + k as f64 * h, *sp))
+            .collect();
+        Schedule::new(rows, has_p_l)
+    }
+
     /// Reads a schedule file.
     pub fn from_csv_file(path: &Path) -> Result<Schedule, ScheduleError> {
         let source = path.display().to_string();
@@ -201,6 +221,19 @@ mod tests {
         );
         assert!(!s.at(2.0, 0.0).engine_on);
         assert_eq!(s.at(1e6, 0.0).p_em1, -7.0);
+        // One row per step, the loads set where asked.
+        let steps = [sp(true, 1.0, 0.0), sp(true, 2.0, 0.0), sp(false, 0.0, 5.0)];
+        let s = Schedule::from_steps(10.0, 0.5, &steps, true).unwrap();
+        let back = Schedule::from_csv_str(&s.to_csv(), "steps.csv").unwrap();
+        assert_eq!(back, s);
+        assert_eq!(
+            s.at(10.5, 300.0),
+            steps[1],
+            "the row's P_L_set, not the measured"
+        );
+        assert_eq!(s.at(11.2, 300.0).p_em2, 5.0);
+        assert!(Schedule::from_steps(0.0, 0.0, &steps, false).is_err());
+        assert!(Schedule::from_steps(0.0, 1.0, &[], false).is_err());
     }
 
     #[test]

@@ -11,10 +11,12 @@
 //! optimum of the last grid as a setpoint schedule for the controller FMUs'
 //! `strategy = schedule`.
 //!
-//! `powernet qp [--cycle CYCLE] [--step H] [--horizon N[,N…]] [--pdm W]`:
-//! the QP of chapter 6 for the conventional vehicle over the whole cycle,
-//! or MPC with each horizon `N` (periods), run through the plant; `--pdm W`
-//! adds a flexible load of average `W` above `P_L,min` (PDM), else PSM.
+//! `powernet qp [--cycle CYCLE] [--step H] [--horizon N[,N…]] [--pdm W]
+//! [--schedule-out FILE]`: the QP of chapter 6 for the conventional vehicle
+//! over the whole cycle, or MPC with each horizon `N` (periods), run through
+//! the plant; `--pdm W` adds a flexible load of average `W` above `P_L,min`
+//! (PDM), else PSM; `--schedule-out` writes the setpoints of the last run
+//! as a schedule for the controller FMUs' `strategy = schedule`.
 //!
 //! `powernet ehorizon --class CLASS [--cycle CYCLE] [--step H] [--bounds
 //! T0,T1,…|--split N] [--out FILE]`: the e-horizon of chapter 5: per road
@@ -121,6 +123,9 @@ enum Command {
         /// PDM: a flexible load of this average power above P_L,min [W].
         #[arg(long, default_value_t = 0.0)]
         pdm: f64,
+        /// Writes the setpoints of the last run as a setpoint schedule (CSV).
+        #[arg(long)]
+        schedule_out: Option<PathBuf>,
     },
     /// The e-horizon of chapter 5: fuel curves per road segment, the energy
     /// schedule and the SOE_ref trajectory.
@@ -260,13 +265,26 @@ fn main() -> ExitCode {
             });
             return ehorizon_table(&vehicle, &data, &cyc, h, &bounds, out.as_deref());
         }
-        Command::Qp { horizon, pdm, .. } => {
+        Command::Qp {
+            horizon,
+            pdm,
+            schedule_out,
+            ..
+        } => {
             let horizons: Vec<Option<usize>> = if horizon.is_empty() {
                 vec![None]
             } else {
                 horizon.into_iter().map(Some).collect()
             };
-            return qp_table(&vehicle, &data, &cyc, h, pdm, &horizons);
+            return qp_table(
+                &vehicle,
+                &data,
+                &cyc,
+                h,
+                pdm,
+                &horizons,
+                schedule_out.as_deref(),
+            );
         }
         Command::Dp {
             dp,
@@ -409,7 +427,10 @@ fn dp_table(
         );
         last = Some(r.m_fuel);
         if let Some(path) = schedule_out {
-            if let Err(e) = std::fs::write(path, r.to_schedule(cyc.t_start(), h).to_csv()) {
+            let written = r
+                .to_schedule(cyc.t_start(), h)
+                .and_then(|s| std::fs::write(path, s.to_csv()).map_err(|e| e.to_string()));
+            if let Err(e) = written {
                 eprintln!("powernet: {}: {e}", path.display());
                 return ExitCode::FAILURE;
             }
@@ -426,6 +447,7 @@ fn qp_table(
     h: f64,
     pdm: f64,
     horizons: &[Option<usize>],
+    schedule_out: Option<&Path>,
 ) -> ExitCode {
     let plant = Plant::new(vehicle.clone(), data).expect("validated vehicle");
     println!(
@@ -442,6 +464,7 @@ fn qp_table(
         "{:>8} {:>10} {:>11} {:>9} {:>9} {:>7} {:>9} {:>9}",
         "N_p", "fuel [g]", "QP [g]", "SOE end", "P_L [W]", "solves", "failed", "t [s]"
     );
+    let mut last = None;
     for &hz in horizons {
         let o = QpOptions {
             horizon: hz,
@@ -449,27 +472,40 @@ fn qp_table(
             ..QpOptions::default()
         };
         match qp::run(plant.clone(), cyc, h, &o) {
-            Ok(r) => println!(
-                "{:>8} {:>10.2} {:>11} {:>8.2}% {:>9.1} {:>7} {:>9} {:>9.2}",
-                hz.map_or("cycle".to_owned(), |n| n.to_string()),
-                r.m_fuel,
-                // The QP's own prediction, for the whole cycle only.
-                if hz.is_none() {
-                    format!("{:.2}", r.m_fuel_predicted)
-                } else {
-                    "–".to_owned()
-                },
-                r.soe_end * 100.0,
-                r.p_l_mean,
-                r.solves,
-                r.failures,
-                r.t_solve
-            ),
+            Ok(r) => {
+                println!(
+                    "{:>8} {:>10.2} {:>11} {:>8.2}% {:>9.1} {:>7} {:>9} {:>9.2}",
+                    hz.map_or("cycle".to_owned(), |n| n.to_string()),
+                    r.m_fuel,
+                    // The QP's own prediction, for the whole cycle only.
+                    if hz.is_none() {
+                        format!("{:.2}", r.m_fuel_predicted)
+                    } else {
+                        "–".to_owned()
+                    },
+                    r.soe_end * 100.0,
+                    r.p_l_mean,
+                    r.solves,
+                    r.failures,
+                    r.t_solve
+                );
+                last = Some(r);
+            }
             Err(e) => {
                 eprintln!("powernet: {e}");
                 return ExitCode::FAILURE;
             }
         }
+    }
+    if let (Some(path), Some(r)) = (schedule_out, last) {
+        let written = r
+            .to_schedule(cyc.t_start(), h, pdm > 0.0)
+            .and_then(|s| std::fs::write(path, s.to_csv()).map_err(|e| e.to_string()));
+        if let Err(e) = written {
+            eprintln!("powernet: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        println!("schedule: {}", path.display());
     }
     ExitCode::SUCCESS
 }
