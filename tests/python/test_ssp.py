@@ -1,6 +1,6 @@
-"""The packaged systems (target/fmu/<Class>.ssp): fmpy's simulate_ssp runs
-them, and the Rust master (fmu-master) gives the fuel of the fmpy master
-powernet_fmu.run_system."""
+"""The packaged systems (target/fmu/<Class>.ssp, and <Class>Dynamic.ssp with
+the forward plant): fmpy's simulate_ssp runs them, and the Rust master
+(fmu-master) gives the fuel of the fmpy master powernet_fmu.run_system."""
 
 import pathlib
 
@@ -12,13 +12,17 @@ from powernet_fmu import VEHICLES, quiet_callbacks, run_system
 from powernet_fmu.ssp import host_final, rust_master_final, stop_time
 
 
-@pytest.mark.parametrize("vehicle", VEHICLES)
-def test_the_ssp_is_valid_and_the_rust_master_agrees_with_fmpy(fmu_dir, vehicle):
-    ssp = pathlib.Path(fmu_dir) / f"{vehicle}.ssp"
+#: Each system: (SSP name, vehicle class, plant FMU or None for <Class>Plant).
+SYSTEMS = [(v, v, None) for v in VEHICLES] + [("ConventionalDynamic", "Conventional", "ConventionalDynamicPlant")]
+
+
+@pytest.mark.parametrize("name,vehicle,plant", SYSTEMS)
+def test_the_ssp_is_valid_and_the_rust_master_agrees_with_fmpy(fmu_dir, name, vehicle, plant):
+    ssp = pathlib.Path(fmu_dir) / f"{name}.ssp"
     ssd = read_ssd(str(ssp))  # validates against the SSP 1.0 schema
     assert {c.name for c in ssd.system.elements} == {"plant", "controller"}
     last = rust_master_final(ssp, ("plant.m_fuel", "plant.SOE"))
-    py, _ = run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir, callbacks=quiet_callbacks())
+    py, _ = run_system(vehicle, "ecms_pi", fmu_dir=fmu_dir, plant=plant, callbacks=quiet_callbacks())
     assert abs(last["plant.m_fuel"] - py["m_fuel"]) <= 1e-3 * py["m_fuel"], (last, py["m_fuel"])
     assert abs(last["plant.SOE"] - py["SOE"]) < 1e-9
 
@@ -35,7 +39,7 @@ def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
     assert 0.0 < abs(diff) < 0.05, (delayed, py["m_fuel"])
 
 
-@pytest.mark.parametrize("vehicle", VEHICLES)
+@pytest.mark.parametrize("vehicle", [*VEHICLES, "ConventionalDynamic"])
 def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
     """fmpy's simulate_ssp, libcosim and ecos (each in a child process, so
     that a host that aborts fails this test only) run the packaged system to
