@@ -49,13 +49,15 @@ impl Outcome {
     pub fn to_lines(&self) -> String {
         let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:?}"));
         format!(
-            "m_fuel={:?}\nm_fuel_corrected={}\nsoe_0={:?}\nsoe_end={:?}\nclamps={}\ne_unmet={}\nwall={:?}\nerror={}\n",
+            "m_fuel={:?}\nm_fuel_corrected={}\nsoe_0={:?}\nsoe_end={:?}\nclamps={}\ne_unmet={}\nv_error_max={}\nm_fuel_expected={}\nwall={:?}\nerror={}\n",
             self.m_fuel,
             opt(self.m_fuel_corrected),
             self.soe_0,
             self.soe_end,
             opt(self.clamps),
             opt(self.e_unmet),
+            opt(self.v_error_max),
+            opt(self.m_fuel_expected),
             self.wall,
             self.error.as_deref().unwrap_or("").replace('\n', " ")
         )
@@ -76,6 +78,8 @@ impl Outcome {
             soe_end: num("soe_end")?,
             clamps: opt("clamps")?,
             e_unmet: opt("e_unmet")?,
+            v_error_max: opt("v_error_max")?,
+            m_fuel_expected: opt("m_fuel_expected")?,
             wall: num("wall")?,
             error: get("error").filter(|e| !e.is_empty()).map(str::to_owned),
         })
@@ -271,6 +275,8 @@ mod tests {
             soe_end: 0.746,
             clamps: None,
             e_unmet: Some(0.0),
+            v_error_max: Some(0.31),
+            m_fuel_expected: None,
             wall: 0.03,
             error: Some("step 5:\nfailed".into()),
         };

@@ -139,13 +139,15 @@ fn opt(x: &Option<f64>, prec: usize) -> String {
 
 fn row(o: &Outcome) -> String {
     format!(
-        "{:>9.2} {:>10} {:>7.2}% {:>+8.2}% {:>7} {:>10} {:>7.2}{}",
+        "{:>9.2} {:>10} {:>10} {:>7.2}% {:>+8.2}% {:>7} {:>10} {:>9} {:>7.2}{}",
         o.m_fuel,
         opt(&o.m_fuel_corrected, 2),
+        opt(&o.m_fuel_expected, 2),
         o.soe_end * 100.0,
         (o.soe_end - o.soe_0) * 100.0,
         opt(&o.clamps, 0),
         opt(&o.e_unmet.map(|e| e / 1000.0), 1),
+        opt(&o.v_error_max.map(|e| e * 3.6), 2),
         o.wall,
         o.error
             .as_ref()
@@ -153,7 +155,8 @@ fn row(o: &Outcome) -> String {
     )
 }
 
-const HEADER: &str = "fuel [g] corr. [g]  SOE end    ΔSOE  clamps unmet [kJ] wall [s]";
+const HEADER: &str =
+    "fuel [g] corr. [g]  exp. [g]  SOE end    ΔSOE  clamps unmet [kJ] |e| [km/h] wall [s]";
 
 /// A usage error: the message and exit status 2.
 fn usage_error(msg: &str) -> ExitCode {
@@ -288,14 +291,14 @@ fn swap(
         .collect();
     let out = pool.run(&jobs);
     println!(
-        "{:<20} {:<22} {:<7} {:<9} {HEADER}",
+        "{:<20} {:<24} {:<7} {:<9} {HEADER}",
         "controller", "plant", "cycle", "strategy"
     );
     let mut failed = false;
     for (c, o) in cases.iter().zip(&out) {
         failed |= o.error.is_some();
         println!(
-            "{:<20} {:<22} {:<7} {:<9} {}",
+            "{:<20} {:<24} {:<7} {:<9} {}",
             stem(&c.controller),
             stem(&c.plant),
             c.cycle.0,
@@ -378,7 +381,7 @@ fn sweep(ssp_path: &Path, specs: &[String], out: Option<PathBuf>, many: &Many) -
             .collect::<String>()
     );
     let mut csv = format!(
-        "{},fuel_g,fuel_corrected_g,soe_end,clamps,e_unmet_j,wall_s,error\n",
+        "{},fuel_g,fuel_corrected_g,fuel_expected_g,soe_end,clamps,e_unmet_j,v_error_max_m_s,wall_s,error\n",
         names.join(",")
     );
     for (p, o) in points.iter().zip(&res) {
@@ -392,13 +395,15 @@ fn sweep(ssp_path: &Path, specs: &[String], out: Option<PathBuf>, many: &Many) -
             row(o)
         );
         csv += &format!(
-            "{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{}\n",
             vals.join(","),
             o.m_fuel,
             o.m_fuel_corrected.map_or(String::new(), |x| x.to_string()),
+            o.m_fuel_expected.map_or(String::new(), |x| x.to_string()),
             o.soe_end,
             o.clamps.map_or(String::new(), |x| x.to_string()),
             o.e_unmet.map_or(String::new(), |x| x.to_string()),
+            o.v_error_max.map_or(String::new(), |x| x.to_string()),
             o.wall,
             o.error.clone().unwrap_or_default().replace(',', ";")
         );

@@ -45,6 +45,12 @@ pub struct Outcome {
     /// deliver \[J\] (`None` where the plant does not report them).
     pub clamps: Option<f64>,
     pub e_unmet: Option<f64>,
+    /// The largest speed error of a forward plant at a communication point
+    /// `max |v − v_ref|` \[m/s\] (`None` where the plant has no `v_error`).
+    pub v_error_max: Option<f64>,
+    /// The fuel the controller expected, `Σ fuel_rate_exp·h` over the steps
+    /// \[g\] (`None` where it reports none).
+    pub m_fuel_expected: Option<f64>,
     /// Wall time \[s\].
     pub wall: f64,
     /// Why the run failed or stopped early.
@@ -69,7 +75,9 @@ pub fn outcome(sys: &SystemDescription, root: &Path, step: f64) -> Outcome {
             (0, "ledger.dE_s"),
             (0, "clamp_count"),
             (0, "ledger.E_unmet"),
+            (0, "v_error"),
             (1, "lambda_used"),
+            (1, "fuel_rate_exp"),
         ];
         let record: Vec<String> = wanted
             .iter()
@@ -101,8 +109,11 @@ pub fn outcome(sys: &SystemDescription, root: &Path, step: f64) -> Outcome {
             error: res.error.map(|e| e.to_string()),
             ..Outcome::default()
         };
+        let steps = &res.rows[..res.rows.len().saturating_sub(1)];
+        o.v_error_max = col("v_error").map(|k| res.rows.iter().fold(0.0, |m, r| r[k].abs().max(m)));
+        o.m_fuel_expected =
+            col("fuel_rate_exp").map(|k| steps.iter().map(|r| r[k] * step).sum::<f64>());
         if let (Some(k), Some(de)) = (col("lambda_used"), last("dE_s")) {
-            let steps = &res.rows[..res.rows.len().saturating_sub(1)];
             if !steps.is_empty() {
                 let mean = steps.iter().map(|r| r[k]).sum::<f64>() / steps.len() as f64;
                 o.m_fuel_corrected = Some(o.m_fuel - mean * de);
