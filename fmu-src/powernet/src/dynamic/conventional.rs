@@ -187,6 +187,8 @@ pub struct ConventionalDynamic {
     /// Idle-speed control's integral \[rad\].
     isc_integral: f64,
     pub ledger: DynLedger,
+    /// What the solves have cost so far (not a state: it changes no result).
+    pub effort: midpoint::Effort,
     /// Time \[s\].
     pub t: f64,
 }
@@ -265,6 +267,7 @@ impl ConventionalDynamic {
             w_g_free: 0.0,
             isc_integral: 0.0,
             ledger: DynLedger::default(),
+            effort: midpoint::Effort::default(),
             t: 0.0,
         };
         s.ledger.e_stored_0 = s.stored_energy();
@@ -423,6 +426,7 @@ impl ConventionalDynamic {
         alt: &dyn Fn(f64) -> (f64, f64),
     ) {
         let t = self.t;
+        self.effort.sub_steps += 1;
         let (v_ref, alpha, gear_ref) = reference(t);
         let (v_ahead, alpha_ahead, _) = reference(t + self.driver.params.t_preview);
         // The road load of (2.5) at the coming reference, without inertia.
@@ -534,13 +538,15 @@ impl ConventionalDynamic {
         // grips, a tire at standstill), the sub-step is taken in halves,
         // quarters, … (at most 64 pieces) with the held values kept.
         let mut pieces = 1;
+        let mut effort = self.effort;
         let (x1, parts) = loop {
-            let (x1, ok, parts) = self.integrate(&x0, dt, pieces, &held_values);
+            let (x1, ok, parts) = self.integrate(&x0, dt, pieces, &held_values, &mut effort);
             if ok || pieces >= MAX_PIECES {
                 break (x1, parts);
             }
             pieces *= 2;
         };
+        self.effort = effort;
         let l = &mut self.ledger;
         let f = parts;
         l.m_fuel += f.fuel_rate;
@@ -585,11 +591,12 @@ impl ConventionalDynamic {
         dt: f64,
         pieces: usize,
         h: &Held,
+        effort: &mut midpoint::Effort,
     ) -> ([f64; N], bool, Flows) {
         let d = dt / pieces as f64;
         let (mut x, mut all_ok, mut e) = (*x0, true, Flows::default());
         for _ in 0..pieces {
-            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx));
+            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx), effort);
             all_ok &= ok;
             let mut mid = [0.0; N];
             for k in 0..N {

@@ -22,6 +22,20 @@ const TOL: f64 = 1e-12;
 /// Newton iterations at most; the last iterate is kept (and reported).
 const MAX_ITER: usize = 12;
 
+/// What the solves cost, counted since the start: diagnostics for the
+/// benchmark, not a state of the plant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Effort {
+    /// Sub-steps of the plant.
+    pub sub_steps: u64,
+    /// Midpoint steps (a sub-step split where Newton fails takes several).
+    pub pieces: u64,
+    /// Newton iterations (each one evaluation of `f` at the midpoint).
+    pub iterations: u64,
+    /// Jacobians formed and factorised.
+    pub jacobians: u64,
+}
+
 /// One sub-step: `x₁` of the implicit midpoint rule from `x0` over `h`
 /// \[s\] for `dx/dt = f(x)`, and whether Newton converged. `f` writes the
 /// derivative of its first argument into its second. A non-finite
@@ -30,7 +44,10 @@ pub fn step<const N: usize>(
     x0: &[f64; N],
     h: f64,
     mut f: impl FnMut(&[f64; N], &mut [f64; N]),
+    effort: &mut Effort,
 ) -> ([f64; N], bool) {
+    effort.pieces += 1;
+    effort.jacobians += 1;
     let mut d0 = [0.0; N];
     f(x0, &mut d0);
     // The Jacobian of f at x0 by forward differences.
@@ -61,6 +78,7 @@ pub fn step<const N: usize>(
     let mut mid = [0.0; N];
     let mut dm = [0.0; N];
     for _ in 0..MAX_ITER {
+        effort.iterations += 1;
         for i in 0..N {
             mid[i] = 0.5 * (x0[i] + x1[i]);
         }
@@ -93,10 +111,15 @@ mod tests {
         let mut x = [1.0, 0.0];
         let e0 = 0.5 * (w * w * x[0] * x[0] + x[1] * x[1]);
         for _ in 0..1000 {
-            let (x1, ok) = step(&x, 0.01, |s, d| {
-                d[0] = s[1];
-                d[1] = -w * w * s[0];
-            });
+            let (x1, ok) = step(
+                &x,
+                0.01,
+                |s, d| {
+                    d[0] = s[1];
+                    d[1] = -w * w * s[0];
+                },
+                &mut Effort::default(),
+            );
             assert!(ok);
             x = x1;
         }
@@ -105,7 +128,7 @@ mod tests {
         // A stiff decay stays bounded and decays.
         let mut y = [1.0];
         for _ in 0..100 {
-            y = step(&y, 0.01, |s, d| d[0] = -1e4 * s[0]).0;
+            y = step(&y, 0.01, |s, d| d[0] = -1e4 * s[0], &mut Effort::default()).0;
             assert!(y[0].abs() <= 1.0);
         }
         assert!(y[0].abs() < 0.1, "{}", y[0]);
@@ -118,7 +141,7 @@ mod tests {
             let h = 1.0 / n as f64;
             let mut x = [1.0];
             for _ in 0..n {
-                x = step(&x, h, |s, d| d[0] = -s[0] * s[0]).0;
+                x = step(&x, h, |s, d| d[0] = -s[0] * s[0], &mut Effort::default()).0;
             }
             (x[0] - 0.5).abs()
         };
