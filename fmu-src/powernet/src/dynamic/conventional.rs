@@ -212,6 +212,10 @@ struct Held {
     tau_br: f64,
 }
 
+/// How close to a point of the sub-steps' grid, in sub-steps \[-\], the
+/// time counts as on it ([`ConventionalDynamic::advance`]).
+const GRID_SNAP: f64 = 1e-4;
+
 /// Pieces a sub-step is split into at most when Newton does not converge.
 const MAX_PIECES: usize = 64;
 
@@ -404,19 +408,32 @@ impl ConventionalDynamic {
         alt: &dyn Fn(f64) -> (f64, f64),
     ) {
         // Sub-steps on a grid of multiples of their length, so that where
-        // the communication points fall does not change them.
+        // the communication points fall does not change them. The
+        // communication points gather rounding over a run of short steps
+        // (1e-11 s after 10⁴ steps of 10 ms): a point of the grid within
+        // GRID_SNAP of the step's end is taken for it, so that neither a
+        // sliver of a sub-step nor the rounding enters the plant's time.
+        if !(h > 0.0 && h.is_finite() && self.t.is_finite()) {
+            return;
+        }
         let end = self.t + h;
-        while self.t < end - 1e-9 * h {
+        loop {
             let slipping = self.gear > 0 && !self.locked && self.driver.clutch > 0.0;
             let nominal = if slipping { h_sub / 5.0 } else { h_sub };
-            let mut next = ((self.t / nominal + 1e-9).floor() + 1.0) * nominal;
-            if next > end - 1e-9 * nominal {
-                next = end;
-            }
+            let snap = GRID_SNAP * nominal;
+            let grid = ((self.t / nominal + GRID_SNAP).floor() + 1.0) * nominal;
+            // (a time so large that the grid rounds away: one sub-step)
+            let next = if grid > self.t && grid <= end + snap {
+                grid
+            } else {
+                end
+            };
             self.sub_step(next - self.t, reference, alt);
             self.t = next;
+            if next >= end - snap {
+                break;
+            }
         }
-        self.t = end;
     }
 
     fn sub_step(

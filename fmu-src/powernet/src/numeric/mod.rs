@@ -2,7 +2,7 @@
 //! the one tolerance of the crate's comparisons ([`SMALL`]), the rules for
 //! NaN arguments and bounds ([`nan0`], [`Clampf`]), roots and minima in one
 //! variable ([`roots`]: the real roots of a quadratic, bisection, Brent's
-//! minimisation), interpolation in one variable ([`interp`]) and the
+//! root and minimisation), interpolation in one variable ([`interp`]) and the
 //! least-squares fits ([`fit`]).
 
 pub(crate) mod fit;
@@ -10,7 +10,7 @@ pub(crate) mod interp;
 pub(crate) mod roots;
 
 pub(crate) use interp::{interpolate_uniform, lerp, locate, walk_to};
-pub(crate) use roots::{bisect, brent_min, largest_feasible, quadratic_roots};
+pub(crate) use roots::{bisect, brent_min, largest_feasible, quadratic_roots, root_increasing};
 
 /// The tolerance of the crate's comparisons of powers \[W\], speeds
 /// \[rad/s\] and torques \[N·m\] that come out of maps and sums: an absolute

@@ -1,6 +1,6 @@
 //! Roots and minima in one variable: the real roots of a quadratic, the
-//! bisection of a sign change (and of the end of a feasible interval) and
-//! Brent's minimisation.
+//! bisection of a sign change (and of the end of a feasible interval),
+//! Brent's root of an increasing function and Brent's minimisation.
 
 /// Real roots of `a x² + b x + c = 0` (a linear or constant equation when
 /// `a` is negligible).
@@ -63,6 +63,91 @@ pub(crate) fn largest_feasible(lo: f64, hi: f64, g: impl Fn(f64) -> f64) -> f64 
         }
     }
     a
+}
+
+/// [`largest_feasible`] by Brent's method (Brent 1973, ch. 4: inverse
+/// quadratic interpolation and secants where `g` is smooth, bisection where
+/// they do not gain): the largest `x` found in `[lo, hi]` with `g(x) ≤ 0`
+/// for increasing `g`, the end of a bracket of the sign change a few
+/// rounding units of `x` wide; `lo` when `g(lo) > 0`, `hi` when
+/// `g(hi) ≤ 0`. It takes the ends' values `g_lo = g(lo)`, `g_hi = g(hi)`
+/// known. A smooth `g` needs some 5 to 10 evaluations where the bisection
+/// takes 80.
+pub(crate) fn root_increasing(
+    (lo, g_lo): (f64, f64),
+    (hi, g_hi): (f64, f64),
+    mut g: impl FnMut(f64) -> f64,
+) -> f64 {
+    if g_hi <= 0.0 {
+        return hi;
+    }
+    if g_lo > 0.0 {
+        return lo;
+    }
+    let (mut a, mut fa, mut b, mut fb) = (lo, g_lo, hi, g_hi);
+    let (mut c, mut fc) = (a, fa);
+    let (mut d, mut e) = (b - a, b - a);
+    // At a root at 0, the bisection's resolution (2⁻⁸⁰ of the bracket).
+    let t = 1e-24 * (hi - lo);
+    for _ in 0..200 {
+        if (fb > 0.0) == (fc > 0.0) {
+            (c, fc) = (a, fa);
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            (a, fa) = (b, fb);
+            (b, fb) = (c, fc);
+            (c, fc) = (a, fa);
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs() + t;
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol || fb == 0.0 || !fb.is_finite() {
+            break;
+        }
+        if e.abs() < tol || fa.abs() <= fb.abs() {
+            d = m;
+            e = m;
+        } else {
+            let s = fb / fa;
+            let (mut p, mut q) = if a == c {
+                (2.0 * m * s, 1.0 - s)
+            } else {
+                let (q, r) = (fa / fc, fb / fc);
+                (
+                    s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0)),
+                    (q - 1.0) * (r - 1.0) * (s - 1.0),
+                )
+            };
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < 3.0 * m * q - (tol * q).abs() && p < (0.5 * e * q).abs() {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = m;
+            }
+        }
+        (a, fa) = (b, fb);
+        b += if d.abs() > tol {
+            d
+        } else if m > 0.0 {
+            tol
+        } else {
+            -tol
+        };
+        fb = g(b);
+    }
+    // b and c bracket the sign change: the end where g ≤ 0.
+    if fb <= 0.0 {
+        b
+    } else {
+        c
+    }
 }
 
 /// Brent's minimisation of `f` over `[a, b]` from `x` (with `fx = f(x)`
@@ -157,5 +242,37 @@ mod tests {
             assert!(a <= std::f64::consts::SQRT_2 && std::f64::consts::SQRT_2 <= b);
             assert!(b - a <= 1e-12 * b && (g(a) < 0.0) == neg_a);
         }
+    }
+
+    #[test]
+    fn brents_root_meets_the_bisection_in_few_evaluations() {
+        // Smooth ones in a dozen evaluations, a jump in the bisection's.
+        for (g, lo, hi, most) in [
+            (
+                &(|x: f64| x * x * x - 2.0) as &dyn Fn(f64) -> f64,
+                0.0,
+                3.0,
+                12,
+            ),
+            (&|x: f64| (x - 0.3).exp() - 1.0, -5.0, 40.0, 20),
+            (&|x: f64| x, -1.0, 1.0, 2),
+            (&|x: f64| x.signum() + 1e-3 * x, -1.0, 1.0, 100),
+        ] {
+            let mut n = 0;
+            let x = root_increasing((lo, g(lo)), (hi, g(hi)), |x| {
+                n += 1;
+                g(x)
+            });
+            let want = largest_feasible(lo, hi, g);
+            assert!(
+                (x - want).abs() <= 1e-15 * (1.0 + want.abs()),
+                "{x} vs {want}"
+            );
+            assert!(g(x) <= 0.0, "{x} is not feasible");
+            assert!(n <= most, "{n} evaluations");
+        }
+        // Ends: the bracket's ends when no sign change lies inside.
+        assert_eq!(root_increasing((1.0, 1.0), (2.0, 2.0), |x| x), 1.0);
+        assert_eq!(root_increasing((1.0, -2.0), (2.0, -1.0), |x| x), 2.0);
     }
 }

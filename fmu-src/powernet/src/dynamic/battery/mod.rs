@@ -63,7 +63,7 @@ pub mod vrla;
 pub use nimh_ecm::NimhEcm;
 pub use vrla::Vrla;
 
-use crate::numeric::{largest_feasible, nan0};
+use crate::numeric::{largest_feasible, nan0, root_increasing};
 use std::fmt::Debug;
 
 /// The limits of a battery's terminals.
@@ -326,15 +326,21 @@ pub trait ImpedanceBattery {
                 (u0, u0)
             }
         };
+        // Both rise with the current (by Brent's method, as bisection
+        // would, in fewer evaluations).
         let over = |i: f64| u_ends(i).1 - lim.u_max;
-        let (i_hi, r_hi) = if over(hi.0) > 0.0 {
-            (largest_feasible(0.0, hi.0, over), Clamp::VoltageMax)
+        let g_hi = over(hi.0);
+        let (i_hi, r_hi) = if g_hi > 0.0 {
+            let i = root_increasing((0.0, over(0.0)), (hi.0, g_hi), over);
+            (i, Clamp::VoltageMax)
         } else {
             hi
         };
         let under = |y: f64| lim.u_min - u_ends(-y).0;
-        let (i_lo, r_lo) = if under(-lo.0) > 0.0 {
-            (-largest_feasible(0.0, -lo.0, under), Clamp::VoltageMin)
+        let g_lo = under(-lo.0);
+        let (i_lo, r_lo) = if g_lo > 0.0 {
+            let y = root_increasing((0.0, under(0.0)), (-lo.0, g_lo), under);
+            (-y, Clamp::VoltageMin)
         } else {
             lo
         };
@@ -353,12 +359,14 @@ pub trait ImpedanceBattery {
         let ((lo, r_lo), (hi, r_hi)) = self.current_range(0.0);
         let power = |i: f64| self.u(&x, i) * i;
         let (lo, r_lo) = max_power_current(lo, r_lo, power);
-        let (i, clamp) = if p >= power(hi) {
-            (hi, (p > power(hi)).then_some(r_hi))
-        } else if p <= power(lo) {
-            (lo, (p < power(lo)).then_some(r_lo))
+        let (p_lo, p_hi) = (power(lo), power(hi));
+        let (i, clamp) = if p >= p_hi {
+            (hi, (p > p_hi).then_some(r_hi))
+        } else if p <= p_lo {
+            (lo, (p < p_lo).then_some(r_lo))
         } else {
-            (largest_feasible(lo, hi, |i| power(i) - p), None)
+            let root = root_increasing((lo, p_lo - p), (hi, p_hi - p), |i| power(i) - p);
+            (root, None)
         };
         let u = self.u(&x, i);
         PowerCurrent {
@@ -395,7 +403,7 @@ pub trait ImpedanceBattery {
 
     /// A step of `dt` \[s\] at the constant current whose terminal energy
     /// over the step is `p_b·dt` (a constant mean power `p_b` \[W\]), found
-    /// by bisection within the
+    /// by Brent's method (the terminal energy rises with the current) within the
     /// [`current_range`](ImpedanceBattery::current_range); a request beyond
     /// it gives the limiting current and the limit. NaN power counts as 0;
     /// a NaN, infinite or negative `dt` gives no step; both are reported.
@@ -420,7 +428,8 @@ pub trait ImpedanceBattery {
         } else if target <= e_lo {
             (lo, (target < e_lo).then_some(r_lo))
         } else {
-            (largest_feasible(lo, hi, |i| e(i) - target), None)
+            let root = root_increasing((lo, e_lo - target), (hi, e_hi - target), |i| e(i) - target);
+            (root, None)
         };
         let mut r = take_step(self, i, dt, p);
         r.clamp = if bad { Some(Clamp::NotANumber) } else { clamp };
