@@ -5,8 +5,10 @@
 //! The whole NEDC (1180 s) through `ForwardConventional::step` with the
 //! built-in conventional vehicle, its engine map and constant setpoints
 //! (alternator 500 W mechanical, loads 220 W), at each communication step.
-//! Prints, per communication step, the best wall time of
-//! `REPEATS` runs, its cost per simulated second and per sub-step of the
+//! Prints, per communication step, the best of `REPEATS` runs: wall
+//! time, the thread's time on a CPU (Linux' schedstat; the wall time
+//! elsewhere), which a machine shared with other work disturbs less, and
+//! from the latter the cost per simulated second and per sub-step of the
 //! drive train, the sub-steps and the Newton effort (pieces, iterations,
 //! Jacobians per sub-step), and the run's fuel and ledger residual, so that
 //! a faster scheme can be checked against the same results. Plain
@@ -27,11 +29,20 @@ const T_END: f64 = 1180.0;
 struct Run {
     /// Wall time \[s\].
     wall: f64,
+    /// Time on a CPU \[s\].
+    cpu: f64,
     /// Fuel \[g\].
     m_fuel: f64,
     /// Ledger residual relative to the fuel's energy \[-\].
     residual: f64,
     effort: powernet::dynamic::midpoint::Effort,
+}
+
+/// The calling thread's time on a CPU \[s\] (`/proc/thread-self/schedstat`).
+fn cpu_time() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }
 
 fn run(vehicle: &Vehicle, map: &EngineMap, cycle: &Cycle, h: f64) -> Run {
@@ -47,13 +58,18 @@ fn run(vehicle: &Vehicle, map: &EngineMap, cycle: &Cycle, h: f64) -> Run {
         p_l: 220.0,
     };
     let n = (T_END / h).round() as usize;
-    let start = Instant::now();
+    let (start, cpu_0) = (Instant::now(), cpu_time());
     for _ in 0..n {
         std::hint::black_box(p.step(h, &reference, &sp));
     }
     let wall = start.elapsed().as_secs_f64();
+    let cpu = match (cpu_0, cpu_time()) {
+        (Some(a), Some(b)) => b - a,
+        _ => wall,
+    };
     Run {
         wall,
+        cpu,
         m_fuel: p.ledger().m_fuel,
         residual: p.relative_residual(),
         effort: p.car.effort,
@@ -79,9 +95,10 @@ fn main() {
     let cycle = Cycle::builtin(BuiltinCycle::Nedc, &data.join("cycles")).unwrap();
     println!("ForwardConventional, NEDC {T_END} s, best of {repeats}");
     println!(
-        "{:>6} {:>9} {:>12} {:>10} {:>9} {:>7} {:>7} {:>7} {:>9} {:>10}",
+        "{:>6} {:>9} {:>8} {:>12} {:>10} {:>9} {:>7} {:>7} {:>7} {:>9} {:>10}",
         "h [s]",
         "wall [s]",
+        "cpu [s]",
         "[µs/sim s]",
         "[µs/sub]",
         "sub-steps",
@@ -96,7 +113,7 @@ fn main() {
         for _ in 0..repeats {
             let r = run(&vehicle, &map, &cycle, h);
             match &best {
-                Some(b) if b.wall <= r.wall => {}
+                Some(b) if b.cpu <= r.cpu => {}
                 _ => best = Some(r),
             }
         }
@@ -104,11 +121,12 @@ fn main() {
         let e = r.effort;
         let subs = e.sub_steps.max(1) as f64;
         println!(
-            "{:>6} {:>9.3} {:>12.1} {:>10.2} {:>9} {:>7.3} {:>7.2} {:>7.3} {:>9.3} {:>10.2e}",
+            "{:>6} {:>9.3} {:>8.3} {:>12.1} {:>10.2} {:>9} {:>7.3} {:>7.2} {:>7.3} {:>9.3} {:>10.2e}",
             h,
             r.wall,
-            r.wall / T_END * 1e6,
-            r.wall / subs * 1e6,
+            r.cpu,
+            r.cpu / T_END * 1e6,
+            r.cpu / subs * 1e6,
             e.sub_steps,
             e.pieces as f64 / subs,
             e.iterations as f64 / subs,

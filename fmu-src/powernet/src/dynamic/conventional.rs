@@ -189,6 +189,8 @@ pub struct ConventionalDynamic {
     pub ledger: DynLedger,
     /// What the solves have cost so far (not a state: it changes no result).
     pub effort: midpoint::Effort,
+    /// The midpoint rule's Newton solver with its kept iteration matrix.
+    solver: midpoint::Solver<N>,
     /// Time \[s\].
     pub t: f64,
 }
@@ -272,6 +274,7 @@ impl ConventionalDynamic {
             isc_integral: 0.0,
             ledger: DynLedger::default(),
             effort: midpoint::Effort::default(),
+            solver: midpoint::Solver::default(),
             t: 0.0,
         };
         s.ledger.e_stored_0 = s.stored_energy();
@@ -555,15 +558,16 @@ impl ConventionalDynamic {
         // grips, a tire at standstill), the sub-step is taken in halves,
         // quarters, … (at most 64 pieces) with the held values kept.
         let mut pieces = 1;
-        let mut effort = self.effort;
+        let (mut effort, mut solver) = (self.effort, self.solver);
         let (x1, parts) = loop {
-            let (x1, ok, parts) = self.integrate(&x0, dt, pieces, &held_values, &mut effort);
+            let (x1, ok, parts) =
+                self.integrate(&x0, dt, pieces, &held_values, &mut solver, &mut effort);
             if ok || pieces >= MAX_PIECES {
                 break (x1, parts);
             }
             pieces *= 2;
         };
-        self.effort = effort;
+        (self.effort, self.solver) = (effort, solver);
         let l = &mut self.ledger;
         let f = parts;
         l.m_fuel += f.fuel_rate;
@@ -608,12 +612,20 @@ impl ConventionalDynamic {
         dt: f64,
         pieces: usize,
         h: &Held,
+        solver: &mut midpoint::Solver<N>,
         effort: &mut midpoint::Effort,
     ) -> ([f64; N], bool, Flows) {
         let d = dt / pieces as f64;
+        // The Jacobian's structure: gear, clutch and hold brake.
+        let key = [
+            h.i,
+            h.eta,
+            f64::from(u8::from(h.locked)),
+            f64::from(u8::from(h.held)),
+        ];
         let (mut x, mut all_ok, mut e) = (*x0, true, Flows::default());
         for _ in 0..pieces {
-            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx), effort);
+            let (x1, ok) = solver.step(&x, d, key, |s, dx| self.derivatives(s, h, dx), effort);
             all_ok &= ok;
             let mut mid = [0.0; N];
             for k in 0..N {
@@ -679,6 +691,7 @@ impl ConventionalDynamic {
         self.ledger.visit(f);
         f(&mut self.t);
         self.driver.visit_state(f);
+        self.solver.visit(f);
     }
 
     /// Residual of the energy balance \[J\]: engine work less accessories,

@@ -86,7 +86,7 @@ fn the_conventional_car_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     let r = car.residual();
     let l = car.ledger;
     eprintln!(
-        "NEDC: fuel {:.1} g, worst excursion beyond the band {worst:.3} m/s at {worst_t:.1} s, \
+        "NEDC: fuel {:.3} g, worst excursion beyond the band {worst:.3} m/s at {worst_t:.1} s, \
          residual {r:.3e} J of {:.3e} J fuel; clutch {:.0} J, gear {:.0} J, shaft {:.0} J, \
          tire {:.0} J, brake {:.0} J",
         l.m_fuel, l.e_fuel, l.e_clutch, l.e_gear, l.e_shaft, l.e_tire, l.e_brake
@@ -124,6 +124,10 @@ fn results_converge_with_the_sub_step_and_do_not_depend_on_the_communication_ste
         "{coarse} g at 10 ms, {fine} g at 2.5 ms"
     );
     let (one, hundredth) = (fuel(1.0, 0.01), fuel(0.01, 0.01));
+    eprintln!(
+        "first 200 s of the NEDC: {coarse:.4} g at 10 ms sub-steps, {fine:.4} g at 2.5 ms; \
+         {one:.6} g in 1 s communication steps, {hundredth:.6} g in 10 ms"
+    );
     // (the communication points only round the sub-steps' grid differently)
     assert!(
         (one - hundredth).abs() <= 1e-5 * one,
