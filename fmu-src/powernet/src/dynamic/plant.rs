@@ -163,15 +163,18 @@ impl ForwardConventional {
         let p_g = sp.p_em1.clampf(p_g_lo, alt.p_g(p_e_max, w_e));
         clamped |= p_g != sp.p_em1;
         let mut p_e = alt.p_e_of_p_g(p_g, w_e, p_e_max);
-        // Within what the battery can take or give now.
-        let hi = self.battery.current_for_power(1e9).p_b_met;
-        let lo = self.battery.current_for_power(-1e9).p_b_met;
-        let want = p_e;
-        p_e = p_e.clampf(
-            (p_l + lo).clampf(0.0, p_e_max),
-            (p_l + hi).clampf(0.0, p_e_max),
-        );
-        clamped |= p_e != want;
+        // Within what the battery can take or give now (its limits' powers
+        // only where it cannot meet the rest).
+        if self.battery.current_for_power(p_e - p_l).clamp.is_some() {
+            let hi = self.battery.current_for_power(1e9).p_b_met;
+            let lo = self.battery.current_for_power(-1e9).p_b_met;
+            let want = p_e;
+            p_e = p_e.clampf(
+                (p_l + lo).clampf(0.0, p_e_max),
+                (p_l + hi).clampf(0.0, p_e_max),
+            );
+            clamped |= p_e != want;
+        }
         let l0 = self.car.ledger;
         let e0 = l0.e_alt_out;
         let regulate = |w: f64| {

@@ -281,11 +281,11 @@ pub trait ImpedanceBattery {
         self.set_state(x);
     }
 
-    /// The current range `[i_lo, i_hi]` \[A\] the limits allow from the
-    /// present state for a step of `dt` \[s\] (`dt = 0`: at this instant),
-    /// each end with the limit that sets it. Voltage limits are checked at
-    /// the start and the end of the step.
-    fn current_range(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
+    /// The current range \[A\] of the current and SOC limits alone (SOC
+    /// within 0..1 over a step of `dt` \[s\]), each end with its limit:
+    /// [`current_range`](ImpedanceBattery::current_range) without the
+    /// voltage limits.
+    fn current_limits(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
         let x = self.state();
         let lim = self.limits();
         let soc = x.as_ref()[0];
@@ -316,16 +316,32 @@ pub trait ImpedanceBattery {
             (i_empty.min(0.0), Clamp::Empty),
             false,
         );
-        let u_ends = |i: f64| {
-            let u0 = self.u(&x, i);
-            if dt > 0.0 {
-                let (x1, _) = self.advance(&x, i, dt);
-                let u1 = self.u(&x1, i);
-                (u0.min(u1), u0.max(u1))
-            } else {
-                (u0, u0)
-            }
-        };
+        (lo, hi)
+    }
+
+    /// The lower and the higher of the terminal voltages \[V\] at the start
+    /// and the end of a step of `dt` \[s\] (`dt = 0`: the voltage now) at
+    /// current `i` \[A\] from `x`.
+    fn u_ends(&self, x: &Self::State, i: f64, dt: f64) -> (f64, f64) {
+        let u0 = self.u(x, i);
+        if dt > 0.0 {
+            let (x1, _) = self.advance(x, i, dt);
+            let u1 = self.u(&x1, i);
+            (u0.min(u1), u0.max(u1))
+        } else {
+            (u0, u0)
+        }
+    }
+
+    /// The current range `[i_lo, i_hi]` \[A\] the limits allow from the
+    /// present state for a step of `dt` \[s\] (`dt = 0`: at this instant),
+    /// each end with the limit that sets it. Voltage limits are checked at
+    /// the start and the end of the step.
+    fn current_range(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
+        let x = self.state();
+        let lim = self.limits();
+        let (lo, hi) = self.current_limits(dt);
+        let u_ends = |i: f64| self.u_ends(&x, i, dt);
         // Both rise with the current (by Brent's method, as bisection
         // would, in fewer evaluations).
         let over = |i: f64| u_ends(i).1 - lim.u_max;
@@ -356,8 +372,36 @@ pub trait ImpedanceBattery {
         let nan = p_b.is_nan();
         let p = nan0(p_b);
         let x = self.state();
-        let ((lo, r_lo), (hi, r_hi)) = self.current_range(0.0);
         let power = |i: f64| self.u(&x, i) * i;
+        let result = |i: f64, clamp: Option<Clamp>| {
+            let u = self.u(&x, i);
+            PowerCurrent {
+                i,
+                u,
+                p_b_met: u * i,
+                p_b_unmet: p - u * i,
+                clamp: if nan { Some(Clamp::NotANumber) } else { clamp },
+            }
+        };
+        // Where no limit binds, the root without the voltage limits' own
+        // (as in `step`).
+        let ((lo, _), (hi, _)) = self.current_limits(0.0);
+        let guess = 2.0 * p / self.u(&x, 0.0);
+        let (a, b) = if p >= 0.0 {
+            (0.0, guess.min(hi))
+        } else {
+            (guess.max(lo), 0.0)
+        };
+        let (pw_a, pw_b) = (power(a), power(b));
+        let rising = a >= 0.0 || power(a + 1e-9 * a.abs().max(1e-9)) > pw_a;
+        if guess.is_finite() && rising && pw_a <= p && p <= pw_b {
+            let i = root_increasing((a, pw_a - p), (b, pw_b - p), |i| power(i) - p);
+            let (u, lim) = (self.u(&x, i), self.limits());
+            if u >= lim.u_min && u <= lim.u_max {
+                return result(i, None);
+            }
+        }
+        let ((lo, r_lo), (hi, r_hi)) = self.current_range(0.0);
         let (lo, r_lo) = max_power_current(lo, r_lo, power);
         let (p_lo, p_hi) = (power(lo), power(hi));
         let (i, clamp) = if p >= p_hi {
@@ -368,14 +412,7 @@ pub trait ImpedanceBattery {
             let root = root_increasing((lo, p_lo - p), (hi, p_hi - p), |i| power(i) - p);
             (root, None)
         };
-        let u = self.u(&x, i);
-        PowerCurrent {
-            i,
-            u,
-            p_b_met: u * i,
-            p_b_unmet: p - u * i,
-            clamp: if nan { Some(Clamp::NotANumber) } else { clamp },
-        }
+        result(i, clamp)
     }
 
     /// A step of `dt` \[s\] at constant current `i` \[A\], limited to the
@@ -401,6 +438,38 @@ pub trait ImpedanceBattery {
         r
     }
 
+    /// The current of [`step`](ImpedanceBattery::step) \[A\] where no limit
+    /// binds, found without the voltage limits' own roots: the root of the
+    /// terminal energy within a bracket from 0 to twice the current of
+    /// `p_b` \[W\] at the present voltage, within the current and SOC
+    /// limits, the energy rising over it (a discharge short of the
+    /// maximum-power point); then the voltages at the step's ends within
+    /// their limits. As it lies inside the range of all limits, where the
+    /// energy rises, it is the root `step` finds there. `None` where the
+    /// bracket does not hold the request or a limit binds: `step` then
+    /// takes the whole range.
+    fn current_within_limits(&self, p_b: f64, dt: f64) -> Option<f64> {
+        let x = self.state();
+        let target = p_b * dt;
+        let e = |i: f64| self.advance(&x, i, dt).1.e_term;
+        let ((lo, _), (hi, _)) = self.current_limits(dt);
+        let guess = 2.0 * p_b / self.u(&x, 0.0);
+        let (a, b) = if p_b >= 0.0 {
+            (0.0, guess.min(hi))
+        } else {
+            (guess.max(lo), 0.0)
+        };
+        let (e_a, e_b) = (e(a), e(b));
+        let rising = a >= 0.0 || e(a + 1e-9 * a.abs().max(1e-9)) > e_a;
+        if !(guess.is_finite() && rising && e_a <= target && target <= e_b) {
+            return None;
+        }
+        let i = root_increasing((a, e_a - target), (b, e_b - target), |i| e(i) - target);
+        let lim = self.limits();
+        let (u_lo, u_hi) = self.u_ends(&x, i, dt);
+        (u_lo >= lim.u_min && u_hi <= lim.u_max).then_some(i)
+    }
+
     /// A step of `dt` \[s\] at the constant current whose terminal energy
     /// over the step is `p_b·dt` (a constant mean power `p_b` \[W\]), found
     /// by Brent's method (the terminal energy rises with the current) within the
@@ -418,9 +487,14 @@ pub trait ImpedanceBattery {
             return r;
         }
         let x = self.state();
-        let ((lo, r_lo), (hi, r_hi)) = self.current_range(dt);
         let target = p * dt;
         let e = |i: f64| self.advance(&x, i, dt).1.e_term;
+        if let Some(i) = self.current_within_limits(p, dt) {
+            let mut r = take_step(self, i, dt, p);
+            r.clamp = bad.then_some(Clamp::NotANumber);
+            return r;
+        }
+        let ((lo, r_lo), (hi, r_hi)) = self.current_range(dt);
         let (lo, r_lo) = max_power_current(lo, r_lo, e);
         let (e_lo, e_hi) = (e(lo), e(hi));
         let (i, clamp) = if target >= e_hi {
