@@ -439,35 +439,37 @@ pub trait ImpedanceBattery {
     }
 
     /// The current of [`step`](ImpedanceBattery::step) \[A\] where no limit
-    /// binds, found without the voltage limits' own roots: the root of the
-    /// terminal energy within a bracket from 0 to twice the current of
-    /// `p_b` \[W\] at the present voltage, within the current and SOC
-    /// limits, the energy rising over it (a discharge short of the
-    /// maximum-power point); then the voltages at the step's ends within
-    /// their limits. As it lies inside the range of all limits, where the
-    /// energy rises, it is the root `step` finds there. `None` where the
-    /// bracket does not hold the request or a limit binds: `step` then
-    /// takes the whole range.
-    fn current_within_limits(&self, p_b: f64, dt: f64) -> Option<f64> {
+    /// binds, with the step's end state and ledger, found without the
+    /// voltage limits' own roots: the root of the terminal energy within a
+    /// bracket from 0 (no energy) to twice the current of `p_b` \[W\] at
+    /// the present voltage, within the current and SOC limits, the energy
+    /// rising over it (a discharge short of the maximum-power point); then
+    /// the voltages at the step's ends within their limits. As it lies
+    /// inside the range of all limits, where the energy rises, it is the
+    /// root `step` finds there. `None` where the bracket does not hold the
+    /// request or a limit binds: `step` then takes the whole range.
+    fn current_within_limits(&self, p_b: f64, dt: f64) -> Option<(f64, Self::State, Ledger)> {
         let x = self.state();
         let target = p_b * dt;
         let e = |i: f64| self.advance(&x, i, dt).1.e_term;
         let ((lo, _), (hi, _)) = self.current_limits(dt);
         let guess = 2.0 * p_b / self.u(&x, 0.0);
-        let (a, b) = if p_b >= 0.0 {
-            (0.0, guess.min(hi))
+        // At no current the terminals take no energy.
+        let (a, e_a, b, e_b) = if p_b >= 0.0 {
+            let b = guess.min(hi);
+            (0.0, 0.0, b, e(b))
         } else {
-            (guess.max(lo), 0.0)
+            let a = guess.max(lo);
+            (a, e(a), 0.0, 0.0)
         };
-        let (e_a, e_b) = (e(a), e(b));
         let rising = a >= 0.0 || e(a + 1e-9 * a.abs().max(1e-9)) > e_a;
         if !(guess.is_finite() && rising && e_a <= target && target <= e_b) {
             return None;
         }
         let i = root_increasing((a, e_a - target), (b, e_b - target), |i| e(i) - target);
-        let lim = self.limits();
-        let (u_lo, u_hi) = self.u_ends(&x, i, dt);
-        (u_lo >= lim.u_min && u_hi <= lim.u_max).then_some(i)
+        let (x1, ledger) = self.advance(&x, i, dt);
+        let (u0, u1, lim) = (self.u(&x, i), self.u(&x1, i), self.limits());
+        (u0.min(u1) >= lim.u_min && u0.max(u1) <= lim.u_max).then_some((i, x1, ledger))
     }
 
     /// A step of `dt` \[s\] at the constant current whose terminal energy
@@ -489,8 +491,8 @@ pub trait ImpedanceBattery {
         let x = self.state();
         let target = p * dt;
         let e = |i: f64| self.advance(&x, i, dt).1.e_term;
-        if let Some(i) = self.current_within_limits(p, dt) {
-            let mut r = take_step(self, i, dt, p);
+        if let Some((i, x1, ledger)) = self.current_within_limits(p, dt) {
+            let mut r = take_step_to(self, i, dt, p, x1, ledger);
             r.clamp = bad.then_some(Clamp::NotANumber);
             return r;
         }
@@ -545,8 +547,20 @@ fn max_power_current(lo: f64, r_lo: Clamp, f: impl Fn(f64) -> f64) -> (f64, Clam
 /// Takes the step at `i` (within the limits) and reports it; the
 /// request `p` (NaN: a current step, the request is what was met).
 fn take_step<B: ImpedanceBattery + ?Sized>(b: &mut B, i: f64, dt: f64, p: f64) -> StepResult {
+    let (x1, ledger) = b.advance(&b.state(), i, dt);
+    take_step_to(b, i, dt, p, x1, ledger)
+}
+
+/// [`take_step`] with the step's end `x1` and `ledger` known.
+fn take_step_to<B: ImpedanceBattery + ?Sized>(
+    b: &mut B,
+    i: f64,
+    dt: f64,
+    p: f64,
+    x1: B::State,
+    ledger: Ledger,
+) -> StepResult {
     let x = b.state();
-    let (x1, ledger) = b.advance(&x, i, dt);
     let u_start = b.u(&x, i);
     b.set_state(x1);
     let u_end = b.u(&b.state(), i);
