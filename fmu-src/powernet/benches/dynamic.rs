@@ -8,11 +8,12 @@
 //! Prints, per communication step, the best of `REPEATS` runs: wall
 //! time, the thread's time on a CPU (Linux' schedstat; the wall time
 //! elsewhere), which a machine shared with other work disturbs less, and
-//! from the latter the cost per simulated second and per sub-step of the
-//! drive train, the sub-steps and the Newton effort (pieces, iterations,
-//! Jacobians per sub-step), and the run's fuel and ledger residual, so that
-//! a faster scheme can be checked against the same results. Plain
-//! `std::time::Instant`.
+//! from the latter the whole plant's cost (drive train, battery, bus) per
+//! simulated second and per sub-step of the drive train, the sub-steps and
+//! the Newton effort (pieces, iterations, Jacobians per sub-step), and the
+//! run's fuel and ledger residual, so that a faster scheme can be checked
+//! against the same results. Plain `std::time::Instant` and schedstat, no
+//! harness.
 
 use powernet::cycle::{BuiltinCycle, Cycle};
 use powernet::dynamic::plant::ForwardConventional;
