@@ -188,6 +188,10 @@ pub struct ConventionalDynamic {
     /// Idle-speed control's integral \[rad\].
     isc_integral: f64,
     pub ledger: DynLedger,
+    /// What the solves have cost so far (not a state: it changes no result).
+    pub effort: midpoint::Effort,
+    /// The midpoint rule's Newton solver with its kept iteration matrix.
+    solver: midpoint::Solver<N>,
     /// Time \[s\].
     pub t: f64,
 }
@@ -210,6 +214,10 @@ struct Held {
     alpha: f64,
     tau_br: f64,
 }
+
+/// How close to a point of the sub-steps' grid, in sub-steps \[-\], the
+/// time counts as on it ([`ConventionalDynamic::advance`]).
+const GRID_SNAP: f64 = 1e-4;
 
 /// Pieces a sub-step is split into at most when Newton does not converge.
 const MAX_PIECES: usize = 64;
@@ -266,6 +274,8 @@ impl ConventionalDynamic {
             w_g_free: 0.0,
             isc_integral: 0.0,
             ledger: DynLedger::default(),
+            effort: midpoint::Effort::default(),
+            solver: midpoint::Solver::default(),
             t: 0.0,
         };
         s.ledger.e_stored_0 = s.stored_energy();
@@ -402,19 +412,32 @@ impl ConventionalDynamic {
         alt: &dyn Fn(f64) -> (f64, f64),
     ) {
         // Sub-steps on a grid of multiples of their length, so that where
-        // the communication points fall does not change them.
+        // the communication points fall does not change them. The
+        // communication points gather rounding over a run of short steps
+        // (1e-11 s after 10⁴ steps of 10 ms): a point of the grid within
+        // GRID_SNAP of the step's end is taken for it, so that neither a
+        // sliver of a sub-step nor the rounding enters the plant's time.
+        if !(h > 0.0 && h.is_finite() && self.t.is_finite()) {
+            return;
+        }
         let end = self.t + h;
-        while self.t < end - 1e-9 * h {
+        loop {
             let slipping = self.gear > 0 && !self.locked && self.driver.clutch > 0.0;
             let nominal = if slipping { h_sub / 5.0 } else { h_sub };
-            let mut next = ((self.t / nominal + 1e-9).floor() + 1.0) * nominal;
-            if next > end - 1e-9 * nominal {
-                next = end;
-            }
+            let snap = GRID_SNAP * nominal;
+            let grid = ((self.t / nominal + GRID_SNAP).floor() + 1.0) * nominal;
+            // (a time so large that the grid rounds away: one sub-step)
+            let next = if grid > self.t && grid <= end + snap {
+                grid
+            } else {
+                end
+            };
             self.sub_step(next - self.t, reference, alt);
             self.t = next;
+            if next >= end - snap {
+                break;
+            }
         }
-        self.t = end;
     }
 
     fn sub_step(
@@ -424,6 +447,7 @@ impl ConventionalDynamic {
         alt: &dyn Fn(f64) -> (f64, f64),
     ) {
         let t = self.t;
+        self.effort.sub_steps += 1;
         let (v_ref, alpha, gear_ref) = reference(t);
         let (v_ahead, alpha_ahead, _) = reference(t + self.driver.params.t_preview);
         // The road load of (2.5) at the coming reference, without inertia.
@@ -544,13 +568,16 @@ impl ConventionalDynamic {
         // grips, a tire at standstill), the sub-step is taken in halves,
         // quarters, … (at most 64 pieces) with the held values kept.
         let mut pieces = 1;
+        let (mut effort, mut solver) = (self.effort, self.solver);
         let (x1, parts) = loop {
-            let (x1, ok, parts) = self.integrate(&x0, dt, pieces, &held_values);
+            let (x1, ok, parts) =
+                self.integrate(&x0, dt, pieces, &held_values, &mut solver, &mut effort);
             if ok || pieces >= MAX_PIECES {
                 break (x1, parts);
             }
             pieces *= 2;
         };
+        (self.effort, self.solver) = (effort, solver);
         let l = &mut self.ledger;
         let f = parts;
         l.m_fuel += f.fuel_rate;
@@ -595,11 +622,20 @@ impl ConventionalDynamic {
         dt: f64,
         pieces: usize,
         h: &Held,
+        solver: &mut midpoint::Solver<N>,
+        effort: &mut midpoint::Effort,
     ) -> ([f64; N], bool, Flows) {
         let d = dt / pieces as f64;
+        // The Jacobian's structure: gear, clutch and hold brake.
+        let key = [
+            h.i,
+            h.eta,
+            f64::from(u8::from(h.locked)),
+            f64::from(u8::from(h.held)),
+        ];
         let (mut x, mut all_ok, mut e) = (*x0, true, Flows::default());
         for _ in 0..pieces {
-            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx));
+            let (x1, ok) = solver.step(&x, d, key, |s, dx| self.derivatives(s, h, dx), effort);
             all_ok &= ok;
             let mut mid = [0.0; N];
             for k in 0..N {
@@ -665,6 +701,7 @@ impl ConventionalDynamic {
         self.ledger.visit(f);
         f(&mut self.t);
         self.driver.visit_state(f);
+        self.solver.visit(f);
     }
 
     /// Residual of the energy balance \[J\]: engine work less accessories,

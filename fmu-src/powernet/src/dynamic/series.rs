@@ -620,8 +620,9 @@ impl SeriesDynamic {
     ) -> ([f64; N], bool, Flows) {
         let d = dt / pieces as f64;
         let (mut x, mut all_ok, mut e) = (*x0, true, Flows::default());
+        let mut effort = midpoint::Effort::default();
         for _ in 0..pieces {
-            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx));
+            let (x1, ok) = midpoint::step(&x, d, |s, dx| self.derivatives(s, h, dx), &mut effort);
             all_ok &= ok;
             let mut mid = [0.0; N];
             for k in 0..N {

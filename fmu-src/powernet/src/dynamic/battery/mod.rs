@@ -63,7 +63,7 @@ pub mod vrla;
 pub use nimh_ecm::NimhEcm;
 pub use vrla::Vrla;
 
-use crate::numeric::{largest_feasible, nan0};
+use crate::numeric::{largest_feasible, nan0, root_increasing};
 use std::fmt::Debug;
 
 /// The limits of a battery's terminals.
@@ -281,11 +281,11 @@ pub trait ImpedanceBattery {
         self.set_state(x);
     }
 
-    /// The current range `[i_lo, i_hi]` \[A\] the limits allow from the
-    /// present state for a step of `dt` \[s\] (`dt = 0`: at this instant),
-    /// each end with the limit that sets it. Voltage limits are checked at
-    /// the start and the end of the step.
-    fn current_range(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
+    /// The current range \[A\] of the current and SOC limits alone (SOC
+    /// within 0..1 over a step of `dt` \[s\]), each end with its limit:
+    /// [`current_range`](ImpedanceBattery::current_range) without the
+    /// voltage limits.
+    fn current_limits(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
         let x = self.state();
         let lim = self.limits();
         let soc = x.as_ref()[0];
@@ -316,25 +316,47 @@ pub trait ImpedanceBattery {
             (i_empty.min(0.0), Clamp::Empty),
             false,
         );
-        let u_ends = |i: f64| {
-            let u0 = self.u(&x, i);
-            if dt > 0.0 {
-                let (x1, _) = self.advance(&x, i, dt);
-                let u1 = self.u(&x1, i);
-                (u0.min(u1), u0.max(u1))
-            } else {
-                (u0, u0)
-            }
-        };
+        (lo, hi)
+    }
+
+    /// The lower and the higher of the terminal voltages \[V\] at the start
+    /// and the end of a step of `dt` \[s\] (`dt = 0`: the voltage now) at
+    /// current `i` \[A\] from `x`.
+    fn u_ends(&self, x: &Self::State, i: f64, dt: f64) -> (f64, f64) {
+        let u0 = self.u(x, i);
+        if dt > 0.0 {
+            let (x1, _) = self.advance(x, i, dt);
+            let u1 = self.u(&x1, i);
+            (u0.min(u1), u0.max(u1))
+        } else {
+            (u0, u0)
+        }
+    }
+
+    /// The current range `[i_lo, i_hi]` \[A\] the limits allow from the
+    /// present state for a step of `dt` \[s\] (`dt = 0`: at this instant),
+    /// each end with the limit that sets it. Voltage limits are checked at
+    /// the start and the end of the step.
+    fn current_range(&self, dt: f64) -> ((f64, Clamp), (f64, Clamp)) {
+        let x = self.state();
+        let lim = self.limits();
+        let (lo, hi) = self.current_limits(dt);
+        let u_ends = |i: f64| self.u_ends(&x, i, dt);
+        // Both rise with the current (by Brent's method, as bisection
+        // would, in fewer evaluations).
         let over = |i: f64| u_ends(i).1 - lim.u_max;
-        let (i_hi, r_hi) = if over(hi.0) > 0.0 {
-            (largest_feasible(0.0, hi.0, over), Clamp::VoltageMax)
+        let g_hi = over(hi.0);
+        let (i_hi, r_hi) = if g_hi > 0.0 {
+            let i = root_increasing((0.0, over(0.0)), (hi.0, g_hi), over);
+            (i, Clamp::VoltageMax)
         } else {
             hi
         };
         let under = |y: f64| lim.u_min - u_ends(-y).0;
-        let (i_lo, r_lo) = if under(-lo.0) > 0.0 {
-            (-largest_feasible(0.0, -lo.0, under), Clamp::VoltageMin)
+        let g_lo = under(-lo.0);
+        let (i_lo, r_lo) = if g_lo > 0.0 {
+            let y = root_increasing((0.0, under(0.0)), (-lo.0, g_lo), under);
+            (-y, Clamp::VoltageMin)
         } else {
             lo
         };
@@ -350,24 +372,47 @@ pub trait ImpedanceBattery {
         let nan = p_b.is_nan();
         let p = nan0(p_b);
         let x = self.state();
-        let ((lo, r_lo), (hi, r_hi)) = self.current_range(0.0);
         let power = |i: f64| self.u(&x, i) * i;
-        let (lo, r_lo) = max_power_current(lo, r_lo, power);
-        let (i, clamp) = if p >= power(hi) {
-            (hi, (p > power(hi)).then_some(r_hi))
-        } else if p <= power(lo) {
-            (lo, (p < power(lo)).then_some(r_lo))
-        } else {
-            (largest_feasible(lo, hi, |i| power(i) - p), None)
+        let result = |i: f64, clamp: Option<Clamp>| {
+            let u = self.u(&x, i);
+            PowerCurrent {
+                i,
+                u,
+                p_b_met: u * i,
+                p_b_unmet: p - u * i,
+                clamp: if nan { Some(Clamp::NotANumber) } else { clamp },
+            }
         };
-        let u = self.u(&x, i);
-        PowerCurrent {
-            i,
-            u,
-            p_b_met: u * i,
-            p_b_unmet: p - u * i,
-            clamp: if nan { Some(Clamp::NotANumber) } else { clamp },
+        // Where no limit binds, the root without the voltage limits' own
+        // (as in `step`).
+        let ((lo, _), (hi, _)) = self.current_limits(0.0);
+        let guess = 2.0 * p / self.u(&x, 0.0);
+        let (a, b) = if p >= 0.0 {
+            (0.0, guess.min(hi))
+        } else {
+            (guess.max(lo), 0.0)
+        };
+        let (pw_a, pw_b) = (power(a), power(b));
+        let rising = a >= 0.0 || power(a + 1e-9 * a.abs().max(1e-9)) > pw_a;
+        if guess.is_finite() && rising && pw_a <= p && p <= pw_b {
+            let i = root_increasing((a, pw_a - p), (b, pw_b - p), |i| power(i) - p);
+            let (u, lim) = (self.u(&x, i), self.limits());
+            if u >= lim.u_min && u <= lim.u_max {
+                return result(i, None);
+            }
         }
+        let ((lo, r_lo), (hi, r_hi)) = self.current_range(0.0);
+        let (lo, r_lo) = max_power_current(lo, r_lo, power);
+        let (p_lo, p_hi) = (power(lo), power(hi));
+        let (i, clamp) = if p >= p_hi {
+            (hi, (p > p_hi).then_some(r_hi))
+        } else if p <= p_lo {
+            (lo, (p < p_lo).then_some(r_lo))
+        } else {
+            let root = root_increasing((lo, p_lo - p), (hi, p_hi - p), |i| power(i) - p);
+            (root, None)
+        };
+        result(i, clamp)
     }
 
     /// A step of `dt` \[s\] at constant current `i` \[A\], limited to the
@@ -393,9 +438,43 @@ pub trait ImpedanceBattery {
         r
     }
 
+    /// The current of [`step`](ImpedanceBattery::step) \[A\] where no limit
+    /// binds, with the step's end state and ledger, found without the
+    /// voltage limits' own roots: the root of the terminal energy within a
+    /// bracket from 0 (no energy) to twice the current of `p_b` \[W\] at
+    /// the present voltage, within the current and SOC limits, the energy
+    /// rising over it (a discharge short of the maximum-power point); then
+    /// the voltages at the step's ends within their limits. As it lies
+    /// inside the range of all limits, where the energy rises, it is the
+    /// root `step` finds there. `None` where the bracket does not hold the
+    /// request or a limit binds: `step` then takes the whole range.
+    fn current_within_limits(&self, p_b: f64, dt: f64) -> Option<(f64, Self::State, Ledger)> {
+        let x = self.state();
+        let target = p_b * dt;
+        let e = |i: f64| self.advance(&x, i, dt).1.e_term;
+        let ((lo, _), (hi, _)) = self.current_limits(dt);
+        let guess = 2.0 * p_b / self.u(&x, 0.0);
+        // At no current the terminals take no energy.
+        let (a, e_a, b, e_b) = if p_b >= 0.0 {
+            let b = guess.min(hi);
+            (0.0, 0.0, b, e(b))
+        } else {
+            let a = guess.max(lo);
+            (a, e(a), 0.0, 0.0)
+        };
+        let rising = a >= 0.0 || e(a + 1e-9 * a.abs().max(1e-9)) > e_a;
+        if !(guess.is_finite() && rising && e_a <= target && target <= e_b) {
+            return None;
+        }
+        let i = root_increasing((a, e_a - target), (b, e_b - target), |i| e(i) - target);
+        let (x1, ledger) = self.advance(&x, i, dt);
+        let (u0, u1, lim) = (self.u(&x, i), self.u(&x1, i), self.limits());
+        (u0.min(u1) >= lim.u_min && u0.max(u1) <= lim.u_max).then_some((i, x1, ledger))
+    }
+
     /// A step of `dt` \[s\] at the constant current whose terminal energy
     /// over the step is `p_b·dt` (a constant mean power `p_b` \[W\]), found
-    /// by bisection within the
+    /// by Brent's method (the terminal energy rises with the current) within the
     /// [`current_range`](ImpedanceBattery::current_range); a request beyond
     /// it gives the limiting current and the limit. NaN power counts as 0;
     /// a NaN, infinite or negative `dt` gives no step; both are reported.
@@ -410,9 +489,14 @@ pub trait ImpedanceBattery {
             return r;
         }
         let x = self.state();
-        let ((lo, r_lo), (hi, r_hi)) = self.current_range(dt);
         let target = p * dt;
         let e = |i: f64| self.advance(&x, i, dt).1.e_term;
+        if let Some((i, x1, ledger)) = self.current_within_limits(p, dt) {
+            let mut r = take_step_to(self, i, dt, p, x1, ledger);
+            r.clamp = bad.then_some(Clamp::NotANumber);
+            return r;
+        }
+        let ((lo, r_lo), (hi, r_hi)) = self.current_range(dt);
         let (lo, r_lo) = max_power_current(lo, r_lo, e);
         let (e_lo, e_hi) = (e(lo), e(hi));
         let (i, clamp) = if target >= e_hi {
@@ -420,7 +504,8 @@ pub trait ImpedanceBattery {
         } else if target <= e_lo {
             (lo, (target < e_lo).then_some(r_lo))
         } else {
-            (largest_feasible(lo, hi, |i| e(i) - target), None)
+            let root = root_increasing((lo, e_lo - target), (hi, e_hi - target), |i| e(i) - target);
+            (root, None)
         };
         let mut r = take_step(self, i, dt, p);
         r.clamp = if bad { Some(Clamp::NotANumber) } else { clamp };
@@ -462,8 +547,20 @@ fn max_power_current(lo: f64, r_lo: Clamp, f: impl Fn(f64) -> f64) -> (f64, Clam
 /// Takes the step at `i` (within the limits) and reports it; the
 /// request `p` (NaN: a current step, the request is what was met).
 fn take_step<B: ImpedanceBattery + ?Sized>(b: &mut B, i: f64, dt: f64, p: f64) -> StepResult {
+    let (x1, ledger) = b.advance(&b.state(), i, dt);
+    take_step_to(b, i, dt, p, x1, ledger)
+}
+
+/// [`take_step`] with the step's end `x1` and `ledger` known.
+fn take_step_to<B: ImpedanceBattery + ?Sized>(
+    b: &mut B,
+    i: f64,
+    dt: f64,
+    p: f64,
+    x1: B::State,
+    ledger: Ledger,
+) -> StepResult {
     let x = b.state();
-    let (x1, ledger) = b.advance(&x, i, dt);
     let u_start = b.u(&x, i);
     b.set_state(x1);
     let u_end = b.u(&b.state(), i);
