@@ -474,8 +474,13 @@ impl SeriesDynamic {
         let step = (w_op - self.omega_ref).clamp(-self.p.alpha_ref * dt, self.p.alpha_ref * dt);
         self.omega_ref += step;
         let drag = self.map.tau_drag(w_e);
-        let tau_cmd = tau_op.clamp(drag, self.map.tau_max(w_e));
         let e = self.omega_ref - w_e;
+        // The governor: never more torque than the generator can hold at
+        // this speed, and less by the speed loop's gain when the set runs
+        // fast (at `P_mg,max` the generator's limit `P_mg,max/ω` falls
+        // below the engine's torque as soon as the set overshoots).
+        let governor = lim + k_p * e.min(0.0);
+        let tau_cmd = tau_op.min(governor).clamp(drag, self.map.tau_max(w_e));
         self.integral = (self.integral + e * dt).clamp(-INTEGRAL_MAX, INTEGRAL_MAX);
         let tau_g = self.x[TAU_E] - j * step / dt - k_p * e - k_i * self.integral;
         (tau_cmd, tau_g.clamp(-lim, lim), tau_cmd > drag + SMALL)

@@ -502,3 +502,43 @@ fn the_series_hev_drives_the_wltc_ftp75_and_udds_in_the_band() {
         assert!(p.relative_residual().abs() <= 1e-6);
     }
 }
+
+/// The set at its full power, the car accelerating to 108 km/h and MG2
+/// taking what the set gives, then at 20 kW: the engine's governor keeps
+/// the speed at the e-line's (the generator's power limit at `P_mg,max`
+/// cannot hold a faster set), and the set follows the lower setpoint.
+#[test]
+fn the_set_at_full_power_holds_its_speed_and_follows_a_lower_setpoint() {
+    let (v, map) = parts();
+    let mut p = ForwardSeries::new(v, map).unwrap();
+    let reference = |t: f64| ((1.0 * t).min(30.0), 0.0, 1);
+    let top = p.car.generator.p_max.min(p.car.eline.p_max());
+    let (_, w_top) = p.car.eline.operating_point(top);
+    let mut sp = Setpoints {
+        engine_on: true,
+        p_em1: top,
+        p_em2: 0.0,
+        p_l: 0.0,
+    };
+    let mut w_max: f64 = 0.0;
+    let mut last = None;
+    for k in 0..80 {
+        if k == 60 {
+            sp.p_em1 = 20_000.0;
+        }
+        let r = p.step(1.0, &reference, &sp);
+        w_max = w_max.max(p.car.x[W_E]);
+        last = Some(r);
+    }
+    let r = last.unwrap();
+    let (_, w_20) = p.car.eline.operating_point(20_000.0);
+    eprintln!(
+        "full power: ω_e at most {w_max:.1} rad/s (e-line {w_top:.1}); at 20 kW {:.1} W, ω_e {:.1} (e-line {w_20:.1}) rad/s",
+        r.p_g,
+        p.car.x[W_E]
+    );
+    assert!(w_max < 1.02 * w_top, "{w_max} rad/s");
+    assert!((r.p_g - 20_000.0).abs() < 0.01 * 20_000.0, "{} W", r.p_g);
+    assert!((p.car.x[W_E] - w_20).abs() < 0.01 * w_20);
+    assert!(p.relative_residual().abs() < 1e-9);
+}
