@@ -3,10 +3,11 @@
 
 use crate::dynamic_plant::{DynamicPlantFmu, DynamicPlantVehicle};
 use crate::md::conventional_dynamic_plant::Vars;
+use powernet::dynamic::plant::ForwardConventional;
 use powernet::vehicle::Vehicle;
 
 /// The FMU's model type.
-pub type ConventionalDynamicPlant = DynamicPlantFmu<Vars>;
+pub type ConventionalDynamicPlant = DynamicPlantFmu<ForwardConventional, Vars>;
 
 impl DynamicPlantVehicle for Vars {
     fn vehicle(&self) -> Result<Vehicle, String> {

@@ -1,7 +1,9 @@
 //! The dynamic plant FMUs (`<Class>DynamicPlant`, thesis 2.2): the forward
 //! plants of [`powernet::dynamic`] behind the same signals as the
 //! quasi-static plants (the contract `PlantSignals`), so that every
-//! controller FMU runs on them unchanged, plus `DynamicPlantSignals`.
+//! controller FMU runs on them unchanged, plus `DynamicPlantSignals`. The
+//! FMU is generic over its plant ([`ForwardPlant`]); each model file picks
+//! the plant and builds its vehicle.
 //!
 //! * At a communication point `t` the measurements are the car's state
 //!   (`v`; `a` the mean acceleration of the last step) and the driver's
@@ -13,10 +15,11 @@
 //!   than [`MAX_STEP`] is discarded.
 //! * In `external` mode the reference rises from `v_ext` by `a_ext` over
 //!   the step (never below 0), at slope `alpha_ext`, in gear `gear_ext`.
-//! * Where the cycle prescribes no gears, the driver shifts by the
-//!   quasi-static plants' rule ([`powernet::plant::shift`]) with its own
-//!   hold time and torque reserve (`powernet::dynamic::driver`); `gear` is
-//!   then the gear the driver is in or shifting to.
+//! * Where the cycle prescribes no gears, the conventional plant's driver
+//!   shifts by the quasi-static plants' rule ([`powernet::plant::shift`])
+//!   with its own hold time and torque reserve (`powernet::dynamic::driver`);
+//!   `gear` is then the gear the driver is in or shifting to. The series
+//!   HEV has one ratio: `gear` is the cycle's, else 1 while moving.
 
 use crate::contract::{DynamicPlantSignals, PlantSignals};
 use crate::cycle_source::PlayedCycle;
@@ -24,8 +27,7 @@ use crate::plant::{inputs, Inputs};
 use crate::typed::Typed;
 use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
 use powernet::cycle::Cycle;
-use powernet::dynamic::chassis::idx;
-use powernet::dynamic::plant::ForwardConventional;
+use powernet::dynamic::forward::ForwardPlant;
 use powernet::engine::EngineMap;
 use powernet::vehicle::Vehicle;
 use powernet::Clampf;
@@ -38,18 +40,30 @@ const LOGGED_EVENTS: u32 = 5;
 /// smaller one) instead of running for minutes.
 pub const MAX_STEP: f64 = 600.0;
 
-/// What every dynamic plant FMU keeps besides its variables.
-#[derive(Clone, Default)]
-pub struct DynamicCore {
-    plant: Option<ForwardConventional>,
+/// What every dynamic plant FMU keeps besides its variables: its plant
+/// `P`, the cycle it plays and its counters.
+#[derive(Clone)]
+pub struct DynamicCore<P> {
+    plant: Option<P>,
     cycle: PlayedCycle,
     /// Length of the coming step as the measurements assume it \[s\].
     h_next: f64,
     clamp_events: u32,
 }
 
-/// A dynamic plant FMU over its generated `Vars`.
-pub type DynamicPlantFmu<V> = Typed<DynamicCore, V>;
+impl<P> Default for DynamicCore<P> {
+    fn default() -> Self {
+        DynamicCore {
+            plant: None,
+            cycle: PlayedCycle::default(),
+            h_next: 0.0,
+            clamp_events: 0,
+        }
+    }
+}
+
+/// A dynamic plant FMU over its forward plant `P` and its generated `Vars`.
+pub type DynamicPlantFmu<P, V> = Typed<DynamicCore<P>, V>;
 
 /// What a dynamic plant FMU's model file provides: its vehicle.
 pub trait DynamicPlantVehicle: PlantSignals + DynamicPlantSignals {
@@ -81,7 +95,7 @@ fn reference(cycle: Option<&Cycle>, inputs: &Inputs, t0: f64, t: f64) -> (f64, f
     (v, alpha, gear)
 }
 
-impl DynamicCore {
+impl<P: ForwardPlant> DynamicCore<P> {
     fn initialize(
         &mut self,
         vehicle: Vehicle,
@@ -100,8 +114,8 @@ impl DynamicCore {
             .map_err(|e| ModelError::error(e.to_string()))?
             .try_scaled_to_power(vehicle.engine.p_max)
             .map_err(|e| ModelError::error(e.to_string()))?;
-        let mut plant = ForwardConventional::new(vehicle, map).map_err(ModelError::error)?;
-        plant.flexible_loads = inputs.flexible_loads;
+        let mut plant = P::build(vehicle, map).map_err(ModelError::error)?;
+        plant.set_flexible_loads(inputs.flexible_loads);
         self.plant = Some(plant);
         self.cycle
             .select(inputs.cycle, inputs.cycle_choice, cycle_file, ctx)?;
@@ -117,11 +131,12 @@ impl DynamicCore {
         let cycle = self.cycle.get().map(|c| c.as_ref());
         let (v_ref, alpha, gear_ref) = reference(cycle, &inputs, t, t);
         let (v_end, _, _) = reference(cycle, &inputs, t, t + self.h_next);
-        let (p_d, w_d, gear) = p.demand(self.h_next, v_end, alpha, gear_ref);
-        let speed = p.car.x[idx::V];
-        let loads = &p.vehicle.loads;
+        let (p_d, w_d, gear) = p.driver_demand(self.h_next, v_end, alpha, gear_ref);
+        let m = p.measured();
+        let speed = m.v;
+        let loads = &p.vehicle().loads;
         v.set_v(speed);
-        v.set_a(p.a);
+        v.set_a(m.a);
         v.set_alpha(alpha);
         v.set_P_d(p_d);
         v.set_w_d(w_d);
@@ -133,42 +148,42 @@ impl DynamicCore {
                 loads.p_l
             },
         );
-        v.set_SOE(p.soe());
-        v.set_distance(p.distance);
+        v.set_SOE(m.soe);
+        v.set_distance(m.distance);
         v.set_v_ref(v_ref);
         v.set_v_error(speed - v_ref);
-        v.set_SOC(p.soc());
+        v.set_SOC(m.soc);
     }
 
     fn write_totals(&self, v: &mut impl DynamicPlantVehicle) {
         let Some(p) = &self.plant else { return };
-        let l = p.ledger();
-        let b = &p.battery_ledger;
-        v.set_E_s(p.soe() * p.vehicle.battery.e_cap);
+        let l = p.totals();
+        let m = p.measured();
+        v.set_E_s(l.e_s);
         v.set_m_fuel(l.m_fuel);
-        v.set_clamp_count(i32::try_from(p.clamp_count).unwrap_or(i32::MAX));
+        v.set_clamp_count(i32::try_from(l.clamp_count).unwrap_or(i32::MAX));
         v.set_ledger_E_fuel(l.e_fuel);
-        v.set_ledger_W_m(l.w_e);
-        v.set_ledger_E_engine_loss(l.e_fuel - l.w_e);
-        v.set_ledger_E_clutch_loss(l.e_clutch);
-        v.set_ledger_E_machine_loss(l.w_alt - l.e_alt_out + p.e_dumped);
-        v.set_ledger_E_battery_loss(b.ohmic + b.polarisation + b.coulombic);
-        v.set_ledger_dE_s(b.de_chem);
-        v.set_ledger_E_loads(p.e_loads);
-        v.set_ledger_E_inertia(p.car.stored_energy() - l.e_stored_0);
+        v.set_ledger_W_m(l.w_m);
+        v.set_ledger_E_engine_loss(l.e_engine_loss);
+        v.set_ledger_E_clutch_loss(l.e_clutch_loss);
+        v.set_ledger_E_machine_loss(l.e_machine_loss);
+        v.set_ledger_E_battery_loss(l.e_battery_loss);
+        v.set_ledger_dE_s(l.de_s);
+        v.set_ledger_E_loads(l.e_loads);
+        v.set_ledger_E_inertia(l.e_inertia);
         v.set_ledger_E_aero(l.e_aero);
         v.set_ledger_E_roll(l.e_roll);
         v.set_ledger_E_slope(l.e_slope);
         v.set_ledger_E_brake(l.e_brake);
-        v.set_ledger_E_unmet(0.0);
-        v.set_ledger_E_unmet_load(p.e_unmet_load);
-        v.set_ledger_residual(p.relative_residual());
-        v.set_ledger_E_gear_loss(l.e_gear);
-        v.set_ledger_E_shaft_loss(l.e_shaft);
-        v.set_ledger_E_tire_loss(l.e_tire);
-        v.set_ledger_dE_cap(b.de_cap);
-        v.set_U_b(p.u_b);
-        v.set_I_b(p.i_b);
+        v.set_ledger_E_unmet(l.e_unmet);
+        v.set_ledger_E_unmet_load(l.e_unmet_load);
+        v.set_ledger_residual(l.residual);
+        v.set_ledger_E_gear_loss(l.e_gear_loss);
+        v.set_ledger_E_shaft_loss(l.e_shaft_loss);
+        v.set_ledger_E_tire_loss(l.e_tire_loss);
+        v.set_ledger_dE_cap(l.de_cap);
+        v.set_U_b(m.u_b);
+        v.set_I_b(m.i_b);
     }
 
     fn step(
@@ -191,38 +206,42 @@ impl DynamicCore {
         self.cycle.warn_past_end(t + h, ctx);
         let cycle = self.cycle.get().map(|c| c.as_ref());
         let reference = |tt: f64| reference(cycle, &inputs, t, tt);
-        let r = p.step(h, &reference, &inputs.setpoints);
+        let r = p.advance(h, &reference, &inputs.setpoints);
         if r.clamped {
             self.clamp_events += 1;
             if self.clamp_events <= LOGGED_EVENTS || self.clamp_events.is_power_of_two() {
+                let sp = &inputs.setpoints;
                 ctx.warn(&format!(
-                    "step [{t}, {}] s: a setpoint was held within its limits (P_em1 = {} W, applied P_g = {:.1} W; P_L_set = {} W); {} step(s) with clamping so far",
+                    "step [{t}, {}] s: a setpoint was held within its limits (engine_on = {}; P_em1 = {} W, applied {:.1} W; P_em2 = {} W, applied {:.1} W; P_L_set = {} W); {} step(s) with clamping so far",
                     t + h,
-                    inputs.setpoints.p_em1,
+                    sp.engine_on,
+                    sp.p_em1,
                     r.p_g,
-                    inputs.setpoints.p_l,
+                    sp.p_em2,
+                    r.p_em2,
+                    sp.p_l,
                     self.clamp_events
                 ));
             }
         }
         v.set_fuel_rate(r.fuel_rate);
-        v.set_engine_running(true);
+        v.set_engine_running(p.engine_running());
         v.set_P_m(r.p_m);
         v.set_tau_m(r.tau_m);
         v.set_w_m(r.omega_m);
         v.set_P_em1_act(r.p_g);
-        v.set_P_em2_act(0.0);
+        v.set_P_em2_act(r.p_em2);
         v.set_P_e1(r.p_e);
-        v.set_P_e2(0.0);
+        v.set_P_e2(r.p_e2);
         v.set_P_b(r.p_b);
         v.set_P_s(r.p_s);
         v.set_P_brake(r.p_brake);
-        v.set_P_unmet(0.0);
+        v.set_P_unmet(r.p_unmet);
         Ok(())
     }
 }
 
-impl<V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<V> {
+impl<P: ForwardPlant, V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<P, V> {
     type Vars = V;
 
     fn instantiate(_: &fmi2_export::InstantiateArgs, _: &mut V) -> Result<Self, String> {
@@ -259,7 +278,7 @@ impl<V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<V> {
         w.bool(c.plant.is_some());
         if let Some(p) = &c.plant {
             let mut values = Vec::new();
-            p.clone().visit_state(&mut |x| values.push(*x));
+            p.clone().visit(&mut |x| values.push(*x));
             w.f64s(&values);
         }
         w.f64(c.h_next);
@@ -278,9 +297,11 @@ impl<V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<V> {
             let values = r.f64s()?;
             let vehicle = v.vehicle().map_err(StateError)?;
             c.initialize(vehicle, &inputs(v), v.cycle_file(), 1.0, ctx)?;
-            let p = c.plant.as_mut().expect("initialized");
+            let Some(p) = c.plant.as_mut() else {
+                return Err(StateError("the plant could not be rebuilt".into()));
+            };
             let mut count = 0;
-            p.clone().visit_state(&mut |_| count += 1);
+            p.clone().visit(&mut |_| count += 1);
             if values.len() != count {
                 return Err(StateError(format!(
                     "a dynamic plant state has {count} values, this one {}",
@@ -288,7 +309,7 @@ impl<V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<V> {
                 )));
             }
             let mut it = values.into_iter();
-            p.visit_state(&mut |x| *x = it.next().unwrap_or(0.0));
+            p.visit(&mut |x| *x = it.next().unwrap_or(0.0));
         } else {
             c.plant = None;
         }

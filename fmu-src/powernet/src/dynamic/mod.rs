@@ -20,12 +20,15 @@
 //! * [`series`]: the series HEV's engine–generator set and MG2;
 //! * [`series_plant`]: the series HEV behind the controllers' signals, with
 //!   its NiMH pack and loads;
+//! * [`forward`]: what every forward plant gives the plant FMU that runs
+//!   it, [`forward::ForwardPlant`];
 //! * [`midpoint`]: the integration scheme.
 
 pub mod battery;
 pub mod chassis;
 pub mod conventional;
 pub mod driver;
+pub mod forward;
 pub mod midpoint;
 pub mod plant;
 pub mod series;

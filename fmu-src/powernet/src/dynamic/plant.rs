@@ -60,6 +60,9 @@ pub struct ForwardStep {
     /// (generator-positive; 0 without MG2).
     pub p_em2: f64,
     pub p_e2: f64,
+    /// Mean power the bus could not give beyond the loads \[W\] (0 where
+    /// the plant has none short).
+    pub p_unmet: f64,
 }
 
 /// The driver's demand for a coming step of `h` \[s\] from speed `v` to

@@ -344,6 +344,7 @@ impl ForwardSeries {
             p_em2,
         };
         let l0 = self.car.ledger;
+        let deficit_0 = self.e_bus_deficit;
         let v0 = self.car.x[idx::V];
         let end = self.car.t + h;
         let mut sums = Sums::default();
@@ -397,6 +398,7 @@ impl ForwardSeries {
             clamped,
             p_em2: -(l1.w_mg2 - l0.w_mg2) / h,
             p_e2: -(l1.e_mg2_in - l0.e_mg2_in) / h,
+            p_unmet: (self.e_bus_deficit - deficit_0) / h,
         }
     }
 

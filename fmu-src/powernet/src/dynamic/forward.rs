@@ -1,0 +1,294 @@
+//! What every forward plant gives the plant FMU that runs it
+//! ([`ForwardPlant`]): construction from the vehicle and its engine map,
+//! the step with the setpoints held, the driver's demand for the coming
+//! step, the measurements and the totals ([`Totals`]) in the terms of the
+//! plants' common ledger (`powernet::ledger`, the FMUs' `ledger.*`).
+
+use super::chassis::idx;
+use super::plant::{ForwardConventional, ForwardStep};
+use super::series_plant::ForwardSeries;
+use crate::engine::EngineMap;
+use crate::plant::Setpoints;
+use crate::vehicle::Vehicle;
+
+/// The state a forward plant is measured by at a communication point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measured {
+    /// Speed \[m/s\].
+    pub v: f64,
+    /// Mean acceleration of the last step \[m/s²\].
+    pub a: f64,
+    /// The battery's state of energy \[-\].
+    pub soe: f64,
+    /// The battery's state of charge \[-\].
+    pub soc: f64,
+    /// Distance driven \[m\].
+    pub distance: f64,
+    /// Terminal voltage \[V\] at the end of the last battery step.
+    pub u_b: f64,
+    /// Current of the last battery step \[A\] (charging positive).
+    pub i_b: f64,
+}
+
+/// A forward plant's totals since the start, booked as the plants'
+/// common ledger books them (each term of `powernet::ledger::Ledger`,
+/// plus the forward models' own losses).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Totals {
+    /// Energy stored in the battery, `SOE·E_cap` \[J\].
+    pub e_s: f64,
+    /// Fuel burnt \[g\].
+    pub m_fuel: f64,
+    /// Steps with a setpoint held within a limit.
+    pub clamp_count: u64,
+    /// Fuel energy \[J\].
+    pub e_fuel: f64,
+    /// Engine work \[J\] (the series HEV's net of the set's kinetic energy
+    /// lost at its stops).
+    pub w_m: f64,
+    /// Engine loss `E_fuel − W_m` \[J\].
+    pub e_engine_loss: f64,
+    /// Clutch slip \[J\].
+    pub e_clutch_loss: f64,
+    /// Electric machines' losses and what the bus dumped \[J\].
+    pub e_machine_loss: f64,
+    /// The battery's ohmic, polarisation and coulombic losses \[J\].
+    pub e_battery_loss: f64,
+    /// Chemical energy stored \[J\].
+    pub de_s: f64,
+    /// Loads supplied \[J\].
+    pub e_loads: f64,
+    /// Change of kinetic and spring energy \[J\].
+    pub e_inertia: f64,
+    /// Air drag \[J\].
+    pub e_aero: f64,
+    /// Rolling resistance \[J\].
+    pub e_roll: f64,
+    /// Climbing (potential energy) \[J\].
+    pub e_slope: f64,
+    /// Friction brakes \[J\].
+    pub e_brake: f64,
+    /// What the bus could not give beyond the loads \[J\].
+    pub e_unmet: f64,
+    /// Loads short \[J\].
+    pub e_unmet_load: f64,
+    /// The whole plant's balance relative to the fuel's energy \[-\].
+    pub residual: f64,
+    /// Gearbox and final-drive loss \[J\].
+    pub e_gear_loss: f64,
+    /// Drive-shaft damper loss \[J\].
+    pub e_shaft_loss: f64,
+    /// Tire slip \[J\].
+    pub e_tire_loss: f64,
+    /// Energy in the battery's polarisation capacitances \[J\].
+    pub de_cap: f64,
+}
+
+/// The measurements of a plant whose fields and methods are named alike.
+macro_rules! measured {
+    ($p:expr) => {
+        Measured {
+            v: $p.car.x[idx::V],
+            a: $p.a,
+            soe: $p.soe(),
+            soc: $p.soc(),
+            distance: $p.distance,
+            u_b: $p.u_b,
+            i_b: $p.i_b,
+        }
+    };
+}
+
+/// A forward plant behind the controllers' signals.
+pub trait ForwardPlant: Clone + Send + Sized + 'static {
+    /// The plant of `vehicle` at rest, its battery at `vehicle.soe_0`;
+    /// `map` is its engine map.
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String>;
+
+    /// The vehicle the plant was built for.
+    fn vehicle(&self) -> &Vehicle;
+
+    /// Whether `P_L_set` sets the loads.
+    fn set_flexible_loads(&mut self, on: bool);
+
+    /// Simulates `[t, t + h]` (`h` \[s\]) with the setpoints held;
+    /// `reference(t)` gives `(v_ref, α, gear_ref)` \[m/s, rad, -\].
+    fn advance(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep;
+
+    /// The driver's demand for the coming step of `h` \[s\] to the
+    /// reference `v_ref_end` \[m/s\] on slope `alpha` \[rad\]: `(P_d, ω_d,
+    /// gear)` \[W, rad/s, -\]; `gear_ref` ≥ 0 is the cycle's gear, −1 lets
+    /// the driver's rule choose (a plant of one ratio gives 1 while
+    /// moving).
+    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32);
+
+    /// Whether the engine runs on fuel.
+    fn engine_running(&self) -> bool;
+
+    /// The measurements now.
+    fn measured(&self) -> Measured;
+
+    /// The totals since the start.
+    fn totals(&self) -> Totals;
+
+    /// Visits every state in one order (what an FMU state saves).
+    fn visit(&mut self, f: &mut dyn FnMut(&mut f64));
+}
+
+impl ForwardPlant for ForwardConventional {
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        ForwardConventional::new(vehicle, map)
+    }
+
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    fn set_flexible_loads(&mut self, on: bool) {
+        self.flexible_loads = on;
+    }
+
+    fn advance(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep {
+        self.step(h, reference, sp)
+    }
+
+    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        self.demand(h, v_ref_end, alpha, gear_ref)
+    }
+
+    fn engine_running(&self) -> bool {
+        true
+    }
+
+    fn measured(&self) -> Measured {
+        measured!(self)
+    }
+
+    fn totals(&self) -> Totals {
+        let l = self.ledger();
+        let b = &self.battery_ledger;
+        Totals {
+            e_s: self.soe() * self.vehicle.battery.e_cap,
+            m_fuel: l.m_fuel,
+            clamp_count: self.clamp_count,
+            e_fuel: l.e_fuel,
+            w_m: l.w_e,
+            e_engine_loss: l.e_fuel - l.w_e,
+            e_clutch_loss: l.e_clutch,
+            e_machine_loss: l.w_alt - l.e_alt_out + self.e_dumped,
+            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
+            de_s: b.de_chem,
+            e_loads: self.e_loads,
+            e_inertia: self.car.stored_energy() - l.e_stored_0,
+            e_aero: l.e_aero,
+            e_roll: l.e_roll,
+            e_slope: l.e_slope,
+            e_brake: l.e_brake,
+            e_unmet: 0.0,
+            e_unmet_load: self.e_unmet_load,
+            residual: self.relative_residual(),
+            e_gear_loss: l.e_gear,
+            e_shaft_loss: l.e_shaft,
+            e_tire_loss: l.e_tire,
+            de_cap: b.de_cap,
+        }
+    }
+
+    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
+        self.visit_state(f);
+    }
+}
+
+impl ForwardPlant for ForwardSeries {
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        ForwardSeries::new(vehicle, map)
+    }
+
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    fn set_flexible_loads(&mut self, on: bool) {
+        self.flexible_loads = on;
+    }
+
+    fn advance(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep {
+        self.step(h, reference, sp)
+    }
+
+    /// One ratio: the gear reported is the cycle's `gear_ref` where it
+    /// gives one (as the quasi-static plant reports it), else 1 while the
+    /// step moves the car and 0 at rest.
+    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        let (p_d, w_d) = self.demand(h, v_ref_end, alpha);
+        let moving = self.car.x[idx::V] > 0.0 || v_ref_end > 0.0;
+        let gear = if gear_ref >= 0 {
+            gear_ref
+        } else {
+            i32::from(moving)
+        };
+        (p_d, w_d, gear)
+    }
+
+    fn engine_running(&self) -> bool {
+        self.car.fired
+    }
+
+    fn measured(&self) -> Measured {
+        measured!(self)
+    }
+
+    /// The set's kinetic energy lost at its stops (engine friction) is the
+    /// engine's loss; the generator's and MG2's losses and what the bus
+    /// dumped are the machines'; what MG2 drew past the bus' bounds is
+    /// unmet.
+    fn totals(&self) -> Totals {
+        let l = self.ledger();
+        let b = &self.battery_ledger;
+        let w_m = l.w_e - l.e_set_stop;
+        Totals {
+            e_s: self.soe() * self.vehicle.battery.e_cap,
+            m_fuel: l.m_fuel,
+            clamp_count: self.clamp_count,
+            e_fuel: l.e_fuel,
+            w_m,
+            e_engine_loss: l.e_fuel - w_m,
+            e_clutch_loss: 0.0,
+            e_machine_loss: l.e_gen_loss + l.e_mg2_loss + self.e_dumped,
+            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
+            de_s: b.de_chem,
+            e_loads: self.e_loads,
+            e_inertia: self.car.stored_energy() - l.e_stored_0,
+            e_aero: l.e_aero,
+            e_roll: l.e_roll,
+            e_slope: l.e_slope,
+            e_brake: l.e_brake,
+            e_unmet: self.e_bus_deficit,
+            e_unmet_load: self.e_unmet_load,
+            residual: self.relative_residual(),
+            e_gear_loss: 0.0,
+            e_shaft_loss: l.e_shaft,
+            e_tire_loss: l.e_tire,
+            de_cap: b.de_cap,
+        }
+    }
+
+    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
+        self.visit_state(f);
+    }
+}
