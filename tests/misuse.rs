@@ -10,11 +10,12 @@ mod common;
 use fmu_master::fmu::Fmu;
 use powernet::testing::Rng;
 
-const FMUS: [&str; 10] = [
+const FMUS: [&str; 11] = [
     "DriveCycle",
     "ConventionalPlant",
     "ConventionalDynamicPlant",
     "SeriesHevPlant",
+    "SeriesHevDynamicPlant",
     "ParallelHevPlant",
     "PowerSplitHevPlant",
     "ConventionalEm",

@@ -16,6 +16,7 @@ pub mod parallel_hev_plant;
 pub mod plant;
 pub mod power_split_hev_em;
 pub mod power_split_hev_plant;
+pub mod series_hev_dynamic_plant;
 pub mod series_hev_em;
 pub mod series_hev_plant;
 pub mod typed;

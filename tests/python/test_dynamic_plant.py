@@ -1,8 +1,9 @@
-"""The dynamic (forward) plant FMU ConventionalDynamicPlant (thesis 2.2):
-it validates, the unchanged ConventionalEm controller drives it through
-the fmpy master on the NEDC, the WLTC and the FTP-75, the driver follows
-the cycle inside the regulation's band, the ledger closes, and an FMU
-state restores the run bit for bit."""
+"""The dynamic (forward) plant FMUs ConventionalDynamicPlant and
+SeriesHevDynamicPlant (thesis 2.2): they validate, the unchanged
+ConventionalEm and SeriesHevEm controllers drive them through the fmpy
+master on the NEDC, the WLTC and the FTP-75, the driver follows the cycle
+inside the regulation's band, the ledger closes, and an FMU state restores
+the run bit for bit."""
 
 import math
 
@@ -13,16 +14,18 @@ import powernet_fmu
 from powernet_fmu import FmuInstance, quiet_callbacks
 
 PLANT = "ConventionalDynamicPlant"
+SERIES = "SeriesHevDynamicPlant"
 
 
-def path(fmu_dir):
-    p = fmu_dir / f"{PLANT}.fmu"
+def path(fmu_dir, plant=PLANT):
+    p = fmu_dir / f"{plant}.fmu"
     assert p.is_file(), f"{p} does not exist: build the FMUs with `cargo fmu`"
     return p
 
 
-def test_the_dynamic_plant_validates(fmu_dir):
-    assert validate_fmu(str(path(fmu_dir))) == []
+@pytest.mark.parametrize("plant", [PLANT, SERIES])
+def test_the_dynamic_plant_validates(fmu_dir, plant):
+    assert validate_fmu(str(path(fmu_dir, plant))) == []
 
 
 def beyond_band(t, v, v_ref):
@@ -66,26 +69,68 @@ def test_the_conventional_controller_drives_the_dynamic_plant(fmu_dir, strategy,
     assert dyn["bad_input_count"] == 0
 
 
-def test_an_fmu_state_restores_the_run_bit_for_bit(fmu_dir):
+# The fuel the series HEV's forward plant burns more than the quasi-static
+# one under the same controller (measured, docs/dynamic.md: +0.6 % to
+# +2.2 %): the set's starts and speed changes, MG2's extra work for the
+# tire's slip and the driver's corrections, the NiMH circuit's losses.
+SERIES_GAP = (0.0, 0.04)
+
+
+@pytest.mark.parametrize("cycle", ["NEDC", "WLTC_3b", "FTP_75"])
+@pytest.mark.parametrize("strategy", ["baseline", "ecms_pi"])
+def test_the_series_controller_drives_the_dynamic_plant(fmu_dir, strategy, cycle):
+    path(fmu_dir, SERIES)
+    dyn, trace = powernet_fmu.run_system("SeriesHev", strategy, cycle, 1.0, fmu_dir=fmu_dir, plant=SERIES,
+                                         record=["v_error", "v_ref", "v"], callbacks=quiet_callbacks())
+    qs, _ = powernet_fmu.run_system("SeriesHev", strategy, cycle, 1.0, fmu_dir=fmu_dir,
+                                    callbacks=quiet_callbacks())
+    worst = beyond_band(trace["t"], trace["v"], trace["v_ref"])
+    assert worst <= 0.0, worst
+    assert abs(dyn["ledger.residual"]) < 1e-6, dyn["ledger.residual"]
+    lo, hi = SERIES_GAP
+    gap = dyn["m_fuel"] / qs["m_fuel"] - 1
+    assert lo < gap < hi, (dyn["m_fuel"], qs["m_fuel"])
+    # ECMS + PI keeps SOE where it keeps it on its own model; the baseline
+    # (no battery power on the controller's model) has no SOE feedback.
+    if strategy == "ecms_pi":
+        assert abs(dyn["SOE"] - qs["SOE"]) < 0.02, (dyn["SOE"], qs["SOE"])
+    assert dyn["bad_input_count"] == 0
+
+
+def alternator_setpoints(p, t):
+    """A varying alternator setpoint: the state must carry the battery and
+    the drive train, not only the cycle's time."""
+    p.set("P_em1", 400.0 + 300.0 * math.sin(0.05 * t))
+
+
+def genset_setpoints(p, t):
+    """The set started and stopped, at a varying power, MG2 recovering:
+    the state must carry the set's start, the battery and the drive train."""
+    p.set("engine_on", (t // 40) % 2 == 1)
+    p.set("P_em1", 15e3 + 10e3 * math.sin(0.05 * t))
+    p.set("P_em2", 30e3)
+
+
+def restores_bit_for_bit(fmu_dir, plant, setpoints):
+    """Runs 120 s, saves a serialized FMU state, runs 80 s more; a second
+    instance restored from the state runs the same 80 s bit for bit."""
     names = ["m_fuel", "SOE", "v", "v_error", "distance", "ledger.residual", "U_b", "SOC", "w_m"]
 
     def drive(p, t0, n):
         rows = []
         for k in range(n):
-            # A varying alternator setpoint: the state must carry the
-            # battery and the drive train, not only the cycle's time.
-            p.set("P_em1", 400.0 + 300.0 * math.sin(0.05 * (t0 + k)))
+            setpoints(p, t0 + k)
             p.do_step(t0 + k, 1.0)
             rows.append(p.get_many(names))
         return rows
 
-    first = FmuInstance.open(path(fmu_dir), {"cycle": "NEDC"}, name="first", callbacks=quiet_callbacks())
+    first = FmuInstance.open(path(fmu_dir, plant), {"cycle": "NEDC"}, name="first", callbacks=quiet_callbacks())
     drive(first, 0.0, 120)
     state = first.fmu.getFMUstate()
     serialized = first.fmu.serializeFMUstate(state)
     first.fmu.freeFMUstate(state)
     original = drive(first, 120.0, 80)
-    second = FmuInstance.open(path(fmu_dir), {"cycle": "NEDC"}, name="second", callbacks=quiet_callbacks())
+    second = FmuInstance.open(path(fmu_dir, plant), {"cycle": "NEDC"}, name="second", callbacks=quiet_callbacks())
     restored = second.fmu.deSerializeFMUstate(serialized)
     second.fmu.setFMUstate(restored)
     second.fmu.freeFMUstate(restored)
@@ -96,8 +141,17 @@ def test_an_fmu_state_restores_the_run_bit_for_bit(fmu_dir):
         inst.free()
 
 
-def test_a_nan_setpoint_is_held_and_counted(fmu_dir):
-    p = FmuInstance.open(path(fmu_dir), {"cycle": "NEDC"}, name="nan", callbacks=quiet_callbacks())
+def test_an_fmu_state_restores_the_run_bit_for_bit(fmu_dir):
+    restores_bit_for_bit(fmu_dir, PLANT, alternator_setpoints)
+
+
+def test_an_fmu_state_restores_the_series_run_bit_for_bit(fmu_dir):
+    restores_bit_for_bit(fmu_dir, SERIES, genset_setpoints)
+
+
+@pytest.mark.parametrize("plant", [PLANT, SERIES])
+def test_a_nan_setpoint_is_held_and_counted(fmu_dir, plant):
+    p = FmuInstance.open(path(fmu_dir, plant), {"cycle": "NEDC"}, name="nan", callbacks=quiet_callbacks())
     for k in range(30):
         p.set("P_em1", float("nan"))
         p.do_step(float(k), 1.0)
