@@ -292,3 +292,78 @@ impl ForwardPlant for ForwardSeries {
         self.visit_state(f);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::{BuiltinCycle, Cycle};
+    use crate::testing::data_dir;
+    use crate::vehicle::VehicleClass;
+
+    /// Where the engine's work went, less the engine's work \[J\]: the
+    /// common ledger's balance over the totals.
+    fn balance(t: &Totals) -> f64 {
+        t.e_clutch_loss
+            + t.e_gear_loss
+            + t.e_shaft_loss
+            + t.e_tire_loss
+            + t.e_machine_loss
+            + t.e_battery_loss
+            + t.de_s
+            + t.de_cap
+            + t.e_loads
+            + t.e_inertia
+            + t.e_aero
+            + t.e_roll
+            + t.e_slope
+            + t.e_brake
+            - t.e_unmet
+            - t.w_m
+    }
+
+    /// 300 s of the NEDC with the setpoints of `sp(t)`; the totals.
+    fn run<P: ForwardPlant>(class: VehicleClass, sp: impl Fn(f64) -> Setpoints) -> Totals {
+        let data = data_dir();
+        let v = Vehicle::builtin(class, &data).unwrap();
+        let map = EngineMap::saturn_1_9(&data)
+            .unwrap()
+            .scaled_to_power(v.engine.p_max);
+        let c = Cycle::builtin(BuiltinCycle::Nedc, &data.join("cycles")).unwrap();
+        let mut p = P::build(v, map).unwrap();
+        p.set_flexible_loads(true);
+        let reference = |t: f64| {
+            let s = c.sample(t);
+            (s.v, s.alpha, -1)
+        };
+        for k in 0..300 {
+            p.advance(1.0, &reference, &sp(k as f64));
+        }
+        p.totals()
+    }
+
+    #[test]
+    fn each_plants_totals_close_as_the_common_ledger() {
+        let conventional = run::<ForwardConventional>(VehicleClass::Conventional, |t| Setpoints {
+            engine_on: true,
+            p_em1: 600.0 + 400.0 * (0.05 * t).sin(),
+            p_em2: 0.0,
+            p_l: 500.0 + 300.0 * (0.03 * t).sin(),
+        });
+        let series = run::<ForwardSeries>(VehicleClass::SeriesHev, |t| Setpoints {
+            engine_on: (t / 60.0).floor() as i64 % 2 == 1,
+            p_em1: 20_000.0,
+            p_em2: 30_000.0,
+            p_l: 500.0,
+        });
+        for (name, t) in [("conventional", conventional), ("series", series)] {
+            let r = balance(&t);
+            eprintln!(
+                "{name}: balance {r:.3e} J of {:.3e} J of fuel, residual {:.1e}",
+                t.e_fuel, t.residual
+            );
+            assert!(r.abs() < 1e-9 * t.e_fuel, "{name}: {r} J");
+            assert!((t.e_engine_loss - (t.e_fuel - t.w_m)).abs() <= 1e-9 * t.e_fuel);
+            assert!(t.m_fuel > 0.0 && t.e_loads > 0.0 && t.e_machine_loss > 0.0);
+        }
+    }
+}
