@@ -4,6 +4,7 @@
 
 use powernet::vehicle::{Vehicle, VehicleClass};
 use powernet_fmus::controller::{params, ControllerVehicle};
+use powernet_fmus::dynamic_plant::DynamicPlantVehicle;
 use powernet_fmus::md;
 use powernet_fmus::plant::PlantVehicle;
 use std::path::Path;
@@ -49,6 +50,14 @@ fn fmu_defaults_are_the_vehicle_definitions() {
         (
             md::power_split_hev_plant::Vars::default().vehicle(),
             VehicleClass::PowerSplitHev,
+        ),
+        (
+            md::conventional_dynamic_plant::Vars::default().vehicle(),
+            VehicleClass::Conventional,
+        ),
+        (
+            md::series_hev_dynamic_plant::Vars::default().vehicle(),
+            VehicleClass::SeriesHev,
         ),
     ];
     for (from_fmu, class) in pairs {
