@@ -20,6 +20,7 @@
 //! * [`series`]: the series HEV's engine–generator set and MG2;
 //! * [`series_plant`]: the series HEV behind the controllers' signals, with
 //!   its NiMH pack and loads;
+//! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared;
 //! * [`midpoint`]: the integration scheme.
 
 pub mod battery;
@@ -27,6 +28,7 @@ pub mod chassis;
 pub mod conventional;
 pub mod driver;
 pub mod midpoint;
+pub mod nimh_bus;
 pub mod plant;
 pub mod series;
 pub mod series_plant;

@@ -196,15 +196,7 @@ pub struct GensetCommand {
     pub p_em2: f64,
 }
 
-/// What the bus can give or take at a sub-step's start.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct BusLimits {
-    /// Battery terminal power bounds \[W\] (charging positive).
-    pub p_b_lo: f64,
-    pub p_b_hi: f64,
-    /// Loads \[W\].
-    pub p_l: f64,
-}
+pub use super::nimh_bus::BusLimits;
 
 /// A sub-step's electric energies \[J\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -269,6 +261,18 @@ pub fn generator_p_e(gen: &Generator, p_mg: f64) -> f64 {
         gen.p_g(p_mg)
     } else {
         p_mg / gen.eta_g
+    }
+}
+
+/// The end of the next sub-step from `t` towards `end` \[s\] of nominal
+/// length `h_sub`, on a grid of its multiples (so that where the
+/// communication points fall does not change the sub-steps).
+pub fn next_time(t: f64, end: f64, h_sub: f64) -> f64 {
+    let next = ((t / h_sub + 1e-9).floor() + 1.0) * h_sub;
+    if next > end - 1e-9 * h_sub {
+        end
+    } else {
+        next
     }
 }
 
@@ -421,16 +425,9 @@ impl SeriesDynamic {
         f
     }
 
-    /// The end of the next sub-step towards `end` \[s\] of nominal length
-    /// `h_sub`, on a grid of its multiples (so that where the communication
-    /// points fall does not change the sub-steps).
+    /// The end of the next sub-step towards `end` \[s\] ([`next_time`]).
     pub fn next_time(&self, end: f64, h_sub: f64) -> f64 {
-        let next = ((self.t / h_sub + 1e-9).floor() + 1.0) * h_sub;
-        if next > end - 1e-9 * h_sub {
-            end
-        } else {
-            next
-        }
+        next_time(self.t, end, h_sub)
     }
 
     /// The generator's torque limit at shaft speed `w` \[N·m\]: `τ_gen,max`

@@ -113,7 +113,7 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     let secs = clock.elapsed().as_secs_f64();
     let l = *p.ledger();
     let res = p.relative_residual();
-    let b = p.battery_ledger;
+    let b = p.bus.battery_ledger;
     let starts = sps
         .windows(2)
         .filter(|w| w[1].engine_on && !w[0].engine_on)
@@ -135,9 +135,9 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
         l.e_tire,
         l.e_shaft,
         l.e_set_stop,
-        p.e_bus_deficit,
-        p.e_dumped,
-        p.e_unmet_load,
+        p.bus.e_bus_deficit,
+        p.bus.e_dumped,
+        p.bus.e_unmet_load,
         p.clamp_count
     );
     assert!(worst <= 0.0, "left the band by {worst} m/s");
@@ -154,7 +154,7 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     ] {
         assert!(e > 0.0, "{name} loss {e} J");
     }
-    assert!(p.e_unmet_load < 1e-6 * l.e_fuel && p.e_bus_deficit.abs() < 1e-6 * l.e_fuel);
+    assert!(p.bus.e_unmet_load < 1e-6 * l.e_fuel && p.bus.e_bus_deficit.abs() < 1e-6 * l.e_fuel);
 
     // The quasi-static series plant under the same setpoints (MG2's
     // recovery as its rule asks: the powertrain's share of the demand).
@@ -205,7 +205,7 @@ fn the_series_hev_drives_the_nedc_in_the_band_and_its_ledger_closes() {
     let (_, worst_s) = run(&mut s, &c, h, Some(&sps));
     let secs_s = clock.elapsed().as_secs_f64();
     eprintln!("run time: {secs:.2} s per sub-step, {secs_s:.2} s per step");
-    let bs = s.battery_ledger;
+    let bs = s.bus.battery_ledger;
     eprintln!(
         "battery per step: fuel {:.2} g, SOE {:.5} (per sub-step {:.5}), battery losses {:.0} J \
          (per sub-step {:.0} J), worst excursion {worst_s:.3} m/s, residual {:.2e}",
@@ -228,7 +228,7 @@ fn a_saved_series_state_restored_gives_the_same_run_bit_for_bit() {
         (s.v, s.alpha, 1)
     };
     let mut p = ForwardSeries::new(v.clone(), map.clone()).unwrap();
-    p.flexible_loads = true;
+    p.bus.flexible_loads = true;
     let sp = |k: usize| Setpoints {
         engine_on: (k / 20) % 2 == 1,
         p_em1: 12_000.0,
@@ -253,7 +253,7 @@ fn a_saved_series_state_restored_gives_the_same_run_bit_for_bit() {
         assert_eq!(a, b);
     }
     assert_eq!(p.car.x, fresh.car.x);
-    assert_eq!(p.battery.state(), fresh.battery.state());
+    assert_eq!(p.bus.battery.state(), fresh.bus.battery.state());
     assert_eq!(p.ledger().m_fuel.to_bits(), fresh.ledger().m_fuel.to_bits());
     assert!(p.car.x[W_E] > 0.0 || p.ledger().e_set_stop > 0.0);
 }
@@ -308,7 +308,7 @@ fn random_series_drive_trains_keep_the_ledger_and_the_track() {
         }
         let l = p.ledger();
         let res = p.residual();
-        let scale_e = l.e_fuel.max(p.battery_ledger.e_term.abs()).max(1.0);
+        let scale_e = l.e_fuel.max(p.bus.battery_ledger.e_term.abs()).max(1.0);
         eprintln!(
             "case {case}: {which:?} ×{scale:.2}, m {:.0} kg, set {p_on:.0} W: fuel {:.1} g, \
              worst excursion {worst:.3} m/s, residual {res:.2e} J of {scale_e:.2e} J",
@@ -404,11 +404,11 @@ fn series_results_converge_with_the_sub_step_and_not_with_the_communication_step
     eprintln!(
         "at 30 kW for 200 s: SOE {:.6}, dumped {:.0} J, clamps {}, residual {:.1e}",
         p.soe(),
-        p.e_dumped,
+        p.bus.e_dumped,
         p.clamp_count,
         p.relative_residual()
     );
-    assert!(p.e_dumped > 0.0 && p.clamp_count > 0);
+    assert!(p.bus.e_dumped > 0.0 && p.clamp_count > 0);
     assert!(p.relative_residual().abs() < 1e-6);
 }
 
@@ -480,7 +480,7 @@ fn the_series_hev_drives_the_wltc_ftp75_and_udds_in_the_band() {
         let mut p = ForwardSeries::new(v.clone(), map.clone()).unwrap();
         let (sps, worst) = run(&mut p, &c, 0.5, None);
         let (q, e_mg2_q) = quasi_static(&v, &c, 0.5, &sps);
-        let (l, b) = (p.ledger(), p.battery_ledger);
+        let (l, b) = (p.ledger(), p.bus.battery_ledger);
         eprintln!(
             "{which:?}: fuel {:.2} g (quasi-static {:.2} g, {:+.2} %), SOE {:.4} ({:.4}); generator's output \
              {:.0} kJ ({:.0} kJ), MG2's net input {:.0} kJ ({:.0} kJ), battery losses {:.0} kJ ({:.0} kJ); \

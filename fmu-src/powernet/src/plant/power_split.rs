@@ -4,8 +4,11 @@
 use super::clamp::{self, clamp_to, limit, shed_load, tol_at};
 use super::{Ctx, Outcome, Plant, Setpoints};
 use crate::drivetrain::StepDemand;
+use crate::engine::EngineMap;
+use crate::machine::ElectricMachine;
 use crate::numeric::Clampf;
 use crate::numeric::SMALL;
+use crate::planetary::Planetary;
 
 impl Plant {
     pub(super) fn power_split(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
@@ -43,38 +46,9 @@ impl Plant {
                     p_em2,
                     ..Outcome::default()
                 };
-                let tau_s = pg.sun_torque(c.p_pt + p_em2, omega_r);
-                let mut tau_m = pg.engine_torque(tau_s);
-                // MG1 sets the sun's speed, hence the engine's (3.82).
-                let mut omega_m = if tau_s.abs() > SMALL {
-                    pg.omega_carrier(p_em1_set / tau_s, omega_r)
-                } else {
-                    map.omega_idle()
-                };
-                // (A speed on a limit up to rounding is on it.)
-                let (w_lo, w_hi) = (map.omega_idle(), map.omega_max());
-                if omega_m < w_lo * (1.0 - SMALL) || omega_m > w_hi * (1.0 + SMALL) {
-                    *flags |= clamp::P_EM1;
-                }
-                omega_m = omega_m.clampf(w_lo, w_hi);
-                let (lo, hi) = (map.tau_drag(omega_m), map.tau_max(omega_m));
-                if tau_m > hi {
-                    *flags |= clamp::ENGINE;
-                    tau_m = hi;
-                } else if tau_m < lo {
-                    tau_m = lo;
-                }
-                // MG1 reacts the sun's torque τ_m/(Z+1) at the sun's speed
-                // (3.82): beyond its power limits it cannot hold the
-                // engine's speed, so the engine's torque is cut to what MG1
-                // can react (not below the drag torque).
+                let (tau_m, omega_m) =
+                    engine_operating_point(pg, map, mg1, c.p_pt + p_em2, p_em1_set, omega_r, flags);
                 let omega_s = pg.omega_sun(omega_m, omega_r);
-                let p1 = pg.sun_torque_of_engine(tau_m) * omega_s;
-                let p1_lim = p1.clampf(mg1.p_em_min, mg1.p_em_max);
-                if (p1 - p1_lim).abs() > tol_at(p1) && omega_s.abs() > SMALL {
-                    *flags |= clamp::ENGINE;
-                    tau_m = pg.engine_torque_of_mg1(p1_lim, omega_s).clampf(lo, hi);
-                }
                 let tau_s = pg.sun_torque_of_engine(tau_m);
                 q.tau_m = tau_m;
                 q.omega_m = omega_m;
@@ -151,4 +125,55 @@ impl Plant {
         o.p_machine_loss = mg2.loss(p_em2);
         o
     }
+}
+
+/// The engine's operating point `(τ_m, ω_m)` \[N·m, rad/s\] of Table 3.1
+/// for the ring's power `p_r = P_pt + P_em2` \[W\] (3.90), MG1's power
+/// `p_em1` \[W\] and the ring speed `omega_r` \[rad/s\] (> 0): `τ_s = P_r/(Z ω_r)`
+/// (3.87), `τ_m = (Z + 1) τ_s` (3.88), `ω_m` from `ω_s = P_em1/τ_s` (3.82)
+/// within `[ω_idle, ω_max]`, `τ_m` within `[τ_drag, τ_max]` and cut to
+/// what MG1 can react within its power limits. `flags` collects
+/// [`clamp::P_EM1`] (the speed held) and [`clamp::ENGINE`].
+pub(crate) fn engine_operating_point(
+    pg: &Planetary,
+    map: &EngineMap,
+    mg1: &ElectricMachine,
+    p_r: f64,
+    p_em1: f64,
+    omega_r: f64,
+    flags: &mut u32,
+) -> (f64, f64) {
+    let tau_s = pg.sun_torque(p_r, omega_r);
+    let mut tau_m = pg.engine_torque(tau_s);
+    // MG1 sets the sun's speed, hence the engine's (3.82).
+    let mut omega_m = if tau_s.abs() > SMALL {
+        pg.omega_carrier(p_em1 / tau_s, omega_r)
+    } else {
+        map.omega_idle()
+    };
+    // (A speed on a limit up to rounding is on it.)
+    let (w_lo, w_hi) = (map.omega_idle(), map.omega_max());
+    if omega_m < w_lo * (1.0 - SMALL) || omega_m > w_hi * (1.0 + SMALL) {
+        *flags |= clamp::P_EM1;
+    }
+    omega_m = omega_m.clampf(w_lo, w_hi);
+    let (lo, hi) = (map.tau_drag(omega_m), map.tau_max(omega_m));
+    if tau_m > hi {
+        *flags |= clamp::ENGINE;
+        tau_m = hi;
+    } else if tau_m < lo {
+        tau_m = lo;
+    }
+    // MG1 reacts the sun's torque τ_m/(Z+1) at the sun's speed
+    // (3.82): beyond its power limits it cannot hold the
+    // engine's speed, so the engine's torque is cut to what MG1
+    // can react (not below the drag torque).
+    let omega_s = pg.omega_sun(omega_m, omega_r);
+    let p1 = pg.sun_torque_of_engine(tau_m) * omega_s;
+    let p1_lim = p1.clampf(mg1.p_em_min, mg1.p_em_max);
+    if (p1 - p1_lim).abs() > tol_at(p1) && omega_s.abs() > SMALL {
+        *flags |= clamp::ENGINE;
+        tau_m = pg.engine_torque_of_mg1(p1_lim, omega_s).clampf(lo, hi);
+    }
+    (tau_m, omega_m)
 }
