@@ -20,6 +20,10 @@
 //! * [`series`]: the series HEV's engine–generator set and MG2;
 //! * [`series_plant`]: the series HEV behind the controllers' signals, with
 //!   its NiMH pack and loads;
+//! * [`power_split`]: the series/parallel HEV's planetary set with the
+//!   engine, MG1 and MG2;
+//! * [`power_split_plant`]: the series/parallel HEV behind the controllers'
+//!   signals, with its NiMH pack and loads;
 //! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared;
 //! * [`midpoint`]: the integration scheme.
 
@@ -30,10 +34,14 @@ pub mod driver;
 pub mod midpoint;
 pub mod nimh_bus;
 pub mod plant;
+pub mod power_split;
+pub mod power_split_plant;
 pub mod series;
 pub mod series_plant;
 pub mod tire;
 
+#[cfg(test)]
+mod power_split_tests;
 #[cfg(test)]
 mod series_tests;
 #[cfg(test)]

@@ -71,6 +71,7 @@ mod power_split;
 mod series;
 pub mod shift;
 
+pub(crate) use power_split::engine_operating_point;
 pub use shift::OMEGA_SHIFT;
 
 use clamp::{clamp_to, finite_or, tol_at};
