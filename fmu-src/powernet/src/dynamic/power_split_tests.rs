@@ -341,3 +341,23 @@ fn power_split_setpoints_beyond_the_limits_are_clamped_and_counted() {
     assert!(!p.step(1.0, &reference, &ok).clamped);
     assert!(p.relative_residual().abs() < 1e-9);
 }
+
+#[test]
+fn power_split_results_converge_with_the_sub_step() {
+    let (v, map) = parts();
+    let c = cycle(BuiltinCycle::Nedc);
+    let run = |h_sub: f64| {
+        let mut p = ForwardPowerSplit::new(v.clone(), map.clone()).unwrap();
+        p.h_sub = h_sub;
+        let (_, worst) = run(&mut p, &c, 1.0, 200.0, 1.0, StrategyKind::Baseline);
+        assert!(worst <= 0.0 && p.relative_residual().abs() <= 1e-6);
+        (p.ledger().m_fuel, p.soe())
+    };
+    let (coarse, fine) = (run(0.01), run(0.0025));
+    eprintln!(
+        "power-split, 200 s: fuel {:.4} g at 10 ms, {:.4} g at 2.5 ms; SOE {:.5} / {:.5}",
+        coarse.0, fine.0, coarse.1, fine.1
+    );
+    assert!((coarse.0 - fine.0).abs() <= 0.003 * fine.0);
+    assert!((coarse.1 - fine.1).abs() <= 1e-3);
+}
