@@ -361,3 +361,53 @@ fn power_split_results_converge_with_the_sub_step() {
     assert!((coarse.0 - fine.0).abs() <= 0.003 * fine.0);
     assert!((coarse.1 - fine.1).abs() <= 1e-3);
 }
+
+#[test]
+fn the_engine_starts_idles_and_stops_at_a_standstill() {
+    let (v, map) = parts();
+    let mut p = ForwardPowerSplit::new(v, map).unwrap();
+    let reference = |_t: f64| (0.0, 0.0, 1);
+    let idle = p.car.map.omega_idle();
+    let sp = |on: bool| Setpoints {
+        engine_on: on,
+        p_em1: 0.0,
+        p_em2: 0.0,
+        p_l: 0.0,
+    };
+    let mut t_fire = None;
+    for k in 0..30 {
+        let r = p.step(0.1, &reference, &sp(true));
+        if t_fire.is_none() && r.fuel_rate > 0.0 {
+            t_fire = Some(0.1 * (k + 1) as f64);
+        }
+    }
+    let w = p.car.x[W_E];
+    let (e_start, l_start) = (-p.bus.battery_ledger.e_term, *p.ledger());
+    eprintln!(
+        "start: fires at {t_fire:?} s, ω_e {w:.1} rad/s (idle {idle:.1}); the battery gave {:.2} kJ, \
+         MG1 lost {:.2} kJ, {:.2} g of fuel",
+        e_start / 1e3,
+        l_start.e_mg1_loss / 1e3,
+        l_start.m_fuel
+    );
+    assert!(p.car.fired && (w - idle).abs() < 0.01 * idle);
+    let mut t_stop = None;
+    for k in 0..30 {
+        let r = p.step(0.1, &reference, &sp(false));
+        assert_eq!(r.fuel_rate, 0.0);
+        if t_stop.is_none() && p.car.set_held {
+            t_stop = Some(0.1 * (k + 1) as f64);
+        }
+    }
+    let l = p.ledger();
+    eprintln!(
+        "stop: locked after {t_stop:?} s; start and stop: the battery gave {:.2} kJ net (loads {:.2} kJ), \
+         MG1 lost {:.2} kJ, the lock took {:.3} kJ",
+        -p.bus.battery_ledger.e_term / 1e3,
+        p.bus.e_loads / 1e3,
+        l.e_mg1_loss / 1e3,
+        l.e_set_stop / 1e3
+    );
+    assert!(p.car.set_held && p.car.x[W_E] == 0.0);
+    assert!(p.relative_residual().abs() < 1e-9);
+}
