@@ -84,17 +84,18 @@ pub struct Totals {
     pub de_cap: f64,
 }
 
-/// The measurements of a plant whose fields and methods are named alike.
+/// The measurements of a plant whose fields and methods are named alike,
+/// its battery's terminal values in `$b`.
 macro_rules! measured {
-    ($p:expr) => {
+    ($p:expr, $b:expr) => {
         Measured {
             v: $p.car.x[idx::V],
             a: $p.a,
             soe: $p.soe(),
             soc: $p.soc(),
             distance: $p.distance,
-            u_b: $p.u_b,
-            i_b: $p.i_b,
+            u_b: $b.u_b,
+            i_b: $b.i_b,
         }
     };
 }
@@ -171,7 +172,7 @@ impl ForwardPlant for ForwardConventional {
     }
 
     fn measured(&self) -> Measured {
-        measured!(self)
+        measured!(self, self)
     }
 
     fn totals(&self) -> Totals {
@@ -219,7 +220,7 @@ impl ForwardPlant for ForwardSeries {
     }
 
     fn set_flexible_loads(&mut self, on: bool) {
-        self.flexible_loads = on;
+        self.bus.flexible_loads = on;
     }
 
     fn advance(
@@ -250,7 +251,7 @@ impl ForwardPlant for ForwardSeries {
     }
 
     fn measured(&self) -> Measured {
-        measured!(self)
+        measured!(self, self.bus)
     }
 
     /// The set's kinetic energy lost at its stops (engine friction) is the
@@ -259,7 +260,7 @@ impl ForwardPlant for ForwardSeries {
     /// unmet.
     fn totals(&self) -> Totals {
         let l = self.ledger();
-        let b = &self.battery_ledger;
+        let b = &self.bus.battery_ledger;
         let w_m = l.w_e - l.e_set_stop;
         Totals {
             e_s: self.soe() * self.vehicle.battery.e_cap,
@@ -269,17 +270,17 @@ impl ForwardPlant for ForwardSeries {
             w_m,
             e_engine_loss: l.e_fuel - w_m,
             e_clutch_loss: 0.0,
-            e_machine_loss: l.e_gen_loss + l.e_mg2_loss + self.e_dumped,
+            e_machine_loss: l.e_gen_loss + l.e_mg2_loss + self.bus.e_dumped,
             e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
             de_s: b.de_chem,
-            e_loads: self.e_loads,
+            e_loads: self.bus.e_loads,
             e_inertia: self.car.stored_energy() - l.e_stored_0,
             e_aero: l.e_aero,
             e_roll: l.e_roll,
             e_slope: l.e_slope,
             e_brake: l.e_brake,
-            e_unmet: self.e_bus_deficit,
-            e_unmet_load: self.e_unmet_load,
+            e_unmet: self.bus.e_bus_deficit,
+            e_unmet_load: self.bus.e_unmet_load,
             residual: self.relative_residual(),
             e_gear_loss: 0.0,
             e_shaft_loss: l.e_shaft,

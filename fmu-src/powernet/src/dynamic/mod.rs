@@ -22,6 +22,11 @@
 //!   its NiMH pack and loads;
 //! * [`forward`]: what every forward plant gives the plant FMU that runs
 //!   it, [`forward::ForwardPlant`];
+//! * [`power_split`]: the series/parallel HEV's planetary set with the
+//!   engine, MG1 and MG2;
+//! * [`power_split_plant`]: the series/parallel HEV behind the controllers'
+//!   signals, with its NiMH pack and loads;
+//! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared;
 //! * [`midpoint`]: the integration scheme.
 
 pub mod battery;
@@ -30,13 +35,18 @@ pub mod conventional;
 pub mod driver;
 pub mod forward;
 pub mod midpoint;
+pub mod nimh_bus;
 pub mod plant;
+pub mod power_split;
+pub mod power_split_plant;
 pub mod series;
 pub mod series_plant;
 pub mod tire;
 
 #[cfg(test)]
 mod limit_tests;
+#[cfg(test)]
+mod power_split_tests;
 #[cfg(test)]
 mod series_tests;
 #[cfg(test)]
