@@ -13,7 +13,8 @@ from powernet_fmu.ssp import host_final, rust_master_final, stop_time
 
 
 #: Each system: (SSP name, vehicle class, plant FMU or None for <Class>Plant).
-SYSTEMS = [(v, v, None) for v in VEHICLES] + [("ConventionalDynamic", "Conventional", "ConventionalDynamicPlant")]
+DYNAMIC = ("Conventional", "SeriesHev")
+SYSTEMS = [(v, v, None) for v in VEHICLES] + [(f"{v}Dynamic", v, f"{v}DynamicPlant") for v in DYNAMIC]
 
 
 @pytest.mark.parametrize("name,vehicle,plant", SYSTEMS)
@@ -39,7 +40,7 @@ def test_simulate_ssp_runs_the_system_with_its_one_step_delay(fmu_dir):
     assert 0.0 < abs(diff) < 0.05, (delayed, py["m_fuel"])
 
 
-@pytest.mark.parametrize("vehicle", [*VEHICLES, "ConventionalDynamic"])
+@pytest.mark.parametrize("vehicle", [*VEHICLES, *(f"{v}Dynamic" for v in DYNAMIC)])
 def test_every_ssp_master_runs_every_system_to_the_end(fmu_dir, vehicle):
     """fmpy's simulate_ssp, libcosim and ecos (each in a child process, so
     that a host that aborts fails this test only) run the packaged system to
