@@ -10,7 +10,7 @@ mod common;
 use fmu_master::fmu::Fmu;
 use powernet::testing::Rng;
 
-const FMUS: [&str; 11] = [
+const FMUS: [&str; 12] = [
     "DriveCycle",
     "ConventionalPlant",
     "ConventionalDynamicPlant",
@@ -18,6 +18,7 @@ const FMUS: [&str; 11] = [
     "SeriesHevDynamicPlant",
     "ParallelHevPlant",
     "PowerSplitHevPlant",
+    "PowerSplitHevDynamicPlant",
     "ConventionalEm",
     "SeriesHevEm",
     "ParallelHevEm",

@@ -59,6 +59,10 @@ fn fmu_defaults_are_the_vehicle_definitions() {
             md::series_hev_dynamic_plant::Vars::default().vehicle(),
             VehicleClass::SeriesHev,
         ),
+        (
+            md::power_split_hev_dynamic_plant::Vars::default().vehicle(),
+            VehicleClass::PowerSplitHev,
+        ),
     ];
     for (from_fmu, class) in pairs {
         let from_fmu = from_fmu.unwrap();

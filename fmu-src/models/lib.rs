@@ -14,6 +14,7 @@ pub mod dynamic_plant;
 pub mod parallel_hev_em;
 pub mod parallel_hev_plant;
 pub mod plant;
+pub mod power_split_hev_dynamic_plant;
 pub mod power_split_hev_em;
 pub mod power_split_hev_plant;
 pub mod series_hev_dynamic_plant;

@@ -6,6 +6,7 @@
 
 use super::chassis::idx;
 use super::plant::{ForwardConventional, ForwardStep};
+use super::power_split_plant::ForwardPowerSplit;
 use super::series_plant::ForwardSeries;
 use crate::engine::EngineMap;
 use crate::plant::Setpoints;
@@ -98,6 +99,18 @@ macro_rules! measured {
             i_b: $b.i_b,
         }
     };
+}
+
+/// The gear a plant of one ratio reports: the cycle's `gear_ref` where it
+/// gives one (as the quasi-static plant reports it), else 1 while the step
+/// moves the car (speed `v` now, `v_ref_end` at its end \[m/s\]) and 0 at
+/// rest.
+fn one_ratio_gear(gear_ref: i32, v: f64, v_ref_end: f64) -> i32 {
+    if gear_ref >= 0 {
+        gear_ref
+    } else {
+        i32::from(v > 0.0 || v_ref_end > 0.0)
+    }
 }
 
 /// A forward plant behind the controllers' signals.
@@ -232,18 +245,13 @@ impl ForwardPlant for ForwardSeries {
         self.step(h, reference, sp)
     }
 
-    /// One ratio: the gear reported is the cycle's `gear_ref` where it
-    /// gives one (as the quasi-static plant reports it), else 1 while the
-    /// step moves the car and 0 at rest.
     fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
         let (p_d, w_d) = self.demand(h, v_ref_end, alpha);
-        let moving = self.car.x[idx::V] > 0.0 || v_ref_end > 0.0;
-        let gear = if gear_ref >= 0 {
-            gear_ref
-        } else {
-            i32::from(moving)
-        };
-        (p_d, w_d, gear)
+        (
+            p_d,
+            w_d,
+            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref_end),
+        )
     }
 
     fn engine_running(&self) -> bool {
@@ -271,6 +279,85 @@ impl ForwardPlant for ForwardSeries {
             e_engine_loss: l.e_fuel - w_m,
             e_clutch_loss: 0.0,
             e_machine_loss: l.e_gen_loss + l.e_mg2_loss + self.bus.e_dumped,
+            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
+            de_s: b.de_chem,
+            e_loads: self.bus.e_loads,
+            e_inertia: self.car.stored_energy() - l.e_stored_0,
+            e_aero: l.e_aero,
+            e_roll: l.e_roll,
+            e_slope: l.e_slope,
+            e_brake: l.e_brake,
+            e_unmet: self.bus.e_bus_deficit,
+            e_unmet_load: self.bus.e_unmet_load,
+            residual: self.relative_residual(),
+            e_gear_loss: 0.0,
+            e_shaft_loss: l.e_shaft,
+            e_tire_loss: l.e_tire,
+            de_cap: b.de_cap,
+        }
+    }
+
+    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
+        self.visit_state(f);
+    }
+}
+
+impl ForwardPlant for ForwardPowerSplit {
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        ForwardPowerSplit::new(vehicle, map)
+    }
+
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    fn set_flexible_loads(&mut self, on: bool) {
+        self.bus.flexible_loads = on;
+    }
+
+    fn advance(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep {
+        self.step(h, reference, sp)
+    }
+
+    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        let (p_d, w_d) = self.demand(h, v_ref_end, alpha);
+        (
+            p_d,
+            w_d,
+            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref_end),
+        )
+    }
+
+    fn engine_running(&self) -> bool {
+        self.car.fired
+    }
+
+    fn measured(&self) -> Measured {
+        measured!(self, self.bus)
+    }
+
+    /// As the series plant's: the carrier's kinetic energy lost when it is
+    /// locked at a stop is the engine's loss; MG1's and MG2's losses and
+    /// what the bus dumped are the machines'; what MG2 drew past the bus'
+    /// bounds is unmet.
+    fn totals(&self) -> Totals {
+        let l = self.ledger();
+        let b = &self.bus.battery_ledger;
+        let w_m = l.w_e - l.e_set_stop;
+        Totals {
+            e_s: self.soe() * self.vehicle.battery.e_cap,
+            m_fuel: l.m_fuel,
+            clamp_count: self.clamp_count,
+            e_fuel: l.e_fuel,
+            w_m,
+            e_engine_loss: l.e_fuel - w_m,
+            e_clutch_loss: 0.0,
+            e_machine_loss: l.e_mg1_loss + l.e_mg2_loss + self.bus.e_dumped,
             e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
             de_s: b.de_chem,
             e_loads: self.bus.e_loads,
@@ -356,7 +443,17 @@ mod tests {
             p_em2: 30_000.0,
             p_l: 500.0,
         });
-        for (name, t) in [("conventional", conventional), ("series", series)] {
+        let power_split = run::<ForwardPowerSplit>(VehicleClass::PowerSplitHev, |t| Setpoints {
+            engine_on: (t / 60.0).floor() as i64 % 2 == 1,
+            p_em1: -5_000.0,
+            p_em2: 0.0,
+            p_l: 500.0,
+        });
+        for (name, t) in [
+            ("conventional", conventional),
+            ("series", series),
+            ("power split", power_split),
+        ] {
             let r = balance(&t);
             eprintln!(
                 "{name}: balance {r:.3e} J of {:.3e} J of fuel, residual {:.1e}",
