@@ -30,6 +30,9 @@
 use super::chassis::{idx, smooth_sign, Chassis, Loads};
 use super::driver::{Driver, DriverMode, Observation};
 use super::midpoint;
+use super::parallel::{engine_only, CrankRequest, Isg, IsgCommand};
+pub(crate) use super::powertrain::{visit_bool, visit_i32};
+pub use super::powertrain::{DynLedger, PowertrainParams};
 use crate::engine::{EngineMap, H_F};
 use crate::numeric::SMALL;
 use crate::plant::shift::economy_gear;
@@ -38,135 +41,11 @@ use crate::plant::shift::economy_gear;
 pub const W_E: usize = idx::N;
 /// Index of the engine torque `τ_e` \[N·m\] in the state.
 pub const TAU_E: usize = idx::N + 1;
+/// Index of the ISG's torque `τ_isg` \[N·m\] (generator-positive: taken
+/// from the crank; 0 without an ISG).
+pub const TAU_ISG: usize = idx::N + 2;
 /// Number of states.
-pub const N: usize = idx::N + 2;
-
-/// The conventional powertrain's parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PowertrainParams {
-    /// Crankshaft and flywheel inertia `J_e` \[kg·m²\].
-    pub j_e: f64,
-    /// Clutch disc and gearbox input shaft `J_g` \[kg·m²\].
-    pub j_g: f64,
-    /// Slip speed over which the clutch's friction sign is smoothed `ω_c` \[rad/s\].
-    pub omega_c: f64,
-    /// Time constant of the engine torque `T_e` \[s\].
-    pub t_e: f64,
-    /// Efficiency of each gear `η_g` \[-\].
-    pub eta_g: [f64; 5],
-    /// Efficiency of the final drive `η_fd` \[-\].
-    pub eta_fd: f64,
-    /// Spin loss of gearbox and final drive at the shaft's input `c_spin` \[N·m·s/rad\].
-    pub c_spin: f64,
-    /// Clutch torque capacity `τ_c,max` \[N·m\].
-    pub tau_c_max: f64,
-    /// Idle-speed control, proportional gain \[N·m·s/rad\].
-    pub isc_kp: f64,
-    /// Idle-speed control, integral gain \[N·m/rad\].
-    pub isc_ki: f64,
-    /// Launch speed against idle \[-\].
-    pub launch_factor: f64,
-    /// Slip speed below which the clutch locks \[rad/s\].
-    pub omega_lock: f64,
-}
-
-impl Default for PowertrainParams {
-    /// `J_e = 0.1 kg·m²` (ADVISOR's `fc_inertia` of its SI engines), `J_g =
-    /// 0.02 kg·m²`, the clutch's sign smoothed over 2 rad/s, `T_e =
-    /// 0.1 s` (manifold filling of an SI engine), gear efficiencies 0.95 …
-    /// 0.98 with the direct fourth gear best and a 0.97 final drive, spin
-    /// loss 0.02 N·m·s/rad (about 400 W at 130 km/h), a clutch for 1.5 times
-    /// the engine's torque, an idle-speed PI for a 0.2 s response and the
-    /// launch at 1.3 times idle: our choices where the thesis cites
-    /// manufacturer data it does not give (2.2.1).
-    fn default() -> Self {
-        PowertrainParams {
-            j_e: 0.1,
-            j_g: 0.02,
-            omega_c: 2.0,
-            t_e: 0.1,
-            eta_g: [0.95, 0.96, 0.97, 0.98, 0.97],
-            eta_fd: 0.97,
-            c_spin: 0.02,
-            tau_c_max: 300.0,
-            isc_kp: 2.0,
-            isc_ki: 5.0,
-            launch_factor: 1.3,
-            omega_lock: 2.0,
-        }
-    }
-}
-
-/// Energies since the start \[J\]: every flow of the forward model.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DynLedger {
-    /// Fuel energy `H_f·m_f`.
-    pub e_fuel: f64,
-    /// Fuel mass \[g\].
-    pub m_fuel: f64,
-    /// Engine work `∫τ_e·ω_e`.
-    pub w_e: f64,
-    /// Mechanical work into the accessories (alternator) `∫τ_alt·ω_e`.
-    pub w_alt: f64,
-    /// The alternator's electric output `∫P_e`.
-    pub e_alt_out: f64,
-    /// Clutch slip loss `∫τ_c·(ω_e − i·ω_t)`, with the locking steps.
-    pub e_clutch: f64,
-    /// Gearbox and final-drive loss.
-    pub e_gear: f64,
-    /// Drive-shaft damper loss.
-    pub e_shaft: f64,
-    /// Tire slip `∫F_x·(w_r·ω_w − v)`.
-    pub e_tire: f64,
-    /// Rolling resistance.
-    pub e_roll: f64,
-    /// Friction brakes, with the hold brake's stops.
-    pub e_brake: f64,
-    /// Air drag.
-    pub e_aero: f64,
-    /// Climbing (potential energy).
-    pub e_slope: f64,
-    /// Kinetic and spring energy at the start.
-    pub e_stored_0: f64,
-}
-
-impl DynLedger {
-    /// Visits every field in one order.
-    pub fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
-        for x in [
-            &mut self.e_fuel,
-            &mut self.m_fuel,
-            &mut self.w_e,
-            &mut self.w_alt,
-            &mut self.e_alt_out,
-            &mut self.e_clutch,
-            &mut self.e_gear,
-            &mut self.e_shaft,
-            &mut self.e_tire,
-            &mut self.e_roll,
-            &mut self.e_brake,
-            &mut self.e_aero,
-            &mut self.e_slope,
-            &mut self.e_stored_0,
-        ] {
-            f(x);
-        }
-    }
-}
-
-/// Visits a flag as 0 or 1.
-pub(crate) fn visit_bool(b: &mut bool, f: &mut dyn FnMut(&mut f64)) {
-    let mut x = f64::from(u8::from(*b));
-    f(&mut x);
-    *b = x != 0.0;
-}
-
-/// Visits an integer as a float (exact for |n| < 2⁵³).
-pub(crate) fn visit_i32(n: &mut i32, f: &mut dyn FnMut(&mut f64)) {
-    let mut x = f64::from(*n);
-    f(&mut x);
-    *n = if x.is_finite() { x as i32 } else { 0 };
-}
+pub const N: usize = idx::N + 3;
 
 /// The conventional vehicle's forward plant.
 #[derive(Clone, Debug)]
@@ -187,6 +66,16 @@ pub struct ConventionalDynamic {
     w_g_free: f64,
     /// Idle-speed control's integral \[rad\].
     isc_integral: f64,
+    /// The ISG on the crank (the parallel HEV), if any.
+    pub isg: Option<Isg>,
+    /// Whether the engine runs on fuel (always, without an ISG).
+    pub fired: bool,
+    /// Whether the ISG gave the driver's torque at its limit in the last
+    /// sub-step (the driver's anti-windup).
+    pub isg_at_limit: bool,
+    /// Whether the ISG's torque was held within a limit since the flag was
+    /// last cleared.
+    pub isg_limited: bool,
     pub ledger: DynLedger,
     /// What the solves have cost so far (not a state: it changes no result).
     pub effort: midpoint::Effort,
@@ -201,6 +90,10 @@ pub struct ConventionalDynamic {
 struct Held {
     /// Clamped engine torque command \[N·m\].
     tau_cmd: f64,
+    /// Whether the engine runs on fuel.
+    fuel: bool,
+    /// ISG torque command \[N·m\] (generator-positive).
+    tau_isg_cmd: f64,
     /// Accessory torque on the crankshaft \[N·m\].
     tau_alt: f64,
     /// Total gear ratio `i` (0 in neutral) \[-\].
@@ -229,6 +122,8 @@ struct Flows {
     fuel_rate: f64,
     p_e: f64,
     p_alt: f64,
+    p_isg: f64,
+    p_isg_e: f64,
     p_clutch: f64,
     p_gear: f64,
     p_shaft: f64,
@@ -245,6 +140,8 @@ impl Flows {
         self.fuel_rate += f.fuel_rate * dt;
         self.p_e += f.p_e * dt;
         self.p_alt += f.p_alt * dt;
+        self.p_isg += f.p_isg * dt;
+        self.p_isg_e += f.p_isg_e * dt;
         self.p_clutch += f.p_clutch * dt;
         self.p_gear += f.p_gear * dt;
         self.p_shaft += f.p_shaft * dt;
@@ -273,6 +170,10 @@ impl ConventionalDynamic {
             gear: 0,
             w_g_free: 0.0,
             isc_integral: 0.0,
+            isg: None,
+            fired: true,
+            isg_at_limit: false,
+            isg_limited: false,
             ledger: DynLedger::default(),
             effort: midpoint::Effort::default(),
             solver: midpoint::Solver::default(),
@@ -282,11 +183,32 @@ impl ConventionalDynamic {
         s
     }
 
+    /// The car with `isg` on its crank (the parallel HEV).
+    pub fn with_isg(mut self, isg: Isg) -> Self {
+        self.isg = Some(isg);
+        self.ledger.e_stored_0 = self.stored_energy();
+        self
+    }
+
+    /// The crank's inertia `J_e + J_isg` \[kg·m²\].
+    pub fn j_crank(&self) -> f64 {
+        self.p.j_e + self.isg.as_ref().map_or(0.0, |g| g.p.j_isg)
+    }
+
+    /// The ISG's torque at `x` \[N·m\] (0 without one).
+    fn tau_isg(&self, x: &[f64; N]) -> f64 {
+        if self.isg.is_some() {
+            x[TAU_ISG]
+        } else {
+            0.0
+        }
+    }
+
     /// Kinetic and spring energy of the whole drive train \[J\].
     pub fn stored_energy(&self) -> f64 {
         let w_g = self.gear_input_speed();
         self.chassis.stored_energy(&self.x)
-            + 0.5 * self.p.j_e * self.x[W_E] * self.x[W_E]
+            + 0.5 * self.j_crank() * self.x[W_E] * self.x[W_E]
             + 0.5 * self.p.j_g * w_g * w_g
     }
 
@@ -321,13 +243,13 @@ impl ConventionalDynamic {
         if h.i == 0.0 {
             return (-self.p.c_spin * w_t, 0.0, 0.0, 0.0);
         }
-        let net = x[TAU_E] - h.tau_alt;
+        let net = x[TAU_E] - h.tau_alt - self.tau_isg(x);
         let i2 = h.i * h.i;
         if h.locked {
             let loss = (1.0 - h.eta) * h.i * net.abs() * s_t;
             (
                 h.i * net - loss - self.p.c_spin * w_t,
-                i2 * (self.p.j_e + self.p.j_g),
+                i2 * (self.j_crank() + self.p.j_g),
                 net,
                 loss,
             )
@@ -357,11 +279,15 @@ impl ConventionalDynamic {
             self.chassis.derivatives(x, &l, dx);
         }
         dx[TAU_E] = (h.tau_cmd - x[TAU_E]) / self.p.t_e;
+        dx[TAU_ISG] = match &self.isg {
+            Some(g) => (h.tau_isg_cmd - x[TAU_ISG]) / g.p.t_isg,
+            None => 0.0,
+        };
         dx[W_E] = if h.locked && !h.held {
             h.i * dx[idx::W_T]
         } else {
             let tc = if h.i == 0.0 || h.held { 0.0 } else { tau_c };
-            (x[TAU_E] - h.tau_alt - tc) / self.p.j_e
+            (x[TAU_E] - h.tau_alt - self.tau_isg(x) - tc) / self.j_crank()
         };
     }
 
@@ -369,13 +295,18 @@ impl ConventionalDynamic {
         let (_, _, tau_c, loss) = self.powertrain(x, h);
         let (w_e, w_t) = (x[W_E], x[idx::W_T]);
         let mut f = Flows {
-            fuel_rate: if h.tau_cmd <= self.map.tau_drag(w_e) + SMALL {
+            fuel_rate: if !h.fuel || h.tau_cmd <= self.map.tau_drag(w_e) + SMALL {
                 0.0
             } else {
                 self.map.fuel_rate(x[TAU_E], w_e)
             },
             p_e: x[TAU_E] * w_e,
             p_alt: h.tau_alt * w_e,
+            p_isg: self.tau_isg(x) * w_e,
+            p_isg_e: self
+                .isg
+                .as_ref()
+                .map_or(0.0, |g| g.machine.p_e_of_p_em(self.tau_isg(x) * w_e)),
             ..Flows::default()
         };
         if h.i != 0.0 && !h.locked && !h.held {
@@ -422,30 +353,43 @@ impl ConventionalDynamic {
         }
         let end = self.t + h;
         loop {
-            let slipping = self.gear > 0 && !self.locked && self.driver.clutch > 0.0;
-            let nominal = if slipping { h_sub / 5.0 } else { h_sub };
-            let snap = GRID_SNAP * nominal;
-            let grid = ((self.t / nominal + GRID_SNAP).floor() + 1.0) * nominal;
-            // (a time so large that the grid rounds away: one sub-step)
-            let next = if grid > self.t && grid <= end + snap {
-                grid
-            } else {
-                end
-            };
-            self.sub_step(next - self.t, reference, alt);
+            let (next, last) = self.next_time(end, h_sub);
+            self.sub_step(next - self.t, reference, alt, None);
             self.t = next;
-            if next >= end - snap {
+            if last {
                 break;
             }
         }
     }
 
-    fn sub_step(
+    /// The end of the next sub-step towards `end` \[s\] of nominal length
+    /// `h_sub` \[s\] (a fifth of it while the clutch slips), on the grid of
+    /// its multiples ([`ConventionalDynamic::advance`]), and whether it is
+    /// the step's last.
+    pub fn next_time(&self, end: f64, h_sub: f64) -> (f64, bool) {
+        let slipping = self.gear > 0 && !self.locked && self.driver.clutch > 0.0;
+        let nominal = if slipping { h_sub / 5.0 } else { h_sub };
+        let snap = GRID_SNAP * nominal;
+        let grid = ((self.t / nominal + GRID_SNAP).floor() + 1.0) * nominal;
+        // (a time so large that the grid rounds away: one sub-step)
+        let next = if grid > self.t && grid <= end + snap {
+            grid
+        } else {
+            end
+        };
+        (next, next >= end - snap)
+    }
+
+    /// One sub-step of `dt` \[s\] (as [`ConventionalDynamic::advance`]);
+    /// `isg`: the ISG's command where the crank has one. Returns the ISG's
+    /// electric output over the sub-step \[J\].
+    pub fn sub_step(
         &mut self,
         dt: f64,
         reference: &dyn Fn(f64) -> (f64, f64, i32),
         alt: &dyn Fn(f64) -> (f64, f64),
-    ) {
+        isg: Option<&IsgCommand>,
+    ) -> f64 {
         let t = self.t;
         self.effort.sub_steps += 1;
         let (v_ref, alpha, gear_ref) = reference(t);
@@ -466,7 +410,8 @@ impl ConventionalDynamic {
                 && self.ratio(self.gear) * self.x[idx::W_T] < 1.1 * self.map.omega_idle(),
             engine_high: self.gear > 0
                 && self.ratio(self.gear) * self.x[idx::W_T] > self.map.omega_max(),
-            saturated: self.locked && self.x[TAU_E] >= 0.97 * self.map.tau_max(w_e),
+            saturated: (self.locked && self.x[TAU_E] >= 0.97 * self.map.tau_max(w_e))
+                || self.isg_at_limit,
             rule: Some(&rule),
         };
         let cmd = self.driver.command(&obs, dt);
@@ -508,15 +453,6 @@ impl ConventionalDynamic {
             0.0
         };
         let drag = self.map.tau_drag(w_e);
-        let tau_br = if cmd.f_req < 0.0 {
-            let engine_brake = if self.locked { -drag * i * eta } else { 0.0 };
-            (-tau_w - engine_brake).max(0.0)
-        } else {
-            0.0
-        };
-        // The hold brake: 0.3 g of deceleration's torque, twice over.
-        let hold = 2.0 * self.chassis.dt.m * self.chassis.dt.g * w_r * 0.3;
-        let tau_br = if cmd.hold { tau_br.max(hold) } else { tau_br };
         // Engine command: the driver's torque when the clutch is stuck; the
         // idle-speed control (rev-matching to the gear) otherwise.
         let omega_target = if self.driver.mode == DriverMode::Launch && self.x[idx::V] < 2.0 {
@@ -551,9 +487,43 @@ impl ConventionalDynamic {
             self.isc_integral = (self.isc_integral + e * dt).clamp(-50.0, 50.0);
             tau_c_slip.max(0.0) + tau_alt + self.p.isc_kp * e + self.p.isc_ki * self.isc_integral
         };
-        let tau_cmd = raw.clamp(drag, self.map.tau_max(w_e));
+        // The crank's sources: the engine alone, or engine and ISG.
+        let req = CrankRequest {
+            raw,
+            drag,
+            tau_max: self.map.tau_max(w_e),
+            braking: self.locked && cmd.f_req < 0.0,
+            tau_brake: if i > 0.0 { (-tau_w / i).max(0.0) } else { 0.0 },
+            w_e,
+            w_t: self.x[idx::W_T],
+            omega_eps: self.chassis.p.omega_eps,
+        };
+        let split = match (&self.isg, isg) {
+            (Some(g), Some(c)) => {
+                if !c.engine_on {
+                    self.fired = false;
+                } else if !self.fired && w_e >= g.p.k_fire * idle {
+                    self.fired = true;
+                }
+                g.split(&req, c, self.fired, self.x[TAU_E])
+            }
+            _ => engine_only(&req),
+        };
+        self.isg_limited |= split.limited;
+        self.isg_at_limit = split.at_limit;
+        let tau_cmd = split.tau_cmd;
+        let tau_br = if cmd.f_req < 0.0 {
+            (-tau_w - split.crank_brake * i * eta).max(0.0)
+        } else {
+            0.0
+        };
+        // The hold brake: 0.3 g of deceleration's torque, twice over.
+        let hold = 2.0 * self.chassis.dt.m * self.chassis.dt.g * w_r * 0.3;
+        let tau_br = if cmd.hold { tau_br.max(hold) } else { tau_br };
         let held_values = Held {
             tau_cmd,
+            fuel: split.fuel,
+            tau_isg_cmd: split.tau_isg_cmd,
             tau_alt,
             i,
             eta,
@@ -585,6 +555,9 @@ impl ConventionalDynamic {
         l.w_e += f.p_e;
         l.w_alt += f.p_alt;
         l.e_alt_out += p_alt_e * dt;
+        l.w_isg += f.p_isg;
+        l.e_isg_out += f.p_isg_e;
+        l.e_isg_loss += f.p_isg - f.p_isg_e;
         l.e_clutch += f.p_clutch;
         l.e_gear += f.p_gear;
         l.e_shaft += f.p_shaft;
@@ -610,6 +583,7 @@ impl ConventionalDynamic {
             // With the clutch stuck, it slips when it cannot carry the torque.
             self.locked = false;
         }
+        f.p_isg_e
     }
 
     /// `x0` over `dt` in `pieces` equal midpoint steps under `h`: the end
@@ -652,7 +626,7 @@ impl ConventionalDynamic {
         let mut dx = [0.0; N];
         let stuck = Held { locked: true, ..*h };
         self.derivatives(&self.x, &stuck, &mut dx);
-        self.x[TAU_E] - h.tau_alt - self.p.j_e * h.i * dx[idx::W_T]
+        self.x[TAU_E] - h.tau_alt - self.tau_isg(&self.x) - self.j_crank() * h.i * dx[idx::W_T]
     }
 
     /// Locks the clutch: crankshaft and shaft input take one speed with
@@ -660,7 +634,7 @@ impl ConventionalDynamic {
     /// clutch's.
     fn lock(&mut self, i: f64) {
         let before = self.stored_energy();
-        let (j_t, j_e) = (self.chassis.p.j_t + i * i * self.p.j_g, self.p.j_e);
+        let (j_t, j_e) = (self.chassis.p.j_t + i * i * self.p.j_g, self.j_crank());
         let w_t = (j_t * self.x[idx::W_T] + i * j_e * self.x[W_E]) / (j_t + i * i * j_e);
         self.x[idx::W_T] = w_t;
         self.x[W_E] = i * w_t;
@@ -698,18 +672,22 @@ impl ConventionalDynamic {
         visit_i32(&mut self.gear, f);
         f(&mut self.w_g_free);
         f(&mut self.isc_integral);
+        visit_bool(&mut self.fired, f);
+        visit_bool(&mut self.isg_at_limit, f);
+        visit_bool(&mut self.isg_limited, f);
         self.ledger.visit(f);
         f(&mut self.t);
         self.driver.visit_state(f);
         self.solver.visit(f);
     }
 
-    /// Residual of the energy balance \[J\]: engine work less accessories,
-    /// less every loss and the change of stored energy.
+    /// Residual of the energy balance \[J\]: engine work less accessories
+    /// and the ISG's input, less every loss and the change of stored energy.
     pub fn residual(&self) -> f64 {
         let l = &self.ledger;
         l.w_e
             - l.w_alt
+            - l.w_isg
             - (self.stored_energy() - l.e_stored_0)
             - l.e_clutch
             - l.e_gear

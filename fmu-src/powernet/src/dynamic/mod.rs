@@ -17,6 +17,11 @@
 //! * [`conventional`]: engine, clutch, gearbox and final drive;
 //! * [`plant`]: the conventional vehicle behind the controllers' signals,
 //!   with its alternator, loads and VRLA battery;
+//! * [`powertrain`]: the crank's drive train's parameters and ledger;
+//! * [`parallel`]: the parallel HEV's ISG on the crank;
+//! * [`parallel_plant`]: the parallel HEV behind the controllers' signals,
+//!   with its NiMH pack and loads;
+//! * [`hev_bus`]: the HEVs' bus with the NiMH pack;
 //! * [`series`]: the series HEV's engine–generator set and MG2;
 //! * [`series_plant`]: the series HEV behind the controllers' signals, with
 //!   its NiMH pack and loads;
@@ -26,14 +31,20 @@ pub mod battery;
 pub mod chassis;
 pub mod conventional;
 pub mod driver;
+pub mod hev_bus;
 pub mod midpoint;
+pub mod parallel;
+pub mod parallel_plant;
 pub mod plant;
+pub mod powertrain;
 pub mod series;
 pub mod series_plant;
 pub mod tire;
 
 #[cfg(test)]
 mod limit_tests;
+#[cfg(test)]
+mod parallel_tests;
 #[cfg(test)]
 mod series_tests;
 #[cfg(test)]

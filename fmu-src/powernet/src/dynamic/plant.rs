@@ -73,6 +73,32 @@ pub fn step_demand(dt: &DriveTrain, v: f64, h: f64, v_ref_end: f64, alpha: f64) 
     (v_mean * dt.force(v_mean, a, alpha), v_mean)
 }
 
+/// The driver's demand of `car` for the coming step of `h` \[s\] to the
+/// reference `v_ref_end` \[m/s\] on slope `alpha` \[rad\]: `(P_d, ω_d,
+/// gear)` \[W, rad/s, -\] ([`ForwardConventional::demand`]).
+pub fn gear_demand(
+    car: &ConventionalDynamic,
+    h: f64,
+    v_ref_end: f64,
+    alpha: f64,
+    gear_ref: i32,
+) -> (f64, f64, i32) {
+    let dt = &car.chassis.dt;
+    let (p_d, v_mean) = step_demand(dt, car.x[idx::V], h, v_ref_end, alpha);
+    let gear = if gear_ref >= 0 {
+        gear_ref
+    } else {
+        match car.driver.mode {
+            DriverMode::Shift => car.driver.target,
+            _ if car.gear > 0 => car.gear,
+            _ if v_mean > 0.0 => economy_gear(dt, &car.map, v_mean, p_d),
+            _ => 0,
+        }
+    };
+    let w_d = dt.gear_ratio(gear).map_or(0.0, |g| dt.omega(v_mean, g));
+    (p_d, w_d, gear)
+}
+
 /// The conventional forward plant.
 #[derive(Clone, Debug)]
 pub struct ForwardConventional {
@@ -259,20 +285,7 @@ impl ForwardConventional {
     /// is in or shifting to, or at a standstill the shift rule's at the
     /// step's mean speed and demand.
     pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        let dt = &self.vehicle.drivetrain;
-        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
-        let gear = if gear_ref >= 0 {
-            gear_ref
-        } else {
-            match self.car.driver.mode {
-                DriverMode::Shift => self.car.driver.target,
-                _ if self.car.gear > 0 => self.car.gear,
-                _ if v_mean > 0.0 => economy_gear(dt, &self.car.map, v_mean, p_d),
-                _ => 0,
-            }
-        };
-        let w_d = dt.gear_ratio(gear).map_or(0.0, |g| dt.omega(v_mean, g));
-        (p_d, w_d, gear)
+        gear_demand(&self.car, h, v_ref_end, alpha, gear_ref)
     }
 
     /// Visits every state of the plant in one order: what an FMU state

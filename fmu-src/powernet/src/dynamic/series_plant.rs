@@ -20,10 +20,11 @@
 //!   the loads go without (`e_unmet_load`), and what is left of that
 //!   `e_bus_deficit`; what it cannot take is dumped (`e_dumped`).
 
-use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm, StepResult};
+use super::battery::{ImpedanceBattery, Ledger as BatteryLedger, NimhEcm};
 use super::chassis::{idx, Chassis, ChassisParams};
 use super::conventional::visit_bool;
 use super::driver::{Driver, DriverParams};
+use super::hev_bus;
 use super::plant::{step_demand, ForwardStep, H_SUB};
 use super::series::{
     BusLimits, GensetCommand, SeriesDynamic, SeriesLedger, SeriesParams, TAU_E, W_E,
@@ -162,151 +163,26 @@ impl ForwardSeries {
         self.battery.state()[0]
     }
 
-    /// The loads for setpoint `p_l_set` \[W\], and whether it was clamped.
-    fn loads(&self, p_l_set: f64) -> (f64, bool) {
-        let l = &self.vehicle.loads;
-        if !self.flexible_loads {
-            return (l.p_l, false);
-        }
-        let p = if p_l_set.is_finite() { p_l_set } else { l.p_l };
-        let q = p.clampf(l.p_l_min, l.p_l_max);
-        (q, q != p_l_set)
-    }
-
-    /// The battery's terminal power bounds for a step of `dt` \[s\] from
-    /// now \[W\]: the circuit's limits (current, voltage) at this instant,
-    /// the class' power limits, and the mean power of the constant current
-    /// that reaches the class' SOE window's edge at the step's end
-    /// (`window`: the window's SOCs, [`ForwardSeries::soc_window`]).
-    fn bounds(&self, dt: f64, window: (f64, f64)) -> (f64, f64) {
-        let b = &self.vehicle.battery;
-        let bat = &self.battery;
-        let x = bat.state();
-        let soc = x[0];
-        let (soc_lo, soc_hi) = window;
-        let q = bat.q();
-        let lim = bat.limits();
-        let i_hi = ((soc_hi - soc) * q / (bat.eta_c(1.0) * dt)).clampf(0.0, lim.i_max.max(0.0));
-        let i_lo = (-(soc - soc_lo) * q / dt).clampf(lim.i_min.min(0.0), 0.0);
-        let p_at = |i: f64| bat.advance(&x, i, dt).1.e_term / dt;
-        let hi = bat
-            .current_for_power(1e9)
-            .p_b_met
-            .min(b.p_b_max)
-            .min(p_at(i_hi))
-            .max(0.0);
-        let lo = bat
-            .current_for_power(-1e9)
-            .p_b_met
-            .max(b.p_b_min)
-            .max(p_at(i_lo))
-            .min(0.0);
-        (lo, hi)
-    }
-
-    /// The SOCs at the class' `soe_min` and `soe_max` \[-\].
-    pub fn soc_window(&self) -> (f64, f64) {
-        let b = &self.vehicle.battery;
-        (
-            self.battery.soc_of_soe(b.soe_min),
-            self.battery.soc_of_soe(b.soe_max),
-        )
-    }
-
-    /// A battery step of `dt` \[s\] at mean terminal power `p_b` \[W\]:
-    /// what [`ImpedanceBattery::step`] gives, with the constant current found
-    /// by Newton's method on the step's terminal energy (a few steps of the
-    /// circuit instead of bisections of eighty) and the step taken at it
-    /// where it keeps every limit (current, voltage at both ends, SOC);
-    /// where Newton does not converge or a limit would bind, `step` itself.
-    fn battery_step(&mut self, p_b: f64, dt: f64) -> StepResult {
-        let bat = &self.battery;
-        let x = bat.state();
-        let target = p_b * dt;
-        let e = |i: f64| bat.advance(&x, i, dt).1.e_term - target;
-        let tol = 1e-13 * target.abs().max(1.0);
-        let mut i = p_b / bat.u(&x, 0.0).max(1.0);
-        let mut ok = p_b == 0.0;
-        if ok {
-            i = 0.0;
-        }
-        for _ in 0..8 {
-            if ok {
-                break;
-            }
-            let r = e(i);
-            if r.abs() <= tol {
-                ok = true;
-                break;
-            }
-            let d = 1e-6 * (1.0 + i.abs());
-            // The difference towards zero current stays on the step's side
-            // of the resistance tables' switch at 0.
-            let d = if i > 0.0 { -d } else { d };
-            let slope = (e(i + d) - r) / d;
-            if !(slope.is_finite() && slope > 0.0) {
-                break;
-            }
-            let next = i - r / slope;
-            if next.signum() != p_b.signum() {
-                break;
-            }
-            i = next;
-        }
-        if ok {
-            // The step at `i` if it stays within every limit (else `step`).
-            let lim = bat.limits();
-            let (x1, ledger) = bat.advance(&x, i, dt);
-            let (u_start, u_end) = (bat.u(&x, i), bat.u(&x1, i));
-            let within = |u: f64| u >= lim.u_min && u <= lim.u_max;
-            if i >= lim.i_min
-                && i <= lim.i_max
-                && within(u_start)
-                && within(u_end)
-                && x1[0] > 0.0
-                && x1[0] < 1.0
-            {
-                self.battery.set_state(x1);
-                let met = ledger.e_term / dt;
-                return StepResult {
-                    i,
-                    dt,
-                    p_b_request: p_b,
-                    p_b_met: met,
-                    p_b_unmet: p_b - met,
-                    clamp: None,
-                    u_start,
-                    u_end,
-                    ledger,
-                };
-            }
-        }
-        self.battery.step(p_b, dt)
-    }
-
     /// One battery step of `dt` at the bus' mean power `p_bus` \[W\] (the
-    /// machines' electric sum) with loads `p_l` \[W\], within the bounds
-    /// `bus` of its start.
+    /// machines' electric sum) within the bounds `bus` of its start.
     fn take(&mut self, p_bus: f64, bus: &BusLimits, dt: f64, s: &mut Sums) {
-        let p_l = bus.p_l;
-        let want = p_bus - p_l;
-        let p_b = want.clampf(bus.p_b_lo, bus.p_b_hi);
-        let r = self.battery_step(p_b, dt);
-        (self.u_b, self.i_b) = (r.u_end, r.i);
-        self.battery_ledger = self.battery_ledger.add(&r.ledger);
-        s.e_b += r.ledger.e_term;
-        s.e_chem += r.ledger.de_chem;
-        let unmet = (want - r.p_b_met) * dt;
-        if unmet > 0.0 {
-            self.e_dumped += unmet;
-        } else {
-            let short = (-unmet).min(p_l * dt);
-            s.e_short += short;
-            self.e_unmet_load += short;
-            self.e_bus_deficit += -unmet - short;
-        }
-        self.e_loads += p_l * dt - (-unmet).clampf(0.0, p_l * dt);
-        s.clamped |= r.clamp.is_some() || p_b != want;
+        let st = hev_bus::take(
+            &mut self.battery,
+            p_bus,
+            bus.p_l,
+            (bus.p_b_lo, bus.p_b_hi),
+            dt,
+        );
+        (self.u_b, self.i_b) = (st.r.u_end, st.r.i);
+        self.battery_ledger = self.battery_ledger.add(&st.r.ledger);
+        s.e_b += st.r.ledger.e_term;
+        s.e_chem += st.r.ledger.de_chem;
+        s.e_short += st.e_short;
+        self.e_unmet_load += st.e_short;
+        self.e_dumped += st.e_dumped;
+        self.e_bus_deficit += st.e_deficit;
+        self.e_loads += st.e_loads;
+        s.clamped |= st.clamped;
     }
 
     /// Simulates `[t, t + h]` with the setpoints held; `reference(t)` gives
@@ -317,11 +193,11 @@ impl ForwardSeries {
         reference: &dyn Fn(f64) -> (f64, f64, i32),
         sp: &Setpoints,
     ) -> ForwardStep {
-        let (p_l, mut clamped) = self.loads(sp.p_l);
+        let (p_l, mut clamped) = hev_bus::loads(&self.vehicle.loads, self.flexible_loads, sp.p_l);
         // The battery's bounds over the whole step: the room for the set's
         // power (and, per step, the bus' bounds).
-        let window = self.soc_window();
-        let (lo, hi) = self.bounds(h, window);
+        let window = hev_bus::soc_window(&self.battery, &self.vehicle.battery);
+        let (lo, hi) = hev_bus::bounds(&self.battery, &self.vehicle.battery, h, window);
         let car = &self.car;
         let p_mg = if sp.engine_on {
             let top = car.generator.p_max.min(car.eline.p_max());
@@ -358,7 +234,8 @@ impl ForwardSeries {
             let next = self.car.next_time(end, self.h_sub);
             let dt = next - self.car.t;
             if self.settle == Settle::SubStep {
-                (bus.p_b_lo, bus.p_b_hi) = self.bounds(dt, window);
+                (bus.p_b_lo, bus.p_b_hi) =
+                    hev_bus::bounds(&self.battery, &self.vehicle.battery, dt, window);
             }
             let s = self.car.sub_step(dt, reference, &cmd, &bus);
             self.car.t = next;
@@ -417,17 +294,7 @@ impl ForwardSeries {
             f(v);
         }
         self.battery.set_state_unchecked(x);
-        let b = &mut self.battery_ledger;
-        for v in [
-            &mut b.e_term,
-            &mut b.de_chem,
-            &mut b.coulombic,
-            &mut b.ohmic,
-            &mut b.polarisation,
-            &mut b.de_cap,
-        ] {
-            f(v);
-        }
+        hev_bus::visit_ledger(&mut self.battery_ledger, f);
         let mut clamps = self.clamp_count as f64;
         for v in [
             &mut self.e_loads,
