@@ -26,6 +26,10 @@
 //! explicit). In neutral the gearbox's input (clutch disc and shaft, `J_g`)
 //! spins freely; engaging a gear brings it to the gear's speed at once, a
 //! synchroniser whose work is the gearbox's loss.
+//!
+//! The crank may carry a machine, the parallel HEV's ISG
+//! ([`super::parallel`]): its rotor adds to `J_e`, its torque `τ_isg` is a
+//! state taken from the crank next to `τ_alt`, and the engine can be off.
 
 use super::chassis::{idx, smooth_sign, Chassis, Loads};
 use super::driver::{Driver, DriverMode, Observation};
@@ -406,13 +410,17 @@ impl ConventionalDynamic {
             f_res,
             gear_ref,
             clutch_locked: self.locked,
-            engine_low: self.gear > 0
+            // (an engine that is off does not stall: the ISG turns the crank
+            // at any speed)
+            engine_low: self.fired
+                && self.gear > 0
                 && self.ratio(self.gear) * self.x[idx::W_T] < 1.1 * self.map.omega_idle(),
             engine_high: self.gear > 0
                 && self.ratio(self.gear) * self.x[idx::W_T] > self.map.omega_max(),
             saturated: (self.locked && self.x[TAU_E] >= 0.97 * self.map.tau_max(w_e))
                 || self.isg_at_limit,
             rule: Some(&rule),
+            recover: self.isg.is_some() && !self.fired,
         };
         let cmd = self.driver.command(&obs, dt);
         let idle = self.map.omega_idle();
@@ -469,7 +477,10 @@ impl ConventionalDynamic {
             } else {
                 i
             };
-            idle.max(coming * self.x[idx::W_T])
+            // (a crank without a running engine follows the gear: the ISG
+            // turns it at any speed)
+            let floor = if self.fired { idle } else { 0.0 };
+            floor.max(coming * self.x[idx::W_T])
         };
         let tau_c_slip = if i > 0.0 {
             tau_want.min(cmd.clutch * self.p.tau_c_max)

@@ -102,6 +102,9 @@ pub struct Observation<'a> {
     pub engine_high: bool,
     /// Whether the propulsion is at its limit (the engine at full torque).
     pub saturated: bool,
+    /// Whether a machine on the crank recovers in braking (the parallel
+    /// HEV's ISG with the engine off): the clutch is let in when braking too.
+    pub recover: bool,
 }
 
 /// The driver's commands.
@@ -308,7 +311,7 @@ impl Driver {
                     // Slowly where the engine would fall towards idle
                     // (pulling away), briskly after a shift.
                     let t_in = if o.engine_low { p.t_launch } else { p.t_engage };
-                    if f_ff + k_p * e > 0.0 {
+                    if f_ff + k_p * e > 0.0 || o.recover {
                         self.clutch = (self.clutch + h / t_in.max(1e-3)).min(1.0);
                     }
                 } else {

@@ -12,8 +12,10 @@
 //! With the engine off the fuel is cut and the engine has no drag (the
 //! thesis' (3.58)): it turns with the crank, decoupled from its friction
 //! (our choice, as valves held open; its inertia stays on the crank, so a
-//! restart is firing the engine at the crank's speed, with the ISG holding
-//! that speed at idle or above while the clutch is open).
+//! restart is firing the engine once the ISG has the crank at
+//! `k_fire·ω_idle`). A crank without a running engine follows the gear at
+//! any speed (at rest at a standstill), and the driver lets the clutch in
+//! while braking, so that the ISG recovers through it.
 //!
 //! The split of the crank's torque between engine and ISG, once per
 //! sub-step ([`Isg::split`]): `raw` is what the conventional control asks
