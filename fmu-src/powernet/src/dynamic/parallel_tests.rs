@@ -104,6 +104,8 @@ fn run(p: &mut ForwardParallel, c: &Cycle, scale: f64, h: f64, t_end: f64) -> Ru
 /// the engine on and off \[J\].
 fn quasi_static(v: &Vehicle, c: &Cycle, h: f64, sps: &[Setpoints]) -> (Plant, f64, f64) {
     let mut q = Plant::new(v.clone(), &data_dir()).unwrap();
+    // Where the cycle has no gears, the quasi-static plant's shift rule.
+    q.auto_gear = !c.has_gear_schedule();
     let mut segs = Vec::new();
     let (mut on, mut off) = (0.0, 0.0);
     for (k, sp) in sps.iter().enumerate() {
@@ -353,4 +355,42 @@ fn setpoints_beyond_the_limits_are_clamped_and_counted() {
         assert!(p.car.x.iter().all(|x| x.is_finite()));
     }
     assert!(p.relative_residual().abs() < 1e-6);
+}
+
+#[test]
+fn the_parallel_hev_drives_the_wltc_and_the_ftp_75_in_the_band() {
+    let (v, map) = parts();
+    for which in [BuiltinCycle::Wltc3b, BuiltinCycle::Ftp75] {
+        let c = cycle(which);
+        let mut p = ForwardParallel::new(v.clone(), map.clone()).unwrap();
+        let r = run(&mut p, &c, 1.0, 0.5, c.t_end());
+        let (q, _, _) = quasi_static(&v, &c, 0.5, &r.sps);
+        let l = p.ledger();
+        let res = p.relative_residual();
+        eprintln!(
+            "{which:?}: fuel {:.2} g (quasi-static {:.2} g, {:+.2} %), SOE {:.4} ({:.4}); ISG recovering {:.0} kJ, \
+             brakes {:.0} kJ ({:.0} kJ); worst excursion {:.3} m/s, residual {res:.1e}, clamps {}, loads short {:.0} J",
+            l.m_fuel,
+            q.m_fuel(),
+            100.0 * (l.m_fuel / q.m_fuel() - 1.0),
+            p.soe(),
+            q.soe(),
+            r.isg_off / 1e3,
+            l.e_brake / 1e3,
+            q.ledger.e_brake / 1e3,
+            r.worst,
+            p.clamp_count,
+            p.e_unmet_load
+        );
+        assert!(
+            r.worst <= 0.0,
+            "{which:?}: beyond the band by {} m/s",
+            r.worst
+        );
+        assert!(res.abs() <= 1e-6, "{which:?}: residual {res}");
+        assert!(
+            (l.m_fuel / q.m_fuel() - 1.0).abs() < 0.15,
+            "{which:?}: fuel"
+        );
+    }
 }
