@@ -98,6 +98,9 @@ struct Held {
     fuel: bool,
     /// ISG torque command \[N·m\] (generator-positive).
     tau_isg_cmd: f64,
+    /// The ISG's mechanical power range \[W\] (generator-positive).
+    p_isg_lo: f64,
+    p_isg_hi: f64,
     /// Accessory torque on the crankshaft \[N·m\].
     tau_alt: f64,
     /// Total gear ratio `i` (0 in neutral) \[-\].
@@ -199,10 +202,13 @@ impl ConventionalDynamic {
         self.p.j_e + self.isg.as_ref().map_or(0.0, |g| g.p.j_isg)
     }
 
-    /// The ISG's torque at `x` \[N·m\] (0 without one).
-    fn tau_isg(&self, x: &[f64; N]) -> f64 {
+    /// The ISG's torque at `x` \[N·m\] (0 without one): its torque state,
+    /// held by the inverter within the sub-step's power range `[P_lo, P_hi]`
+    /// at the crank's speed, so that its power keeps the bus' bounds.
+    fn tau_isg(&self, x: &[f64; N], h: &Held) -> f64 {
         if self.isg.is_some() {
-            x[TAU_ISG]
+            let w = x[W_E].max(SMALL);
+            x[TAU_ISG].clamp(h.p_isg_lo / w, h.p_isg_hi / w)
         } else {
             0.0
         }
@@ -247,7 +253,7 @@ impl ConventionalDynamic {
         if h.i == 0.0 {
             return (-self.p.c_spin * w_t, 0.0, 0.0, 0.0);
         }
-        let net = x[TAU_E] - h.tau_alt - self.tau_isg(x);
+        let net = x[TAU_E] - h.tau_alt - self.tau_isg(x, h);
         let i2 = h.i * h.i;
         if h.locked {
             let loss = (1.0 - h.eta) * h.i * net.abs() * s_t;
@@ -291,7 +297,7 @@ impl ConventionalDynamic {
             h.i * dx[idx::W_T]
         } else {
             let tc = if h.i == 0.0 || h.held { 0.0 } else { tau_c };
-            (x[TAU_E] - h.tau_alt - self.tau_isg(x) - tc) / self.j_crank()
+            (x[TAU_E] - h.tau_alt - self.tau_isg(x, h) - tc) / self.j_crank()
         };
     }
 
@@ -306,11 +312,11 @@ impl ConventionalDynamic {
             },
             p_e: x[TAU_E] * w_e,
             p_alt: h.tau_alt * w_e,
-            p_isg: self.tau_isg(x) * w_e,
+            p_isg: self.tau_isg(x, h) * w_e,
             p_isg_e: self
                 .isg
                 .as_ref()
-                .map_or(0.0, |g| g.machine.p_e_of_p_em(self.tau_isg(x) * w_e)),
+                .map_or(0.0, |g| g.machine.p_e_of_p_em(self.tau_isg(x, h) * w_e)),
             ..Flows::default()
         };
         if h.i != 0.0 && !h.locked && !h.held {
@@ -535,6 +541,8 @@ impl ConventionalDynamic {
             tau_cmd,
             fuel: split.fuel,
             tau_isg_cmd: split.tau_isg_cmd,
+            p_isg_lo: split.p_lo,
+            p_isg_hi: split.p_hi,
             tau_alt,
             i,
             eta,
@@ -637,7 +645,7 @@ impl ConventionalDynamic {
         let mut dx = [0.0; N];
         let stuck = Held { locked: true, ..*h };
         self.derivatives(&self.x, &stuck, &mut dx);
-        self.x[TAU_E] - h.tau_alt - self.tau_isg(&self.x) - self.j_crank() * h.i * dx[idx::W_T]
+        self.x[TAU_E] - h.tau_alt - self.tau_isg(&self.x, h) - self.j_crank() * h.i * dx[idx::W_T]
     }
 
     /// Locks the clutch: crankshaft and shaft input take one speed with

@@ -5,9 +5,14 @@
 //!
 //! ```text
 //! dτ_isg/dt = (τ_isg,cmd − τ_isg)/T_isg                       ISG torque response
-//! (J_e + J_isg)·dω_e/dt = τ_e − τ_isg − τ_c                   crank, clutch slipping
-//! P_em = τ_isg·ω_e,  P_e,isg = P_e(P_em)                       (2.9), generator-positive
+//! (J_e + J_isg)·dω_e/dt = τ_e − τ_isg,eff − τ_c               crank, clutch slipping
+//! τ_isg,eff = clamp(τ_isg, P_lo/ω_e, P_hi/ω_e)                the inverter's power limit
+//! P_em = τ_isg,eff·ω_e,  P_e,isg = P_e(P_em)                   (2.9), generator-positive
 //! ```
+//!
+//! `[P_lo, P_hi]` is the sub-step's power range ([`Isg::power_range`]):
+//! the torque that acts keeps it at the actual speed while the torque
+//! state lags its command.
 //!
 //! With the engine off the fuel is cut and the engine has no drag (the
 //! thesis' (3.58)): it turns with the crank, decoupled from its friction
@@ -129,6 +134,10 @@ pub struct CrankSplit {
     pub limited: bool,
     /// Whether the ISG gives the driver's torque at its limit.
     pub at_limit: bool,
+    /// The ISG's mechanical power range over the sub-step \[W\]
+    /// ([`Isg::power_range`]; unbounded without an ISG).
+    pub p_lo: f64,
+    pub p_hi: f64,
 }
 
 /// The engine alone on the crank (the conventional vehicle): `raw` within
@@ -138,6 +147,8 @@ pub fn engine_only(r: &CrankRequest) -> CrankSplit {
         tau_cmd: r.raw.clamp(r.drag, r.tau_max),
         fuel: true,
         crank_brake: if r.braking { -r.drag } else { 0.0 },
+        p_lo: f64::NEG_INFINITY,
+        p_hi: f64::INFINITY,
         ..CrankSplit::default()
     }
 }
@@ -166,6 +177,19 @@ impl Isg {
     /// The split of the crank's torque (module documentation); `fired`:
     /// whether the engine runs, `tau_e` its torque now \[N·m\].
     pub fn split(&self, r: &CrankRequest, c: &IsgCommand, fired: bool, tau_e: f64) -> CrankSplit {
+        let s = self.split_torque(r, c, fired, tau_e);
+        let (p_lo, p_hi) = self.power_range(c.p_e_lo, c.p_e_hi);
+        CrankSplit { p_lo, p_hi, ..s }
+    }
+
+    /// [`Isg::split`]'s torques.
+    fn split_torque(
+        &self,
+        r: &CrankRequest,
+        c: &IsgCommand,
+        fired: bool,
+        tau_e: f64,
+    ) -> CrankSplit {
         let (lo, hi) = self.torque_range(r.w_e, c);
         let want = if c.p_em1.is_finite() { c.p_em1 } else { 0.0 } / r.w_e.abs().max(SMALL);
         if fired {
@@ -178,7 +202,7 @@ impl Isg {
                     fuel: true,
                     crank_brake: tau_set - r.drag,
                     limited,
-                    at_limit: false,
+                    ..CrankSplit::default()
                 };
             }
             let tau_cmd = (r.raw + tau_set).clamp(r.drag, r.tau_max);
@@ -188,7 +212,7 @@ impl Isg {
                 fuel: true,
                 crank_brake: 0.0,
                 limited,
-                at_limit: false,
+                ..CrankSplit::default()
             };
         }
         if r.braking {
