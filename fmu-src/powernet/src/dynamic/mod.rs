@@ -17,6 +17,10 @@
 //! * [`conventional`]: engine, clutch, gearbox and final drive;
 //! * [`plant`]: the conventional vehicle behind the controllers' signals,
 //!   with its alternator, loads and VRLA battery;
+//! * [`powertrain`]: the crank's drive train's parameters and ledger;
+//! * [`parallel`]: the parallel HEV's ISG on the crank;
+//! * [`parallel_plant`]: the parallel HEV behind the controllers' signals,
+//!   with its NiMH pack and loads;
 //! * [`series`]: the series HEV's engine–generator set and MG2;
 //! * [`series_plant`]: the series HEV behind the controllers' signals, with
 //!   its NiMH pack and loads;
@@ -26,7 +30,8 @@
 //!   engine, MG1 and MG2;
 //! * [`power_split_plant`]: the series/parallel HEV behind the controllers'
 //!   signals, with its NiMH pack and loads;
-//! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared;
+//! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared by the series,
+//!   parallel and series/parallel plants;
 //! * [`midpoint`]: the integration scheme.
 
 pub mod battery;
@@ -36,15 +41,20 @@ pub mod driver;
 pub mod forward;
 pub mod midpoint;
 pub mod nimh_bus;
+pub mod parallel;
+pub mod parallel_plant;
 pub mod plant;
 pub mod power_split;
 pub mod power_split_plant;
+pub mod powertrain;
 pub mod series;
 pub mod series_plant;
 pub mod tire;
 
 #[cfg(test)]
 mod limit_tests;
+#[cfg(test)]
+mod parallel_tests;
 #[cfg(test)]
 mod power_split_tests;
 #[cfg(test)]
