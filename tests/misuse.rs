@@ -10,13 +10,14 @@ mod common;
 use fmu_master::fmu::Fmu;
 use powernet::testing::Rng;
 
-const FMUS: [&str; 12] = [
+const FMUS: [&str; 13] = [
     "DriveCycle",
     "ConventionalPlant",
     "ConventionalDynamicPlant",
     "SeriesHevPlant",
     "SeriesHevDynamicPlant",
     "ParallelHevPlant",
+    "ParallelHevDynamicPlant",
     "PowerSplitHevPlant",
     "PowerSplitHevDynamicPlant",
     "ConventionalEm",

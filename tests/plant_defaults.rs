@@ -63,6 +63,10 @@ fn fmu_defaults_are_the_vehicle_definitions() {
             md::power_split_hev_dynamic_plant::Vars::default().vehicle(),
             VehicleClass::PowerSplitHev,
         ),
+        (
+            md::parallel_hev_dynamic_plant::Vars::default().vehicle(),
+            VehicleClass::ParallelHev,
+        ),
     ];
     for (from_fmu, class) in pairs {
         let from_fmu = from_fmu.unwrap();

@@ -13,7 +13,7 @@ from powernet_fmu.ssp import host_final, rust_master_final, stop_time
 
 
 #: Each system: (SSP name, vehicle class, plant FMU or None for <Class>Plant).
-DYNAMIC = ("Conventional", "SeriesHev", "PowerSplitHev")
+DYNAMIC = ("Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev")
 SYSTEMS = [(v, v, None) for v in VEHICLES] + [(f"{v}Dynamic", v, f"{v}DynamicPlant") for v in DYNAMIC]
 
 

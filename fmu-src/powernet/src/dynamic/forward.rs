@@ -5,6 +5,7 @@
 //! plants' common ledger (`powernet::ledger`, the FMUs' `ledger.*`).
 
 use super::chassis::idx;
+use super::parallel_plant::ForwardParallel;
 use super::plant::{ForwardConventional, ForwardStep};
 use super::power_split_plant::ForwardPowerSplit;
 use super::series_plant::ForwardSeries;
@@ -381,6 +382,78 @@ impl ForwardPlant for ForwardPowerSplit {
     }
 }
 
+impl ForwardPlant for ForwardParallel {
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        ForwardParallel::new(vehicle, map)
+    }
+
+    fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    fn set_flexible_loads(&mut self, on: bool) {
+        self.bus.flexible_loads = on;
+    }
+
+    fn advance(
+        &mut self,
+        h: f64,
+        reference: &dyn Fn(f64) -> (f64, f64, i32),
+        sp: &Setpoints,
+    ) -> ForwardStep {
+        self.step(h, reference, sp)
+    }
+
+    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        self.demand(h, v_ref_end, alpha, gear_ref)
+    }
+
+    fn engine_running(&self) -> bool {
+        self.car.fired
+    }
+
+    fn measured(&self) -> Measured {
+        measured!(self, self.bus)
+    }
+
+    /// The conventional crank's terms with the ISG's loss and what the bus
+    /// dumped as the machines' loss; what the ISG drew past the bus'
+    /// bounds is unmet.
+    fn totals(&self) -> Totals {
+        let l = self.ledger();
+        let b = &self.bus.battery_ledger;
+        Totals {
+            e_s: self.soe() * self.vehicle.battery.e_cap,
+            m_fuel: l.m_fuel,
+            clamp_count: self.clamp_count,
+            e_fuel: l.e_fuel,
+            w_m: l.w_e,
+            e_engine_loss: l.e_fuel - l.w_e,
+            e_clutch_loss: l.e_clutch,
+            e_machine_loss: l.e_isg_loss + self.bus.e_dumped,
+            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
+            de_s: b.de_chem,
+            e_loads: self.bus.e_loads,
+            e_inertia: self.car.stored_energy() - l.e_stored_0,
+            e_aero: l.e_aero,
+            e_roll: l.e_roll,
+            e_slope: l.e_slope,
+            e_brake: l.e_brake,
+            e_unmet: self.bus.e_bus_deficit,
+            e_unmet_load: self.bus.e_unmet_load,
+            residual: self.relative_residual(),
+            e_gear_loss: l.e_gear,
+            e_shaft_loss: l.e_shaft,
+            e_tire_loss: l.e_tire,
+            de_cap: b.de_cap,
+        }
+    }
+
+    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
+        self.visit_state(f);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -449,10 +522,17 @@ mod tests {
             p_em2: 0.0,
             p_l: 500.0,
         });
+        let parallel = run::<ForwardParallel>(VehicleClass::ParallelHev, |t| Setpoints {
+            engine_on: (t / 60.0).floor() as i64 % 2 == 1,
+            p_em1: 2_000.0,
+            p_em2: 0.0,
+            p_l: 500.0,
+        });
         for (name, t) in [
             ("conventional", conventional),
             ("series", series),
             ("power split", power_split),
+            ("parallel", parallel),
         ] {
             let r = balance(&t);
             eprintln!(
