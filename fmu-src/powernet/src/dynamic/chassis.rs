@@ -149,6 +149,14 @@ pub fn smooth_sign(x: f64, eps: f64) -> f64 {
 }
 
 impl Chassis {
+    /// Torque of the hold brake at a standstill \[N·m\]: 0.3 g of
+    /// deceleration's torque at the wheels, twice over (our choice: enough
+    /// to hold the car on any road of the cycles).
+    pub fn hold_torque(&self) -> f64 {
+        let d = &self.dt;
+        2.0 * d.m * d.g * d.w_r * 0.3
+    }
+
     /// Equivalent mass `m_eq = m + J_r/w_r²` \[kg\].
     pub fn m_eq(&self) -> f64 {
         self.dt.m + self.p.j_r / (self.dt.w_r * self.dt.w_r)

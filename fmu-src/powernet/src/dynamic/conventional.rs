@@ -119,9 +119,6 @@ struct Held {
 /// time counts as on it ([`ConventionalDynamic::advance`]).
 const GRID_SNAP: f64 = 1e-4;
 
-/// Pieces a sub-step is split into at most when Newton does not converge.
-const MAX_PIECES: usize = 64;
-
 /// The flows of a state under a sub-step's held values, \[W\] (or, summed
 /// over a sub-step by [`Flows::add`], their energies \[J\], the fuel \[g\]).
 #[derive(Clone, Copy, Debug, Default)]
@@ -534,8 +531,7 @@ impl ConventionalDynamic {
         } else {
             0.0
         };
-        // The hold brake: 0.3 g of deceleration's torque, twice over.
-        let hold = 2.0 * self.chassis.dt.m * self.chassis.dt.g * w_r * 0.3;
+        let hold = self.chassis.hold_torque();
         let tau_br = if cmd.hold { tau_br.max(hold) } else { tau_br };
         let held_values = Held {
             tau_cmd,
@@ -553,19 +549,11 @@ impl ConventionalDynamic {
             tau_br,
         };
         let x0 = self.x;
-        // Where Newton does not converge (a stiff moment: a clutch that
-        // grips, a tire at standstill), the sub-step is taken in halves,
-        // quarters, … (at most 64 pieces) with the held values kept.
-        let mut pieces = 1;
+        // The held values kept over every piece.
         let (mut effort, mut solver) = (self.effort, self.solver);
-        let (x1, parts) = loop {
-            let (x1, ok, parts) =
-                self.integrate(&x0, dt, pieces, &held_values, &mut solver, &mut effort);
-            if ok || pieces >= MAX_PIECES {
-                break (x1, parts);
-            }
-            pieces *= 2;
-        };
+        let (x1, parts) = midpoint::in_pieces(|pieces| {
+            self.integrate(&x0, dt, pieces, &held_values, &mut solver, &mut effort)
+        });
         (self.effort, self.solver) = (effort, solver);
         let l = &mut self.ledger;
         let f = parts;

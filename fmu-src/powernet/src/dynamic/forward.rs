@@ -5,6 +5,7 @@
 //! plants' common ledger (`powernet::ledger`, the FMUs' `ledger.*`).
 
 use super::chassis::idx;
+use super::nimh_bus::NimhBus;
 use super::parallel_plant::ForwardParallel;
 use super::plant::{ForwardConventional, ForwardStep};
 use super::power_split_plant::ForwardPowerSplit;
@@ -114,6 +115,50 @@ fn one_ratio_gear(gear_ref: i32, v: f64, v_ref_end: f64) -> i32 {
     }
 }
 
+/// The methods every plant implements alike: built by its `new`, stepped
+/// by its `step`, visited by its `visit_state`.
+macro_rules! alike {
+    ($plant:ident) => {
+        fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+            $plant::new(vehicle, map)
+        }
+
+        fn vehicle(&self) -> &Vehicle {
+            &self.vehicle
+        }
+
+        fn advance(
+            &mut self,
+            h: f64,
+            reference: &dyn Fn(f64) -> (f64, f64, i32),
+            sp: &Setpoints,
+        ) -> ForwardStep {
+            self.step(h, reference, sp)
+        }
+
+        fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
+            self.visit_state(f);
+        }
+    };
+}
+
+/// The totals an HEV's bus books: the battery's losses and stored
+/// energies, the loads, what the bus dumped (a machine loss, in
+/// `e_machine_loss`) and its deficit (unmet); the rest 0.
+fn bus_totals(bus: &NimhBus) -> Totals {
+    let b = &bus.battery_ledger;
+    Totals {
+        e_machine_loss: bus.e_dumped,
+        e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
+        de_s: b.de_chem,
+        e_loads: bus.e_loads,
+        e_unmet: bus.e_bus_deficit,
+        e_unmet_load: bus.e_unmet_load,
+        de_cap: b.de_cap,
+        ..Totals::default()
+    }
+}
+
 /// A forward plant behind the controllers' signals.
 pub trait ForwardPlant: Clone + Send + Sized + 'static {
     /// The plant of `vehicle` at rest, its battery at `vehicle.soe_0`;
@@ -156,25 +201,10 @@ pub trait ForwardPlant: Clone + Send + Sized + 'static {
 }
 
 impl ForwardPlant for ForwardConventional {
-    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
-        ForwardConventional::new(vehicle, map)
-    }
-
-    fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
-    }
+    alike!(ForwardConventional);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.flexible_loads = on;
-    }
-
-    fn advance(
-        &mut self,
-        h: f64,
-        reference: &dyn Fn(f64) -> (f64, f64, i32),
-        sp: &Setpoints,
-    ) -> ForwardStep {
-        self.step(h, reference, sp)
     }
 
     fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
@@ -218,32 +248,13 @@ impl ForwardPlant for ForwardConventional {
             de_cap: b.de_cap,
         }
     }
-
-    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
-        self.visit_state(f);
-    }
 }
 
 impl ForwardPlant for ForwardSeries {
-    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
-        ForwardSeries::new(vehicle, map)
-    }
-
-    fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
-    }
+    alike!(ForwardSeries);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;
-    }
-
-    fn advance(
-        &mut self,
-        h: f64,
-        reference: &dyn Fn(f64) -> (f64, f64, i32),
-        sp: &Setpoints,
-    ) -> ForwardStep {
-        self.step(h, reference, sp)
     }
 
     fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
@@ -269,7 +280,7 @@ impl ForwardPlant for ForwardSeries {
     /// unmet.
     fn totals(&self) -> Totals {
         let l = self.ledger();
-        let b = &self.bus.battery_ledger;
+        let bus = bus_totals(&self.bus);
         let w_m = l.w_e - l.e_set_stop;
         Totals {
             e_s: self.soe() * self.vehicle.battery.e_cap,
@@ -279,50 +290,26 @@ impl ForwardPlant for ForwardSeries {
             w_m,
             e_engine_loss: l.e_fuel - w_m,
             e_clutch_loss: 0.0,
-            e_machine_loss: l.e_gen_loss + l.e_mg2_loss + self.bus.e_dumped,
-            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
-            de_s: b.de_chem,
-            e_loads: self.bus.e_loads,
+            e_machine_loss: l.e_gen_loss + l.e_mg2_loss + bus.e_machine_loss,
             e_inertia: self.car.stored_energy() - l.e_stored_0,
             e_aero: l.e_aero,
             e_roll: l.e_roll,
             e_slope: l.e_slope,
             e_brake: l.e_brake,
-            e_unmet: self.bus.e_bus_deficit,
-            e_unmet_load: self.bus.e_unmet_load,
             residual: self.relative_residual(),
             e_gear_loss: 0.0,
             e_shaft_loss: l.e_shaft,
             e_tire_loss: l.e_tire,
-            de_cap: b.de_cap,
+            ..bus
         }
-    }
-
-    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
-        self.visit_state(f);
     }
 }
 
 impl ForwardPlant for ForwardPowerSplit {
-    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
-        ForwardPowerSplit::new(vehicle, map)
-    }
-
-    fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
-    }
+    alike!(ForwardPowerSplit);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;
-    }
-
-    fn advance(
-        &mut self,
-        h: f64,
-        reference: &dyn Fn(f64) -> (f64, f64, i32),
-        sp: &Setpoints,
-    ) -> ForwardStep {
-        self.step(h, reference, sp)
     }
 
     fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
@@ -348,7 +335,7 @@ impl ForwardPlant for ForwardPowerSplit {
     /// bounds is unmet.
     fn totals(&self) -> Totals {
         let l = self.ledger();
-        let b = &self.bus.battery_ledger;
+        let bus = bus_totals(&self.bus);
         let w_m = l.w_e - l.e_set_stop;
         Totals {
             e_s: self.soe() * self.vehicle.battery.e_cap,
@@ -358,50 +345,26 @@ impl ForwardPlant for ForwardPowerSplit {
             w_m,
             e_engine_loss: l.e_fuel - w_m,
             e_clutch_loss: 0.0,
-            e_machine_loss: l.e_mg1_loss + l.e_mg2_loss + self.bus.e_dumped,
-            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
-            de_s: b.de_chem,
-            e_loads: self.bus.e_loads,
+            e_machine_loss: l.e_mg1_loss + l.e_mg2_loss + bus.e_machine_loss,
             e_inertia: self.car.stored_energy() - l.e_stored_0,
             e_aero: l.e_aero,
             e_roll: l.e_roll,
             e_slope: l.e_slope,
             e_brake: l.e_brake,
-            e_unmet: self.bus.e_bus_deficit,
-            e_unmet_load: self.bus.e_unmet_load,
             residual: self.relative_residual(),
             e_gear_loss: 0.0,
             e_shaft_loss: l.e_shaft,
             e_tire_loss: l.e_tire,
-            de_cap: b.de_cap,
+            ..bus
         }
-    }
-
-    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
-        self.visit_state(f);
     }
 }
 
 impl ForwardPlant for ForwardParallel {
-    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
-        ForwardParallel::new(vehicle, map)
-    }
-
-    fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
-    }
+    alike!(ForwardParallel);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;
-    }
-
-    fn advance(
-        &mut self,
-        h: f64,
-        reference: &dyn Fn(f64) -> (f64, f64, i32),
-        sp: &Setpoints,
-    ) -> ForwardStep {
-        self.step(h, reference, sp)
     }
 
     fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
@@ -421,7 +384,7 @@ impl ForwardPlant for ForwardParallel {
     /// bounds is unmet.
     fn totals(&self) -> Totals {
         let l = self.ledger();
-        let b = &self.bus.battery_ledger;
+        let bus = bus_totals(&self.bus);
         Totals {
             e_s: self.soe() * self.vehicle.battery.e_cap,
             m_fuel: l.m_fuel,
@@ -430,27 +393,18 @@ impl ForwardPlant for ForwardParallel {
             w_m: l.w_e,
             e_engine_loss: l.e_fuel - l.w_e,
             e_clutch_loss: l.e_clutch,
-            e_machine_loss: l.e_isg_loss + self.bus.e_dumped,
-            e_battery_loss: b.ohmic + b.polarisation + b.coulombic,
-            de_s: b.de_chem,
-            e_loads: self.bus.e_loads,
+            e_machine_loss: l.e_isg_loss + bus.e_machine_loss,
             e_inertia: self.car.stored_energy() - l.e_stored_0,
             e_aero: l.e_aero,
             e_roll: l.e_roll,
             e_slope: l.e_slope,
             e_brake: l.e_brake,
-            e_unmet: self.bus.e_bus_deficit,
-            e_unmet_load: self.bus.e_unmet_load,
             residual: self.relative_residual(),
             e_gear_loss: l.e_gear,
             e_shaft_loss: l.e_shaft,
             e_tire_loss: l.e_tire,
-            de_cap: b.de_cap,
+            ..bus
         }
-    }
-
-    fn visit(&mut self, f: &mut dyn FnMut(&mut f64)) {
-        self.visit_state(f);
     }
 }
 

@@ -217,6 +217,25 @@ fn iterate<const N: usize>(
     (x1, false)
 }
 
+/// Pieces a sub-step is split into at most where Newton does not converge.
+pub const MAX_PIECES: usize = 64;
+
+/// A sub-step taken whole, or where Newton does not converge (a stiff
+/// moment: a clutch that grips, a tire at standstill) in halves,
+/// quarters, … up to [`MAX_PIECES`] pieces: `integrate(pieces)` gives the
+/// end state, whether every solve converged, and the flows; the first that
+/// converges (or the last tried) is kept.
+pub fn in_pieces<S, F>(mut integrate: impl FnMut(usize) -> (S, bool, F)) -> (S, F) {
+    let mut pieces = 1;
+    loop {
+        let (x1, ok, f) = integrate(pieces);
+        if ok || pieces >= MAX_PIECES {
+            return (x1, f);
+        }
+        pieces *= 2;
+    }
+}
+
 /// One sub-step as [`Solver::step`] with a matrix formed afresh.
 pub fn step<const N: usize>(
     x0: &[f64; N],

@@ -95,8 +95,6 @@ pub const N: usize = idx::N + 4;
 /// the torques), which Newton's method solves for.
 const M: usize = idx::N + 1;
 
-/// Pieces a sub-step is split into at most when Newton does not converge.
-const MAX_PIECES: usize = 64;
 /// The speed loop's integral is held within `±INTEGRAL_MAX` \[rad\]
 /// (anti-windup, our choice as the series set's).
 const INTEGRAL_MAX: f64 = 20.0;
@@ -600,10 +598,8 @@ impl PowerSplitDynamic {
         let (tau_cmd, tau_1_cmd, fuel) = self.mg1_control(cmd, dt);
         let p_e1 = self.mg1.p_e_of_p_em(-tau_1_cmd * self.omega_s());
         let (tau_2_cmd, mut tau_br) = self.mg2_control(c.f_req, tau_1_cmd, cmd, bus, p_e1);
-        let d = &self.chassis.dt;
         if c.hold {
-            // The hold brake: 0.3 g of deceleration's torque, twice over.
-            tau_br = tau_br.max(2.0 * d.m * d.g * d.w_r * 0.3);
+            tau_br = tau_br.max(self.chassis.hold_torque());
         }
         let held = Held {
             tau_cmd,
@@ -616,14 +612,7 @@ impl PowerSplitDynamic {
             tau_br,
         };
         let x0 = self.x;
-        let mut pieces = 1;
-        let (x1, f) = loop {
-            let (x1, ok, f) = self.integrate(&x0, dt, pieces, &held);
-            if ok || pieces >= MAX_PIECES {
-                break (x1, f);
-            }
-            pieces *= 2;
-        };
+        let (x1, f) = midpoint::in_pieces(|pieces| self.integrate(&x0, dt, pieces, &held));
         let l = &mut self.ledger;
         l.m_fuel += f.fuel_rate;
         l.e_fuel += f.fuel_rate * H_F;

@@ -52,8 +52,6 @@ pub const TAU_M: usize = idx::N + 2;
 /// Number of states.
 pub const N: usize = idx::N + 3;
 
-/// Pieces a sub-step is split into at most when Newton does not converge.
-const MAX_PIECES: usize = 64;
 /// The speed loop's integral is held within `±INTEGRAL_MAX` \[rad\]
 /// (anti-windup, our choice: ±300 N·m of `K_I·∫e` at the defaults).
 const INTEGRAL_MAX: f64 = 20.0;
@@ -553,10 +551,8 @@ impl SeriesDynamic {
         let (tau_cmd, tau_gen, fuel) = self.genset_control(cmd, dt);
         let p_gen_e = generator_p_e(&self.generator, tau_gen * self.x[W_E]);
         let (tau_m_cmd, mut tau_br) = self.mg2_control(c.f_req, cmd, bus, p_gen_e);
-        let d = &self.chassis.dt;
         if c.hold {
-            // The hold brake: 0.3 g of deceleration's torque, twice over.
-            tau_br = tau_br.max(2.0 * d.m * d.g * d.w_r * 0.3);
+            tau_br = tau_br.max(self.chassis.hold_torque());
         }
         let held = Held {
             tau_cmd,
@@ -569,14 +565,7 @@ impl SeriesDynamic {
             tau_br,
         };
         let x0 = self.x;
-        let mut pieces = 1;
-        let (x1, f) = loop {
-            let (x1, ok, f) = self.integrate(&x0, dt, pieces, &held);
-            if ok || pieces >= MAX_PIECES {
-                break (x1, f);
-            }
-            pieces *= 2;
-        };
+        let (x1, f) = midpoint::in_pieces(|pieces| self.integrate(&x0, dt, pieces, &held));
         let l = &mut self.ledger;
         l.m_fuel += f.fuel_rate;
         l.e_fuel += f.fuel_rate * H_F;
