@@ -326,14 +326,9 @@ impl ConventionalDynamic {
                 alpha: h.alpha,
                 ..Loads::default()
             };
-            let c = self.chassis.forces(x, &l);
-            let (v, w_w) = (x[idx::V], x[idx::W_W]);
-            f.p_shaft = self.chassis.p.d_s * (w_t - w_w) * (w_t - w_w);
-            f.p_tire = c.f_x * c.slip;
-            f.p_roll = c.tau_roll_f * w_w + c.f_roll_r * v;
-            f.p_brake = c.tau_br_f * w_w + c.f_br_r * v;
-            f.p_aero = c.f_drag * v;
-            f.p_slope = c.f_climb * v;
+            let d = self.chassis.dissipation(x, &l);
+            (f.p_shaft, f.p_tire, f.p_roll) = (d.p_shaft, d.p_tire, d.p_roll);
+            (f.p_brake, f.p_aero, f.p_slope) = (d.p_brake, d.p_aero, d.p_slope);
         }
         f
     }
