@@ -131,7 +131,7 @@ impl<P: ForwardPlant> DynamicCore<P> {
         let cycle = self.cycle.get().map(|c| c.as_ref());
         let (v_ref, alpha, gear_ref) = reference(cycle, &inputs, t, t);
         let (v_end, _, _) = reference(cycle, &inputs, t, t + self.h_next);
-        let (p_d, w_d, gear) = p.driver_demand(self.h_next, v_end, alpha, gear_ref);
+        let (p_d, w_d, gear) = p.driver_demand(self.h_next, (v_ref, v_end), alpha, gear_ref);
         let m = p.measured();
         let speed = m.v;
         let loads = &p.vehicle().loads;

@@ -34,12 +34,13 @@ def mg1_setpoints(p, t):
 #: Parallel HEV (docs/dynamic.md): the baseline 2-6 % more, its extra
 #: losses also out of the battery; ECMS + PI 7-12 % more (the gearbox's
 #: losses, which (2.6) leaves out, and recovery only through a locked
-#: clutch). S/P-HEV: the baseline within 2 %; ECMS + PI 16-25 % more (the
-#: controller's decisions on the driver's demand), bounded so that a
-#: change shows.
+#: clutch). S/P-HEV: the baseline within 2 %; ECMS + PI 9-14 % more (the
+#: engine's starts, which the quasi-static plant makes for free and the
+#: controller's default charges nothing for), bounded so that a change
+#: shows.
 CLASSES = {
     "ParallelHev": ({"baseline": (0.0, 0.08), "ecms_pi": (0.03, 0.15)}, 0.03, isg_setpoints, "P_em1"),
-    "PowerSplitHev": ({"baseline": (-0.02, 0.02), "ecms_pi": (0.10, 0.30)}, 0.02, mg1_setpoints, "P_em2"),
+    "PowerSplitHev": ({"baseline": (-0.02, 0.02), "ecms_pi": (0.05, 0.20)}, 0.02, mg1_setpoints, "P_em2"),
 }
 
 

@@ -4,7 +4,8 @@
 //! last values and the wall time go to stderr.
 //!
 //! `fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC,…]
-//! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv] [--step H]
+//! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv]
+//! [--controller-param variable=value …] [--step H]
 //! [--threads N] [--timeout S]`: every controller on every plant (wired by
 //! the signal contract, docs/master.md) on every cycle and strategy; prints
 //! the comparison table.
@@ -74,6 +75,10 @@ enum Command {
         /// The setpoint CSV of the strategy `schedule`.
         #[arg(long)]
         schedule: Option<PathBuf>,
+        /// A controller parameter `variable=value` set in every cell (e.g.
+        /// `start_penalty=0.3`); repeat for more.
+        #[arg(long = "controller-param")]
+        controller_params: Vec<String>,
         #[command(flatten)]
         many: Many,
     },
@@ -179,8 +184,17 @@ fn main() -> ExitCode {
             cycles,
             strategies,
             schedule,
+            controller_params,
             many,
-        } => swap(&controllers, &plants, &cycles, &strategies, schedule, &many),
+        } => swap(
+            &controllers,
+            &plants,
+            &cycles,
+            &strategies,
+            schedule,
+            &controller_params,
+            &many,
+        ),
         Command::Sweep {
             ssp,
             params,
@@ -246,12 +260,24 @@ fn swap(
     cycles: &[String],
     strategies: &[String],
     schedule: Option<PathBuf>,
+    controller_params: &[String],
     many: &Many,
 ) -> ExitCode {
     let pool = match many.pool("swap") {
         Ok(p) => p,
         Err(e) => return usage_error(&e),
     };
+    let mut extra = Vec::new();
+    for x in controller_params {
+        match x.split_once('=') {
+            Some((n, v)) => extra.push((n.to_owned(), parse_value(v))),
+            None => {
+                return usage_error(&format!(
+                    "--controller-param `{x}`: expected variable=value"
+                ))
+            }
+        }
+    }
     let mut cases = Vec::new();
     for cy in cycles {
         let Some(&(name, kind, t)) = study::CYCLES.iter().find(|c| c.0.eq_ignore_ascii_case(cy))
@@ -277,6 +303,7 @@ fn swap(
                         cycle: (name.to_owned(), kind, t),
                         strategy: (sname.to_owned(), sval),
                         schedule_file: (sname == "schedule").then(|| schedule.clone()).flatten(),
+                        controller_params: extra.clone(),
                     });
                 }
             }

@@ -240,6 +240,9 @@ pub struct SwapCase {
     /// The setpoint CSV of `strategy = schedule` (e.g. `powernet dp
     /// --schedule-out`).
     pub schedule_file: Option<PathBuf>,
+    /// More of the controller's parameters (name, value), e.g. its
+    /// `start_penalty`.
+    pub controller_params: Vec<(String, Value)>,
 }
 
 /// The system of a swap case: the pair by the contract, absolute sources.
@@ -257,6 +260,7 @@ pub fn swap_system(c: &SwapCase) -> SystemDescription {
                     Value::String(abs(f).display().to_string()),
                 )
             }))
+            .chain(c.controller_params.iter().cloned())
             .collect(),
         c.cycle.2,
     )

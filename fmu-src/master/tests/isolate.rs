@@ -70,6 +70,7 @@ fn job(controller: PathBuf) -> Job {
         cycle: ("NEDC".into(), 1, 1180.0),
         strategy: ("ecms_pi".into(), 3),
         schedule_file: None,
+        controller_params: Vec::new(),
     };
     Job {
         system: study::swap_system(&case),

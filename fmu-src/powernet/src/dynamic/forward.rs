@@ -180,12 +180,19 @@ pub trait ForwardPlant: Clone + Send + Sized + 'static {
         sp: &Setpoints,
     ) -> ForwardStep;
 
-    /// The driver's demand for the coming step of `h` \[s\] to the
-    /// reference `v_ref_end` \[m/s\] on slope `alpha` \[rad\]: `(P_d, ω_d,
+    /// The driver's demand for the coming step of `h` \[s\] with the
+    /// reference `v_ref = (v_ref(t), v_ref(t + h))` \[m/s\] on slope
+    /// `alpha` \[rad\]: `(P_d, ω_d,
     /// gear)` \[W, rad/s, -\]; `gear_ref` ≥ 0 is the cycle's gear, −1 lets
     /// the driver's rule choose (a plant of one ratio gives 1 while
     /// moving).
-    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32);
+    fn driver_demand(
+        &self,
+        h: f64,
+        v_ref: (f64, f64),
+        alpha: f64,
+        gear_ref: i32,
+    ) -> (f64, f64, i32);
 
     /// Whether the engine runs on fuel.
     fn engine_running(&self) -> bool;
@@ -207,8 +214,14 @@ impl ForwardPlant for ForwardConventional {
         self.flexible_loads = on;
     }
 
-    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        self.demand(h, v_ref_end, alpha, gear_ref)
+    fn driver_demand(
+        &self,
+        h: f64,
+        v_ref: (f64, f64),
+        alpha: f64,
+        gear_ref: i32,
+    ) -> (f64, f64, i32) {
+        self.demand(h, v_ref, alpha, gear_ref)
     }
 
     fn engine_running(&self) -> bool {
@@ -257,12 +270,18 @@ impl ForwardPlant for ForwardSeries {
         self.bus.flexible_loads = on;
     }
 
-    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        let (p_d, w_d) = self.demand(h, v_ref_end, alpha);
+    fn driver_demand(
+        &self,
+        h: f64,
+        v_ref: (f64, f64),
+        alpha: f64,
+        gear_ref: i32,
+    ) -> (f64, f64, i32) {
+        let (p_d, w_d) = self.demand(h, v_ref, alpha);
         (
             p_d,
             w_d,
-            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref_end),
+            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref.1),
         )
     }
 
@@ -312,12 +331,18 @@ impl ForwardPlant for ForwardPowerSplit {
         self.bus.flexible_loads = on;
     }
 
-    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        let (p_d, w_d) = self.demand(h, v_ref_end, alpha);
+    fn driver_demand(
+        &self,
+        h: f64,
+        v_ref: (f64, f64),
+        alpha: f64,
+        gear_ref: i32,
+    ) -> (f64, f64, i32) {
+        let (p_d, w_d) = self.demand(h, v_ref, alpha);
         (
             p_d,
             w_d,
-            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref_end),
+            one_ratio_gear(gear_ref, self.car.x[idx::V], v_ref.1),
         )
     }
 
@@ -367,8 +392,14 @@ impl ForwardPlant for ForwardParallel {
         self.bus.flexible_loads = on;
     }
 
-    fn driver_demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        self.demand(h, v_ref_end, alpha, gear_ref)
+    fn driver_demand(
+        &self,
+        h: f64,
+        v_ref: (f64, f64),
+        alpha: f64,
+        gear_ref: i32,
+    ) -> (f64, f64, i32) {
+        self.demand(h, v_ref, alpha, gear_ref)
     }
 
     fn engine_running(&self) -> bool {

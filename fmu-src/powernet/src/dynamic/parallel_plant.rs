@@ -207,8 +207,8 @@ impl ForwardParallel {
 
     /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d,
     /// gear)` \[W, rad/s, -\], as [`super::plant::ForwardConventional::demand`].
-    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        gear_demand(&self.car, h, v_ref_end, alpha, gear_ref)
+    pub fn demand(&self, h: f64, v_ref: (f64, f64), alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        gear_demand(&self.car, h, v_ref, alpha, gear_ref)
     }
 
     /// Visits every state of the plant in one order: what an FMU state

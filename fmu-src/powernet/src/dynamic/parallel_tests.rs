@@ -34,7 +34,7 @@ fn rule(p: &ForwardParallel, c: &Cycle, h: f64, charging: &mut bool, p_charge: f
     } else {
         -1
     };
-    let (p_d, _, _) = p.demand(h, s.v, s.alpha, g);
+    let (p_d, _, _) = p.demand(h, (c.sample(t).v, s.v), s.alpha, g);
     let soe = p.soe();
     *charging = if *charging { soe < 0.78 } else { soe < 0.72 };
     let engine_on = p_d > 0.0;

@@ -11,10 +11,11 @@
 //!   the regulator then holds `P_e` over the step while `P_g(P_e, ω_e)`
 //!   follows the speed.
 //! * The measurements at `t` for the coming step `[t, t + h]` are the
-//!   driver's: `P_d` is the power of (2.6) that brings the car from its
-//!   speed now to the reference at `t + h` (`F_d` at the mean speed and the
-//!   acceleration that closes the gap, times the mean speed), `w_d` the
-//!   engine speed at that mean speed in the gear ([`ForwardConventional::demand`]).
+//!   driver's: `P_d` is the power of (2.6) for the reference's own
+//!   acceleration over the step plus the speed gap closed over
+//!   [`T_GAP`] (`F_d` at the mean of the speed now and the reference at
+//!   `t + h`, times that mean speed; [`step_demand`]), `w_d` the engine
+//!   speed at that mean speed in the gear ([`ForwardConventional::demand`]).
 //! * The battery takes the step's mean `P_b = P_e − P_L` in one exact step.
 
 use super::battery::vrla::Vrla;
@@ -65,29 +66,43 @@ pub struct ForwardStep {
     pub p_unmet: f64,
 }
 
-/// The driver's demand for a coming step of `h` \[s\] from speed `v` to
-/// the reference `v_ref_end` at its end \[m/s\] on slope `alpha` \[rad\]:
-/// `(P_d, v̄)`, the power of (2.6) at the mean speed `v̄ = (v + v_ref_end)/2`
-/// and the acceleration that closes the gap, times `v̄` \[W, m/s\].
-pub fn step_demand(dt: &DriveTrain, v: f64, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+/// Time over which the driver's demand closes a speed gap \[s\]: the
+/// demand asks for the reference's own acceleration over the step plus
+/// `(v_ref − v)/T_GAP` (our choice; the driver's PI closes the gap on the
+/// wheels, the demand only tells the energy management what is coming).
+pub const T_GAP: f64 = 5.0;
+
+/// The driver's demand for a coming step of `h` \[s\] from speed `v` with
+/// the reference at `v_ref` now and `v_ref_end` at the step's end \[m/s\]
+/// on slope `alpha` \[rad\]: `(P_d, v̄)`, the power of (2.6) at the mean
+/// speed `v̄ = (v + v_ref_end)/2` for the reference's acceleration plus the
+/// gap's `(v_ref − v)/max(T_GAP, h)`, times `v̄` \[W, m/s\].
+pub fn step_demand(
+    dt: &DriveTrain,
+    v: f64,
+    h: f64,
+    (v_ref, v_ref_end): (f64, f64),
+    alpha: f64,
+) -> (f64, f64) {
     let h = h.max(1e-6);
     let v_mean = 0.5 * (v + v_ref_end.max(0.0));
-    let a = (v_ref_end - v) / h;
+    let a = (v_ref_end - v_ref) / h + (v_ref - v) / h.max(T_GAP);
     (v_mean * dt.force(v_mean, a, alpha), v_mean)
 }
 
-/// The driver's demand of `car` for the coming step of `h` \[s\] to the
-/// reference `v_ref_end` \[m/s\] on slope `alpha` \[rad\]: `(P_d, ω_d,
-/// gear)` \[W, rad/s, -\] ([`ForwardConventional::demand`]).
+/// The driver's demand of `car` for the coming step of `h` \[s\] with the
+/// reference `v_ref = (v_ref(t), v_ref(t + h))` \[m/s\] on slope `alpha`
+/// \[rad\]: `(P_d, ω_d, gear)` \[W, rad/s, -\]
+/// ([`ForwardConventional::demand`]).
 pub fn gear_demand(
     car: &ConventionalDynamic,
     h: f64,
-    v_ref_end: f64,
+    v_ref: (f64, f64),
     alpha: f64,
     gear_ref: i32,
 ) -> (f64, f64, i32) {
     let dt = &car.chassis.dt;
-    let (p_d, v_mean) = step_demand(dt, car.x[idx::V], h, v_ref_end, alpha);
+    let (p_d, v_mean) = step_demand(dt, car.x[idx::V], h, v_ref, alpha);
     let gear = if gear_ref >= 0 {
         gear_ref
     } else {
@@ -287,8 +302,8 @@ impl ForwardConventional {
     /// cycle's `gear_ref` where it gives one (≥ 0); else the one the driver
     /// is in or shifting to, or at a standstill the shift rule's at the
     /// step's mean speed and demand.
-    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
-        gear_demand(&self.car, h, v_ref_end, alpha, gear_ref)
+    pub fn demand(&self, h: f64, v_ref: (f64, f64), alpha: f64, gear_ref: i32) -> (f64, f64, i32) {
+        gear_demand(&self.car, h, v_ref, alpha, gear_ref)
     }
 
     /// Visits every state of the plant in one order: what an FMU state

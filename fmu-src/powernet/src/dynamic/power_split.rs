@@ -483,7 +483,7 @@ impl PowerSplitDynamic {
         );
         let (lo, hi) = self.tau_1_range(self.omega_s());
         let drag = self.map.tau_drag(w_e);
-        let (tau_cmd, target, fuel) = if cmd.engine_on {
+        let (target, firing) = if cmd.engine_on {
             if self.set_held {
                 self.set_held = false;
                 (self.omega_ref, self.integral) = (0.0, 0.0);
@@ -491,27 +491,39 @@ impl PowerSplitDynamic {
             if !self.fired && w_e >= self.p.k_fire * idle {
                 self.fired = true;
             }
-            if self.fired {
-                // Within the map and what MG1 can react (τ_1 = −τ_e/(Z+1) ≥ lo).
-                let top = self.map.tau_max(w_e).min(-(z + 1.0) * lo);
-                let tau = cmd.tau_op.min(top).max(drag);
-                (tau, cmd.omega_op, tau > drag + SMALL)
-            } else {
-                (drag, cmd.omega_op, false)
-            }
+            (cmd.omega_op, self.fired)
         } else {
             self.fired = false;
             if self.set_held {
                 return (0.0, 0.0, false);
             }
-            (drag, 0.0, false)
+            // The engine coasts down on its friction at least as fast as
+            // the reference: the reference follows it down.
+            self.omega_ref = self.omega_ref.min(w_e.max(0.0));
+            self.integral = self.integral.min(0.0);
+            (0.0, false)
         };
         let step = (target - self.omega_ref).clamp(-self.p.alpha_ref * dt, self.p.alpha_ref * dt);
         self.omega_ref += step;
         let e = self.omega_ref - w_e;
         self.integral = (self.integral + e * dt).clamp(-INTEGRAL_MAX, INTEGRAL_MAX);
         let q_want = m11 * step / dt + k_p * e + k_i * self.integral;
-        let tau_1 = (q_want - self.x[TAU_E]) / (z + 1.0);
+        let (tau_cmd, fuel) = if firing {
+            // Within the map and what MG1 can react (τ_1 = −τ_e/(Z+1) ≥
+            // lo), less what the loop wants to slow the engine by: at
+            // MG1's limit the engine's torque gives way, or an engine
+            // above its reference would stay there.
+            let top = self.map.tau_max(w_e).min(q_want.min(0.0) - (z + 1.0) * lo);
+            let tau = cmd.tau_op.min(top).max(drag);
+            (tau, tau > drag + SMALL)
+        } else {
+            (drag, false)
+        };
+        let mut tau_1 = (q_want - self.x[TAU_E]) / (z + 1.0);
+        if !cmd.engine_on {
+            // Stopping, MG1 only slows the carrier (never holds it up).
+            tau_1 = tau_1.min(0.0);
+        }
         (tau_cmd, tau_1.clamp(lo, hi), fuel)
     }
 

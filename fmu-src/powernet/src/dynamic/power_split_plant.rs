@@ -163,8 +163,8 @@ impl ForwardPowerSplit {
         // quasi-static plant's `P_r − P_em2 = P_pt`).
         cmd.p_regen = f64::INFINITY;
         let p_em1 = within(sp.p_em1, mg1.p_em_min, mg1.p_em_max);
-        let (_, alpha, _) = reference(car.t);
-        let (p_d, omega_r) = self.demand(h, reference(car.t + h).0, alpha);
+        let (v_ref, alpha, _) = reference(car.t);
+        let (p_d, omega_r) = self.demand(h, (v_ref, reference(car.t + h).0), alpha);
         let map = &car.map;
         (cmd.tau_op, cmd.omega_op) = if omega_r > SMALL {
             let p_pt = if p_d < 0.0 {
@@ -247,9 +247,9 @@ impl ForwardPowerSplit {
 
     /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d)`
     /// \[W, rad/s\], `ω_d` the ring speed at the mean speed.
-    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+    pub fn demand(&self, h: f64, v_ref: (f64, f64), alpha: f64) -> (f64, f64) {
         let dt = &self.vehicle.drivetrain;
-        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
+        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref, alpha);
         (p_d, dt.omega(v_mean, dt.gear_ratio(1).unwrap_or(1.0)))
     }
 

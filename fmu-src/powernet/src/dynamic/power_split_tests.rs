@@ -65,7 +65,7 @@ fn run(
     for _ in 0..n {
         let t = p.car.t;
         let (v_end, alpha, _) = reference(t + h);
-        let (p_d, w_d) = p.demand(h, v_end, alpha);
+        let (p_d, w_d) = p.demand(h, (reference(t).0, v_end), alpha);
         let m = Measurement {
             t,
             v: p.car.x[idx::V],
@@ -309,7 +309,7 @@ fn power_split_setpoints_beyond_the_limits_are_clamped_and_counted() {
     let mut p = ForwardPowerSplit::new(v, map).unwrap();
     let reference = |t: f64| ((t - 1.0).max(0.0), 0.0, 1);
     // The measurement at rest towards 1 m/s in 1 s: the ring's speed at 0.5 m/s.
-    let (p_d, w_d) = p.demand(1.0, 1.0, 0.0);
+    let (p_d, w_d) = p.demand(1.0, (0.0, 1.0), 0.0);
     let d = &p.vehicle.drivetrain;
     assert!(p_d > 0.0 && (w_d - d.f_r / d.w_r * 0.5).abs() < 1e-12);
     let cases = [

@@ -224,9 +224,9 @@ impl ForwardSeries {
 
     /// The driver's demand for the coming step `[t, t + h]`: `(P_d, ω_d)`
     /// \[W, rad/s\], `ω_d` MG2's speed at the mean speed.
-    pub fn demand(&self, h: f64, v_ref_end: f64, alpha: f64) -> (f64, f64) {
+    pub fn demand(&self, h: f64, v_ref: (f64, f64), alpha: f64) -> (f64, f64) {
         let dt = &self.vehicle.drivetrain;
-        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref_end, alpha);
+        let (p_d, v_mean) = step_demand(dt, self.car.x[idx::V], h, v_ref, alpha);
         (p_d, dt.omega(v_mean, dt.gear_ratio(1).unwrap_or(1.0)))
     }
 

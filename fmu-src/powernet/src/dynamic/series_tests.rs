@@ -322,7 +322,7 @@ fn setpoints_beyond_the_limits_are_clamped_and_counted() {
     let mut p = ForwardSeries::new(v, map).unwrap();
     let reference = |_t: f64| (0.0, 0.0, 1);
     // The measurement at rest towards 1 m/s in 1 s: MG2's speed at 0.5 m/s.
-    let (p_d, w_d) = p.demand(1.0, 1.0, 0.0);
+    let (p_d, w_d) = p.demand(1.0, (0.0, 1.0), 0.0);
     let d = &p.vehicle.drivetrain;
     assert!(p_d > 0.0 && (w_d - d.f_r / d.w_r * 0.5).abs() < 1e-12);
     let cases = [
