@@ -213,7 +213,7 @@ fn the_swap_matrix_runs_pairs_by_the_contract() {
         cycle: ("NEDC".into(), 1, 1180.0),
         strategy: (strategy.0.into(), strategy.1),
         schedule_file: None,
-        controller_params: Vec::new(),
+        parameters: Vec::new(),
     };
     let cases = [case(("baseline", 1)), case(("ecms_pi", 3))];
     let out = study::parallel(&cases, 2, "test", &|c| {

@@ -5,7 +5,7 @@
 //!
 //! `fmu-master swap --controllers A.fmu,… --plants X.fmu,… [--cycles NEDC,WLTC,…]
 //! [--strategies baseline,ecms,ecms_pi,schedule] [--schedule FILE.csv]
-//! [--controller-param variable=value …] [--step H]
+//! [--set plant.v=x|controller.v=x …] [--step H]
 //! [--threads N] [--timeout S]`: every controller on every plant (wired by
 //! the signal contract, docs/master.md) on every cycle and strategy; prints
 //! the comparison table.
@@ -75,10 +75,11 @@ enum Command {
         /// The setpoint CSV of the strategy `schedule`.
         #[arg(long)]
         schedule: Option<PathBuf>,
-        /// A controller parameter `variable=value` set in every cell (e.g.
-        /// `start_penalty=0.3`); repeat for more.
-        #[arg(long = "controller-param")]
-        controller_params: Vec<String>,
+        /// A parameter `plant.variable=value` or `controller.variable=value`
+        /// set in every cell (e.g. `controller.start_penalty=0.3`); repeat
+        /// for more.
+        #[arg(long = "set")]
+        parameters: Vec<String>,
         #[command(flatten)]
         many: Many,
     },
@@ -184,7 +185,7 @@ fn main() -> ExitCode {
             cycles,
             strategies,
             schedule,
-            controller_params,
+            parameters,
             many,
         } => swap(
             &controllers,
@@ -192,7 +193,7 @@ fn main() -> ExitCode {
             &cycles,
             &strategies,
             schedule,
-            &controller_params,
+            &parameters,
             &many,
         ),
         Command::Sweep {
@@ -260,7 +261,7 @@ fn swap(
     cycles: &[String],
     strategies: &[String],
     schedule: Option<PathBuf>,
-    controller_params: &[String],
+    parameters: &[String],
     many: &Many,
 ) -> ExitCode {
     let pool = match many.pool("swap") {
@@ -268,14 +269,42 @@ fn swap(
         Err(e) => return usage_error(&e),
     };
     let mut extra = Vec::new();
-    for x in controller_params {
+    for x in parameters {
         match x.split_once('=') {
-            Some((n, v)) => extra.push((n.to_owned(), parse_value(v))),
-            None => {
+            Some((n, v)) if n.starts_with("plant.") || n.starts_with("controller.") => {
+                extra.push((n.to_owned(), parse_value(v)))
+            }
+            _ => {
                 return usage_error(&format!(
-                    "--controller-param `{x}`: expected variable=value"
+                    "--set `{x}`: expected plant.variable=value or controller.variable=value"
                 ))
             }
+        }
+    }
+    for (n, _) in &extra {
+        let (component, variable) = n.split_once('.').unwrap_or_default();
+        let group = if component == "plant" {
+            plants
+        } else {
+            controllers
+        };
+        let mut lacking = Vec::new();
+        for f in group {
+            match fmu_master::fmu::Fmu::open(f) {
+                Ok(fmu) if fmu.variable(variable).is_none() => {
+                    lacking.push(f.display().to_string())
+                }
+                Ok(_) => {}
+                Err(e) => return usage_error(&format!("{}: {e}", f.display())),
+            }
+        }
+        if lacking.len() == group.len() {
+            return usage_error(&format!(
+                "--set `{n}`: no {component} has the variable `{variable}`"
+            ));
+        }
+        for f in lacking {
+            eprintln!("swap: {f} has no variable `{variable}`: --set `{n}` is not set there");
         }
     }
     let mut cases = Vec::new();
@@ -303,7 +332,7 @@ fn swap(
                         cycle: (name.to_owned(), kind, t),
                         strategy: (sname.to_owned(), sval),
                         schedule_file: (sname == "schedule").then(|| schedule.clone()).flatten(),
-                        controller_params: extra.clone(),
+                        parameters: extra.clone(),
                     });
                 }
             }

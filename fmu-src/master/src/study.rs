@@ -240,9 +240,19 @@ pub struct SwapCase {
     /// The setpoint CSV of `strategy = schedule` (e.g. `powernet dp
     /// --schedule-out`).
     pub schedule_file: Option<PathBuf>,
-    /// More of the controller's parameters (name, value), e.g. its
-    /// `start_penalty`.
-    pub controller_params: Vec<(String, Value)>,
+    /// More parameters, `(component.variable, value)` with the component
+    /// `plant` or `controller`, e.g. `controller.start_penalty`.
+    pub parameters: Vec<(String, Value)>,
+}
+
+impl SwapCase {
+    /// The case's parameters of `component`, without the prefix.
+    fn of<'a>(&'a self, component: &'a str) -> impl Iterator<Item = (String, Value)> + 'a {
+        self.parameters.iter().filter_map(move |(n, v)| {
+            let (c, name) = n.split_once('.')?;
+            (c == component).then(|| (name.to_owned(), v.clone()))
+        })
+    }
 }
 
 /// The system of a swap case: the pair by the contract, absolute sources.
@@ -252,7 +262,9 @@ pub fn swap_system(c: &SwapCase) -> SystemDescription {
         "swap",
         &abs(&c.plant).display().to_string(),
         &abs(&c.controller).display().to_string(),
-        vec![("cycle".into(), Value::Integer(c.cycle.1))],
+        std::iter::once(("cycle".into(), Value::Integer(c.cycle.1)))
+            .chain(c.of("plant"))
+            .collect(),
         std::iter::once(("strategy".into(), Value::Integer(c.strategy.1)))
             .chain(c.schedule_file.iter().map(|f| {
                 (
@@ -260,7 +272,7 @@ pub fn swap_system(c: &SwapCase) -> SystemDescription {
                     Value::String(abs(f).display().to_string()),
                 )
             }))
-            .chain(c.controller_params.iter().cloned())
+            .chain(c.of("controller"))
             .collect(),
         c.cycle.2,
     )

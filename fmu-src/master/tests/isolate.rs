@@ -70,7 +70,7 @@ fn job(controller: PathBuf) -> Job {
         cycle: ("NEDC".into(), 1, 1180.0),
         strategy: ("ecms_pi".into(), 3),
         schedule_file: None,
-        controller_params: Vec::new(),
+        parameters: Vec::new(),
     };
     Job {
         system: study::swap_system(&case),
@@ -190,6 +190,26 @@ fn the_command_line_helps_and_names_a_bad_flag() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("Mars"));
+    // A parameter set in every cell: a component's name, and a variable
+    // some FMU of the group has.
+    let fmus = fmu_dir();
+    let swap_set = |set: &str| {
+        Command::new(exe)
+            .args(["swap", "--controllers"])
+            .arg(fmus.join("SeriesHevEm.fmu"))
+            .arg("--plants")
+            .arg(fmus.join("SeriesHevPlant.fmu"))
+            .args(["--strategies", "baseline", "--set", set])
+            .output()
+            .unwrap()
+    };
+    for bad in ["start_penalty=0.3", "controller.no_such_thing=1"] {
+        let o = swap_set(bad);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(bad.split('=').next().unwrap()));
+    }
+    let o = swap_set("controller.start_penalty=0.3");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = Command::new(exe).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
