@@ -7,21 +7,23 @@ step", has the measured numbers).
 
 * Fixed setpoints (the controller's strategy ``schedule`` replaying a
   setpoint CSV that starts and stops the HEVs' engines at fixed times, so
-  that every step length gets the same setpoints): the plant itself must
-  converge. The conventional, series and parallel plants do (fuel within
-  2e-4 of the 0.01 s run at every step, the series and parallel plants
-  to the last digit); the series/parallel plant does not, because it
-  places the engine's operating point on the step's demand ``P_d``
-  (below): an expected failure until that is mended.
+  that every step length gets the same setpoints): the plant itself
+  converges. The conventional, series and parallel plants to 2e-4 of the
+  0.01 s run's fuel at every step (the series and parallel plants to the
+  last digit); the series/parallel plant to first order in the step
+  (1.9 % at 1 s, 0.13 % at 0.1 s): it places the engine's operating point
+  on the step's demand at the step's start, the quasi-static plant's
+  rule, so a shorter step follows the demand more closely.
 * The closed loop (``baseline`` and ``ecms_pi``): the speed stays inside
-  the regulation's band and the ledger closes at every step, but fuel and
-  end SOE do not converge, for every class: the controllers decide on the
-  driver's demand ``P_d``, which closes the speed gap over the coming step
-  (``dynamic::plant::step_demand``: ``a = (v_ref(t + h) − v)/h``) and so
-  swings like 1/h (|P_d| up to 14 kW at 1 s, 340-530 kW at 0.01 s on
-  this piece) while the speed error itself converges. Expected failures,
-  strict, so that a demand that converges turns them into failures to be
-  unmarked.
+  the regulation's band and the ledger closes at every step, and the
+  controller deciding every 0.1 s burns within 1 % of what it burns
+  deciding every 0.01 s, ending within 0.005 of its SOE. The S/P-HEV's
+  ECMS + PI does so with a start charge (``start_penalty = 0.3`` g,
+  docs/dynamic.md); without one it starts the engine on every small cost
+  difference, more often the more often it decides (17, 84 and 215
+  starts at 1, 0.1 and 0.01 s on this piece): a strict expected failure.
+* The driver's demand ``P_d`` (the reference's acceleration, a speed gap
+  closed over ``T_GAP``) stays bounded as the step shrinks.
 
 Run as a script (``.venv/bin/python tests/python/test_dynamic_convergence.py``)
 it prints the table of docs/dynamic.md.
@@ -48,7 +50,9 @@ STEPS = (1.0, 0.5, 0.1, 0.01)
 T_STOP = 195.0
 CLASSES = ("Conventional", "SeriesHev", "ParallelHev", "PowerSplitHev")
 #: The controllers' StrategyKind values.
-STRATEGY = {"baseline": 1, "ecms_pi": 3, "schedule": 4}
+#: The controller's strategy, and more of its parameters, per case.
+STRATEGY = {"baseline": (1, {}), "ecms_pi": (3, {}), "ecms_pi_start": (3, {"start_penalty": 0.3}),
+            "schedule": (4, {})}
 RECORD = ("plant.m_fuel", "plant.SOE", "plant.ledger.residual", "plant.v", "plant.v_ref", "plant.P_d",
           "plant.clamp_count", "controller.bad_input_count")
 
@@ -74,30 +78,24 @@ STOPS = (23.0, 85.0, 155.0, 176.0)
 
 # The plant alone (measured: the conventional plant's fuel 2e-4 off the
 # 0.01 s run's at 1 s, 5e-5 at 0.1 s, its end SOE 2e-5; the series and
-# parallel plants' the same to the last digit): the fuel within 1e-3 and
-# the end SOE within 1e-4 at every step, the gap at 0.1 s at most half
-# the one at 1 s.
-PLANT_FUEL_TOL = 1e-3
-PLANT_SOE_TOL = 1e-4
-# The closed loop, once the demand converges: the controller's decisions
-# on a 0.1 s grid within 1 % of the 0.01 s run's fuel and 0.005 of its
-# SOE (the closed loop's gaps today: 0.6-36 %, table in the docs).
+# parallel plants' the same to the last digit; the S/P-HEV's 1.9 % and
+# 0.8 % of SOE at 1 s, 0.13 % at 0.1 s): the fuel and end SOE within
+# these at every step, the gap at 0.1 s at most half the one at 1 s.
+PLANT_FUEL_TOL = {"PowerSplitHev": 0.03}
+PLANT_SOE_TOL = {"PowerSplitHev": 0.012}
+PLANT_DEFAULT_TOL = (1e-3, 1e-4)
+# The closed loop: the controller's decisions on a 0.1 s grid within 1 %
+# of the 0.01 s run's fuel and 0.005 of its SOE (measured: 0.0-0.6 %,
+# table in the docs). Its on/off decisions are discrete, so the gaps need
+# not shrink step by step.
 LOOP_FUEL_TOL = 0.01
 LOOP_SOE_TOL = 0.005
 
-PLANT_DEMAND = (
-    "ForwardPowerSplit::command (power_split_plant.rs) places the engine's operating point on "
-    "self.demand(h, ...), the driver's P_d of step_demand, which grows like (v_ref(t+h) - v)/h: under "
-    "the fixed setpoints 72.92 g at 1 s, 72.90 g at 0.1 s, 62.81 g at 0.01 s, the operating point "
-    "clamped in 42 of 19 500 steps at 1 s, 8512 of 19 500 at 0.01 s")
-CONTROLLER_DEMAND = (
-    "the controller decides on the driver's demand P_d (step_demand: a = (v_ref(t+h) - v)/h), which "
-    "swings like 1/h (|P_d| up to 13-14 kW at 1 s, 338-527 kW at 0.01 s), so its decisions change "
-    "with the step")
-DEMAND = (
-    "step_demand (dynamic/plant.rs) closes the speed gap over the coming step, a = (v_ref(t+h) - v)/h: "
-    "|P_d| up to 13-14 kW at 1 s, 36-42 kW at 0.1 s, 338-350 kW at 0.01 s under the fixed setpoints, "
-    "while the speed error converges")
+NO_START_CHARGE = (
+    "ECMS + PI with no start charge starts the S/P-HEV's engine on every small cost difference, the "
+    "more often the more often it decides (17, 84, 215 starts at 1, 0.1, 0.01 s on this piece), and a "
+    "start on the forward plant takes MG1 a few tenths of a second: 43.46 g at 1 s, 42.70 g at 0.1 s, "
+    "40.24 g at 0.01 s")
 
 
 class Run(NamedTuple):
@@ -132,7 +130,9 @@ def system(fmu_dir: Path, vehicle: str, strategy: str, folder: Path) -> Path:
     ``schedule`` its CSV), written to `folder`."""
     src = Path(fmu_dir) / f"{vehicle}Dynamic.ssp"
     assert src.is_file(), f"{src} does not exist: build the FMUs with `cargo fmu`"
-    par = f'<ssv:Parameter name="strategy"><ssv:Integer value="{STRATEGY[strategy]}"/></ssv:Parameter>'
+    kind, extra = STRATEGY[strategy]
+    par = f'<ssv:Parameter name="strategy"><ssv:Integer value="{kind}"/></ssv:Parameter>'
+    par += "".join(f'<ssv:Parameter name="{n}"><ssv:Real value="{v}"/></ssv:Parameter>' for n, v in extra.items())
     if strategy == "schedule":
         csv = folder / f"{vehicle}.csv"
         csv.write_text(schedule_csv(vehicle))
@@ -210,20 +210,16 @@ def in_band_and_ledger_closed(r: dict[float, Run]) -> None:
         assert x.residual < 1e-6, (h, x)
 
 
-def xfail(vehicle: str, reason: str):
-    """`vehicle` as a parameter of a test expected to fail on an assertion
-    for `reason` (strict: a pass fails, to be unmarked)."""
-    return pytest.param(vehicle, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=reason))
-
-
-@pytest.mark.parametrize("vehicle", [*CLASSES[:3], xfail("PowerSplitHev", PLANT_DEMAND)])
+@pytest.mark.parametrize("vehicle", CLASSES)
 def test_the_plant_converges_under_fixed_setpoints(runs, vehicle):
     r = runs(vehicle, "schedule")
     in_band_and_ledger_closed(r)
     ref = r[STEPS[-1]]
     fuel, soe = gaps(r, "fuel"), gaps(r, "soe")
-    assert all(fuel[h] <= PLANT_FUEL_TOL * ref.fuel for h in fuel), (fuel, ref)
-    assert all(soe[h] <= PLANT_SOE_TOL for h in soe), (soe, ref)
+    fuel_tol = PLANT_FUEL_TOL.get(vehicle, PLANT_DEFAULT_TOL[0])
+    soe_tol = PLANT_SOE_TOL.get(vehicle, PLANT_DEFAULT_TOL[1])
+    assert all(fuel[h] <= fuel_tol * ref.fuel for h in fuel), (fuel, ref)
+    assert all(soe[h] <= soe_tol for h in soe), (soe, ref)
     assert fuel[0.1] <= 0.5 * fuel[1.0] + 1e-9 * ref.fuel, fuel
     # The engine ran: the schedule reached the plant.
     assert ref.fuel > 20.0, ref
@@ -237,21 +233,27 @@ def test_the_closed_loop_holds_the_band_and_closes_the_ledger_at_every_step(runs
     assert all(x.bad_inputs == 0 for x in r.values()), r
 
 
-@pytest.mark.parametrize("strategy", ["baseline", "ecms_pi"])
-@pytest.mark.parametrize("vehicle", [xfail(v, CONTROLLER_DEMAND) for v in CLASSES])
+LOOPS = [(v, s) for v in CLASSES[:3] for s in ("baseline", "ecms_pi")] + [
+    ("PowerSplitHev", "baseline"), ("PowerSplitHev", "ecms_pi_start"),
+    pytest.param("PowerSplitHev", "ecms_pi",
+                 marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=NO_START_CHARGE))]
+
+
+@pytest.mark.parametrize(("vehicle", "strategy"), LOOPS)
 def test_the_closed_loop_converges(runs, vehicle, strategy):
     r = runs(vehicle, strategy)
+    in_band_and_ledger_closed(r)
     ref = r[STEPS[-1]]
     fuel, soe = gaps(r, "fuel"), gaps(r, "soe")
     assert fuel[0.1] <= LOOP_FUEL_TOL * ref.fuel, (fuel, ref)
-    assert fuel[0.1] <= 0.5 * fuel[1.0] + 1e-9 * ref.fuel, fuel
     assert soe[0.1] <= LOOP_SOE_TOL, (soe, ref)
 
 
-@pytest.mark.parametrize("vehicle", [xfail(v, DEMAND) for v in CLASSES])
+@pytest.mark.parametrize("vehicle", CLASSES)
 def test_the_demand_stays_bounded_as_the_step_shrinks(runs, vehicle):
     """The driver's demand under the fixed setpoints: the largest |P_d| at
-    0.01 s within twice the one at 1 s (today 24-27 times it)."""
+    0.01 s within twice the one at 1 s (measured: the same to 1 kW; with a
+    demand closing the speed gap within the step it was 24-27 times it)."""
     r = runs(vehicle, "schedule")
     assert r[0.01].p_d_max <= 2.0 * r[1.0].p_d_max, (r[0.01].p_d_max, r[1.0].p_d_max)
 
@@ -264,7 +266,7 @@ def table(fmu_dir: Path = FMU_DIR) -> None:
           + " | end SOE, 1 s / 0.01 s | max abs P_d, 1 s / 0.01 s | band | residual |")
     print("|---|---|" + "---|" * (len(STEPS) + 4))
     for vehicle in CLASSES:
-        for strategy in ["schedule", "baseline", "ecms_pi"]:
+        for strategy in ["schedule", "baseline", "ecms_pi"] + ["ecms_pi_start"] * (vehicle == "PowerSplitHev"):
             r = runs_of(fmu_dir, vehicle, strategy, folder)
             a, b = r[STEPS[0]], r[STEPS[-1]]
             band = max(x.beyond_band for x in r.values())

@@ -24,10 +24,9 @@ import math
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
-
 from powernet_fmu import VEHICLES, quiet_callbacks, run_system
 from test_dynamic_plant import beyond_band
+from test_parameter_space import defaults, draw
 
 #: Cases per class (seeded).
 RUNS = 5
@@ -52,21 +51,8 @@ ENVELOPE = [
 ]
 
 
-def defaults(path):
-    md = read_model_description(str(path))
-    return {v.name: float(v.start) for v in md.modelVariables
-            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
-
-
 def random_case(rng, cls, fmu_dir):
-    d = defaults(fmu_dir / f"{cls}DynamicPlant.fmu")
-    p = {}
-    for name, kind, lo, hi in ENVELOPE:
-        if name in d:
-            x = rng.uniform(lo, hi)
-            p[name] = x * d[name] if kind == "scale" else x
-    p["P_L_min"] = min(d["P_L_min"], p["P_L_base"])
-    p["P_L_max"] = max(d["P_L_max"], p["P_L_base"])
+    p = draw(rng, ENVELOPE, defaults(fmu_dir / f"{cls}DynamicPlant.fmu"))
     soe_0 = p["SOE_min"] + rng.uniform(0.3, 0.7) * (p["SOE_max"] - p["SOE_min"])
     strategy = ["baseline", "ecms_pi"][rng.integers(2)]
     cycle = CYCLES[rng.integers(len(CYCLES))]

@@ -59,16 +59,22 @@ def defaults(path):
             if v.causality == "parameter" and v.type == "Real" and v.start is not None}
 
 
-def random_case(rng, fmu_dir):
-    cls = VEHICLES[rng.integers(len(VEHICLES))]
-    d = defaults(fmu_dir / f"{cls}Plant.fmu")
+def draw(rng, envelope, d):
+    """A parameter set from `envelope` around the defaults `d`, the load's
+    range widened to take its base."""
     p = {}
-    for name, kind, lo, hi in ENVELOPE:
+    for name, kind, lo, hi in envelope:
         if name in d:
             x = rng.uniform(lo, hi)
             p[name] = x * d[name] if kind == "scale" else x
     p["P_L_min"] = min(d["P_L_min"], p["P_L_base"])
     p["P_L_max"] = max(d["P_L_max"], p["P_L_base"])
+    return p
+
+
+def random_case(rng, fmu_dir):
+    cls = VEHICLES[rng.integers(len(VEHICLES))]
+    p = draw(rng, ENVELOPE, defaults(fmu_dir / f"{cls}Plant.fmu"))
     # beta up to the monotone limit eta_minus^2 / (4 |P_b,min|).
     p["beta"] = rng.uniform(0.0, 1.0) * p["eta_minus"] ** 2 / (4.0 * -p["P_b_min"])
     soe_0 = p["SOE_min"] + rng.uniform(0.0, 1.0) * (p["SOE_max"] - p["SOE_min"])
