@@ -1,12 +1,16 @@
 //! What every forward plant gives the plant FMU that runs it
-//! ([`ForwardPlant`]): construction from the vehicle and its engine map,
-//! the step with the setpoints held, the driver's demand for the coming
-//! step, the measurements and the totals ([`Totals`]) in the terms of the
+//! ([`ForwardPlant`]): construction from the vehicle, its engine map and
+//! the dynamics' parameters ([`super::params`]), the step with the
+//! setpoints held, the driver's demand for the coming step, the
+//! measurements and the totals ([`Totals`]) in the terms of the
 //! plants' common ledger (`powernet::ledger`, the FMUs' `ledger.*`).
 
 use super::chassis::idx;
 use super::nimh_bus::NimhBus;
 use super::parallel_plant::ForwardParallel;
+use super::params::{
+    ConventionalDynamics, Dynamics, ParallelDynamics, PowerSplitDynamics, SeriesDynamics,
+};
 use super::plant::{ForwardConventional, ForwardStep};
 use super::power_split_plant::ForwardPowerSplit;
 use super::series_plant::ForwardSeries;
@@ -115,12 +119,18 @@ fn one_ratio_gear(gear_ref: i32, v: f64, v_ref_end: f64) -> i32 {
     }
 }
 
-/// The methods every plant implements alike: built by its `new`, stepped
-/// by its `step`, visited by its `visit_state`.
+/// The methods every plant implements alike: built by its dynamics'
+/// `build`, stepped by its `step`, visited by its `visit_state`.
 macro_rules! alike {
-    ($plant:ident) => {
-        fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
-            $plant::new(vehicle, map)
+    ($dynamics:ident) => {
+        type Params = $dynamics;
+
+        fn build_with(
+            vehicle: Vehicle,
+            map: EngineMap,
+            params: &$dynamics,
+        ) -> Result<Self, String> {
+            params.build(vehicle, map)
         }
 
         fn vehicle(&self) -> &Vehicle {
@@ -161,9 +171,18 @@ fn bus_totals(bus: &NimhBus) -> Totals {
 
 /// A forward plant behind the controllers' signals.
 pub trait ForwardPlant: Clone + Send + Sized + 'static {
+    /// The dynamics' parameters beyond the vehicle.
+    type Params: Dynamics;
+
     /// The plant of `vehicle` at rest, its battery at `vehicle.soe_0`;
-    /// `map` is its engine map.
-    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String>;
+    /// `map` is its engine map; the dynamics' defaults.
+    fn build(vehicle: Vehicle, map: EngineMap) -> Result<Self, String> {
+        Self::build_with(vehicle, map, &Self::Params::default())
+    }
+
+    /// [`ForwardPlant::build`] with the dynamics `params`, refused (`Err`
+    /// naming the parameter) where they make no physical sense.
+    fn build_with(vehicle: Vehicle, map: EngineMap, params: &Self::Params) -> Result<Self, String>;
 
     /// The vehicle the plant was built for.
     fn vehicle(&self) -> &Vehicle;
@@ -201,7 +220,7 @@ pub trait ForwardPlant: Clone + Send + Sized + 'static {
 }
 
 impl ForwardPlant for ForwardConventional {
-    alike!(ForwardConventional);
+    alike!(ConventionalDynamics);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.flexible_loads = on;
@@ -251,7 +270,7 @@ impl ForwardPlant for ForwardConventional {
 }
 
 impl ForwardPlant for ForwardSeries {
-    alike!(ForwardSeries);
+    alike!(SeriesDynamics);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;
@@ -306,7 +325,7 @@ impl ForwardPlant for ForwardSeries {
 }
 
 impl ForwardPlant for ForwardPowerSplit {
-    alike!(ForwardPowerSplit);
+    alike!(PowerSplitDynamics);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;
@@ -361,7 +380,7 @@ impl ForwardPlant for ForwardPowerSplit {
 }
 
 impl ForwardPlant for ForwardParallel {
-    alike!(ForwardParallel);
+    alike!(ParallelDynamics);
 
     fn set_flexible_loads(&mut self, on: bool) {
         self.bus.flexible_loads = on;

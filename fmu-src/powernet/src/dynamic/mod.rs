@@ -30,6 +30,8 @@
 //!   engine, MG1 and MG2;
 //! * [`power_split_plant`]: the series/parallel HEV behind the controllers'
 //!   signals, with its NiMH pack and loads;
+//! * [`params`]: each forward plant's dynamics' parameters together, their
+//!   checks, and the plant built from them;
 //! * [`nimh_bus`]: the HEVs' bus with the NiMH pack, shared by the series,
 //!   parallel and series/parallel plants;
 //! * [`midpoint`]: the integration scheme.
@@ -43,6 +45,7 @@ pub mod midpoint;
 pub mod nimh_bus;
 pub mod parallel;
 pub mod parallel_plant;
+pub mod params;
 pub mod plant;
 pub mod power_split;
 pub mod power_split_plant;

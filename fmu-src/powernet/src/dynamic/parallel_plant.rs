@@ -62,16 +62,19 @@ impl ForwardParallel {
             ChassisParams::default(),
             PowertrainParams::default(),
             IsgParams::default(),
+            DriverParams::default(),
         )
     }
 
-    /// [`ForwardParallel::new`] with the dynamics' parameters.
+    /// [`ForwardParallel::new`] with the dynamics' parameters (unchecked:
+    /// [`super::params::ParallelDynamics::build`] checks them first).
     pub fn with_params(
         vehicle: Vehicle,
         map: EngineMap,
         cp: ChassisParams,
         pp: PowertrainParams,
         ip: IsgParams,
+        driver: DriverParams,
     ) -> Result<Self, String> {
         vehicle.validate()?;
         let machine = vehicle
@@ -82,7 +85,7 @@ impl ForwardParallel {
             dt: vehicle.drivetrain.clone(),
             p: cp,
         };
-        let driver = Driver::new(DriverParams::default(), chassis.m_eq());
+        let driver = Driver::new(driver, chassis.m_eq());
         let isg = Isg {
             machine,
             p: ip,

@@ -1,5 +1,6 @@
 use super::chassis::{idx, ChassisParams};
 use super::conventional::PowertrainParams;
+use super::driver::DriverParams;
 use super::parallel::IsgParams;
 use super::parallel_plant::ForwardParallel;
 use crate::cycle::{BuiltinCycle, Cycle};
@@ -290,7 +291,9 @@ fn random_parallel_drive_trains_keep_the_ledger_and_the_band() {
         let which = cycles[(rng.next() * cycles.len() as f64) as usize % cycles.len()];
         let scale = rng.range(0.7, 1.0);
         let c = cycle(which);
-        let mut p = ForwardParallel::with_params(v, map.clone(), cp, pp, ip).unwrap();
+        let mut p =
+            ForwardParallel::with_params(v, map.clone(), cp, pp, ip, DriverParams::default())
+                .unwrap();
         let worst = run(&mut p, &c, scale, 0.5, 200.0).worst;
         let l = *p.ledger();
         let r = p.residual();

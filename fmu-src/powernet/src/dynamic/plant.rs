@@ -145,7 +145,9 @@ impl ForwardConventional {
         )
     }
 
-    /// [`ForwardConventional::new`] with the dynamics' parameters given.
+    /// [`ForwardConventional::new`] with the dynamics' parameters given
+    /// (unchecked: [`super::params::ConventionalDynamics::build`] checks
+    /// them first).
     pub fn with_dynamics(
         vehicle: Vehicle,
         map: EngineMap,

@@ -70,15 +70,18 @@ impl ForwardPowerSplit {
             map,
             ChassisParams::default(),
             PowerSplitParams::default(),
+            DriverParams::default(),
         )
     }
 
-    /// [`ForwardPowerSplit::new`] with the dynamics' parameters.
+    /// [`ForwardPowerSplit::new`] with the dynamics' parameters (unchecked:
+    /// [`super::params::PowerSplitDynamics::build`] checks them first).
     pub fn with_params(
         vehicle: Vehicle,
         map: EngineMap,
         cp: ChassisParams,
         p: PowerSplitParams,
+        driver: DriverParams,
     ) -> Result<Self, String> {
         vehicle.validate()?;
         let need = |what: &str| format!("the power-split HEV needs {what}");
@@ -93,7 +96,7 @@ impl ForwardPowerSplit {
             p: cp,
         };
         let m_eq = PowerSplitDynamic::m_eq(&chassis, pg.z, &p);
-        let driver = Driver::new(DriverParams::default(), m_eq);
+        let driver = Driver::new(driver, m_eq);
         let car = PowerSplitDynamic::new(
             chassis,
             map,

@@ -1,5 +1,6 @@
 use super::battery::ImpedanceBattery;
 use super::chassis::{idx, ChassisParams};
+use super::driver::DriverParams;
 use super::power_split::{PowerSplitParams, W_E};
 use super::power_split_plant::ForwardPowerSplit;
 use crate::cycle::{BuiltinCycle, Cycle};
@@ -285,7 +286,8 @@ fn random_power_split_drive_trains_keep_the_ledger_and_the_band() {
         let which = cycles[(rng.next() * cycles.len() as f64) as usize % cycles.len()];
         let scale = rng.range(0.7, 1.0);
         let c = cycle(which);
-        let mut p = ForwardPowerSplit::with_params(v, map.clone(), cp, pp).unwrap();
+        let mut p = ForwardPowerSplit::with_params(v, map.clone(), cp, pp, DriverParams::default())
+            .unwrap();
         let (_, worst) = run(&mut p, &c, scale, 200.0, 1.0, StrategyKind::Baseline);
         let l = p.ledger();
         let res = p.residual();

@@ -70,15 +70,18 @@ impl ForwardSeries {
             map,
             ChassisParams::default(),
             SeriesParams::default(),
+            DriverParams::default(),
         )
     }
 
-    /// [`ForwardSeries::new`] with the dynamics' parameters.
+    /// [`ForwardSeries::new`] with the dynamics' parameters (unchecked:
+    /// [`super::params::SeriesDynamics::build`] checks them first).
     pub fn with_params(
         vehicle: Vehicle,
         map: EngineMap,
         cp: ChassisParams,
         p: SeriesParams,
+        driver: DriverParams,
     ) -> Result<Self, String> {
         vehicle.validate()?;
         let generator = vehicle
@@ -90,7 +93,7 @@ impl ForwardSeries {
             dt: vehicle.drivetrain.clone(),
             p: cp,
         };
-        let driver = Driver::new(DriverParams::default(), SeriesDynamic::m_eq(&chassis, &p));
+        let driver = Driver::new(driver, SeriesDynamic::m_eq(&chassis, &p));
         let eline = ELine::new(&map, 50.0);
         let car = SeriesDynamic::new(
             chassis,

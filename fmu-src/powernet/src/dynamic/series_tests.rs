@@ -1,5 +1,6 @@
 use super::battery::ImpedanceBattery;
 use super::chassis::{idx, ChassisParams};
+use super::driver::DriverParams;
 use super::series::{SeriesParams, W_E};
 use super::series_plant::{ForwardSeries, Settle};
 use crate::cycle::{BuiltinCycle, Cycle};
@@ -287,7 +288,8 @@ fn random_series_drive_trains_keep_the_ledger_and_the_track() {
         let which = cycles[(rng.next() * cycles.len() as f64) as usize % cycles.len()];
         let scale = rng.range(0.7, 1.0);
         let c = cycle(which);
-        let mut p = ForwardSeries::with_params(v, map.clone(), cp, sp_p).unwrap();
+        let mut p =
+            ForwardSeries::with_params(v, map.clone(), cp, sp_p, DriverParams::default()).unwrap();
         let reference = |t: f64| {
             let s = c.sample(t);
             (scale * s.v, s.alpha, 1)
