@@ -101,6 +101,32 @@ const CONTRACT: &[Group] = &[
         role: Some("DynamicPlant"),
     },
     Group {
+        trait_name: "DynamicsParams",
+        doc: "The dynamics' parameters every dynamic plant declares: chassis, tire, driver, engine torque response (powernet::dynamic::params).",
+        names: &[
+            "chassis.J_w", "chassis.J_r", "chassis.k_s", "chassis.d_s", "chassis.x_f", "tire.B",
+            "tire.C", "tire.D", "tire.E", "tire.sigma", "driver.T_p", "driver.k_p", "driver.k_i",
+            "engine.T_e",
+        ],
+        role: Some("DynamicPlant"),
+    },
+    Group {
+        trait_name: "EngineInertiaParams",
+        doc: "The crankshaft's inertia of the dynamic plants whose engine turns on its own shaft (conventional vehicle, S-HEV, P-HEV).",
+        names: &["engine.J_e"],
+        role: None,
+    },
+    Group {
+        trait_name: "GearboxDynamicsParams",
+        doc: "The dynamics of clutch, gearbox and gear shifts (the dynamic conventional vehicle and P-HEV).",
+        names: &[
+            "gearbox.J_g", "gearbox.eta_g1", "gearbox.eta_g2", "gearbox.eta_g3", "gearbox.eta_g4",
+            "gearbox.eta_g5", "gearbox.eta_fd", "gearbox.c_spin", "clutch.tau_max",
+            "driver.t_shift", "driver.t_hold", "driver.k_reserve",
+        ],
+        role: None,
+    },
+    Group {
         trait_name: "ControllerSignals",
         doc: "Every controller FMU's signals: its strategy and tuning, the measurements it takes, the setpoints and diagnostics it gives.",
         names: exchanged![

@@ -26,14 +26,19 @@
   <UnitDefinitions>
     <Unit name="1"/>
     <Unit name="1/W"><BaseUnit kg="-1" m="-2" s="3"/></Unit>
+    <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+    <Unit name="1/s2"><BaseUnit s="-2"/></Unit>
     <Unit name="A"><BaseUnit A="1"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
+    <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
     <Unit name="V"><BaseUnit kg="1" m="2" s="-3" A="-1"/></Unit>
     <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
     <Unit name="g"><BaseUnit kg="1" factor="0.001"/></Unit>
     <Unit name="g/s"><BaseUnit kg="1" s="-1" factor="0.001"/></Unit>
     <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="kg.m2"><BaseUnit kg="1" m="2"/></Unit>
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
     <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
@@ -41,6 +46,7 @@
     <Unit name="m2"><BaseUnit m="2"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit rad="1" s="-1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
   </UnitDefinitions>
 
   <TypeDefinitions>
@@ -439,6 +445,98 @@
     <!-- 93 --><ScalarVariable name="ledger.dE_cap" valueReference="83" causality="output" variability="continuous"
       description="Change of the energy in the battery model capacitors">
       <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 94 --><ScalarVariable name="chassis.J_w" valueReference="84" causality="parameter" variability="fixed"
+      description="Inertia of the two front (driven) wheels J_w (2.16): ADVISOR WH_PRIUS_JPN, 82 kg of wheels and tires as uniform discs at w_r = 0.3 m; docs/dynamic.md">
+      <Real unit="kg.m2" start="1.85"/>
+    </ScalarVariable>
+    <!-- 95 --><ScalarVariable name="chassis.J_r" valueReference="85" causality="parameter" variability="fixed"
+      description="Inertia of the two rear wheels J_r, in the equivalent mass m + J_r/w_r^2 (2.18): as J_w; docs/dynamic.md">
+      <Real unit="kg.m2" start="1.85"/>
+    </ScalarVariable>
+    <!-- 96 --><ScalarVariable name="chassis.k_s" valueReference="86" causality="parameter" variability="fixed"
+      description="Torsional stiffness of the drive shafts k_s: two half shafts of 7500 N.m/rad, typical of a passenger car (our choice); docs/dynamic.md">
+      <Real unit="N.m/rad" start="15000.0"/>
+    </ScalarVariable>
+    <!-- 97 --><ScalarVariable name="chassis.d_s" valueReference="87" causality="parameter" variability="fixed"
+      description="Torsional damping of the drive shafts d_s: a weak damper (our choice); docs/dynamic.md">
+      <Real unit="N.m.s/rad" start="50.0"/>
+    </ScalarVariable>
+    <!-- 98 --><ScalarVariable name="chassis.x_f" valueReference="88" causality="parameter" variability="fixed"
+      description="Front axle's static share of the weight x_f, the driven wheels' normal force (front-wheel drive; our choice); docs/dynamic.md">
+      <Real unit="1" start="0.6"/>
+    </ScalarVariable>
+    <!-- 99 --><ScalarVariable name="tire.B" valueReference="89" causality="parameter" variability="fixed"
+      description="Magic formula stiffness factor B (2.17): least squares on ADVISOR's WH_PRIUS_JPN slip table with C = 1.65; docs/dynamic.md">
+      <Real unit="1" start="9.0"/>
+    </ScalarVariable>
+    <!-- 100 --><ScalarVariable name="tire.C" valueReference="90" causality="parameter" variability="fixed"
+      description="Magic formula shape factor C: Pacejka's typical value for the longitudinal force (the ADVISOR table ends below the peak); docs/dynamic.md">
+      <Real unit="1" start="1.65"/>
+    </ScalarVariable>
+    <!-- 101 --><ScalarVariable name="tire.D" valueReference="91" causality="parameter" variability="fixed"
+      description="Magic formula peak factor D, the largest friction coefficient: fitted with B; docs/dynamic.md">
+      <Real unit="1" start="1.095"/>
+    </ScalarVariable>
+    <!-- 102 --><ScalarVariable name="tire.E" valueReference="92" causality="parameter" variability="fixed"
+      description="Magic formula curvature factor E, within [0, 1]: fitted with B; docs/dynamic.md">
+      <Real unit="1" start="0.85"/>
+    </ScalarVariable>
+    <!-- 103 --><ScalarVariable name="tire.sigma" valueReference="93" causality="parameter" variability="fixed"
+      description="Relaxation length sigma of the transient tire slip (our choice, inside Pacejka's 0.1-0.5 m for a passenger-car tire); docs/dynamic.md">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <!-- 104 --><ScalarVariable name="driver.T_p" valueReference="94" causality="parameter" variability="fixed"
+      description="Driver's feed-forward preview time T_p: one cycle sample ahead (our choice); docs/dynamic.md">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 105 --><ScalarVariable name="driver.k_p" valueReference="95" causality="parameter" variability="fixed"
+      description="Driver's proportional gain per kg of equivalent mass k_p, K_P = k_p m_eq: a speed-error time constant of 0.5 s (our choice; the thesis' driver studies are not listed); docs/dynamic.md">
+      <Real unit="1/s" start="2.0"/>
+    </ScalarVariable>
+    <!-- 106 --><ScalarVariable name="driver.k_i" valueReference="96" causality="parameter" variability="fixed"
+      description="Driver's integral gain per kg of equivalent mass k_i, K_I = k_i m_eq: critically damped with k_p (our choice); docs/dynamic.md">
+      <Real unit="1/s2" start="0.5"/>
+    </ScalarVariable>
+    <!-- 107 --><ScalarVariable name="engine.T_e" valueReference="97" causality="parameter" variability="fixed"
+      description="Time constant of the engine torque T_e: manifold filling of an SI engine (our choice); docs/dynamic.md">
+      <Real unit="s" start="0.1"/>
+    </ScalarVariable>
+    <!-- 108 --><ScalarVariable name="pg.J_c" valueReference="98" causality="parameter" variability="fixed"
+      description="Inertia of engine, flywheel and carrier J_c: ADVISOR's fc_inertia (0.1) and 0.01 for carrier and planets; docs/dynamic.md">
+      <Real unit="kg.m2" start="0.11"/>
+    </ScalarVariable>
+    <!-- 109 --><ScalarVariable name="mg1.J" valueReference="99" causality="parameter" variability="fixed"
+      description="Inertia of the sun and MG1's rotor J_1 (our choice); docs/dynamic.md">
+      <Real unit="kg.m2" start="0.03"/>
+    </ScalarVariable>
+    <!-- 110 --><ScalarVariable name="mg2.J" valueReference="100" causality="parameter" variability="fixed"
+      description="Inertia of the ring and MG2's rotor J_2 (our choice); docs/dynamic.md">
+      <Real unit="kg.m2" start="0.05"/>
+    </ScalarVariable>
+    <!-- 111 --><ScalarVariable name="mg1.T" valueReference="101" causality="parameter" variability="fixed"
+      description="MG1 torque time constant T_1: current loop and inverter of a vector-controlled machine (our choice); docs/dynamic.md">
+      <Real unit="s" start="0.015"/>
+    </ScalarVariable>
+    <!-- 112 --><ScalarVariable name="mg2.T" valueReference="102" causality="parameter" variability="fixed"
+      description="MG2 torque time constant T_2: as MG1 (our choice); docs/dynamic.md">
+      <Real unit="s" start="0.015"/>
+    </ScalarVariable>
+    <!-- 113 --><ScalarVariable name="mg1.tau_max" valueReference="103" causality="parameter" variability="fixed"
+      description="MG1 torque limit tau_1,max, both directions: three times the sun's reaction to the engine's peak torque (our choice); docs/dynamic.md">
+      <Real unit="N.m" start="150.0"/>
+    </ScalarVariable>
+    <!-- 114 --><ScalarVariable name="mg2.tau_max" valueReference="104" causality="parameter" variability="fixed"
+      description="MG2 torque limit tau_2,max, both directions: after the Prius THS II MG2 (our choice); docs/dynamic.md">
+      <Real unit="N.m" start="400.0"/>
+    </ScalarVariable>
+    <!-- 115 --><ScalarVariable name="engine.omega_n" valueReference="105" causality="parameter" variability="fixed"
+      description="Bandwidth of MG1's engine-speed loop omega_n (our choice); docs/dynamic.md">
+      <Real unit="rad/s" start="10.0"/>
+    </ScalarVariable>
+    <!-- 116 --><ScalarVariable name="engine.k_fire" valueReference="106" causality="parameter" variability="fixed"
+      description="Crank speed, against idle, at which the engine fires on a start k_fire (our choice); docs/dynamic.md">
+      <Real unit="1" start="0.8"/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -1,7 +1,11 @@
 //! The plant FMUs' parameter defaults (start values in modelDescription/)
 //! are the vehicle definitions of fmu-src/powernet/data/vehicles/: the two
-//! places that hold the thesis' values must agree.
+//! places that hold the thesis' values must agree; the dynamic plants'
+//! own parameters are the forward plants' defaults
+//! (`powernet::dynamic::params`).
 
+use fmi2_export::{Causality, ModelInfo, VarInfo, VarKind, VarValues, Variability, Variables};
+use powernet::dynamic::params::Dynamics;
 use powernet::vehicle::{Vehicle, VehicleClass};
 use powernet_fmus::controller::{params, ControllerVehicle};
 use powernet_fmus::dynamic_plant::DynamicPlantVehicle;
@@ -128,4 +132,74 @@ fn controller_defaults_are_the_vehicle_definitions_and_the_default_pi() {
         }
         assert_eq!(params.lambda, LAMBDA_0, "{class:?}: lambda");
     }
+}
+
+/// The parameters of a dynamic plant FMU that its quasi-static plant
+/// `quasi_static` lacks: the dynamics' own.
+fn dynamics_parameters(
+    dynamic: &'static ModelInfo,
+    quasi_static: &'static ModelInfo,
+) -> Vec<&'static VarInfo> {
+    let has = |info: &ModelInfo, name: &str| info.variables.iter().any(|v| v.name == name);
+    for v in quasi_static.variables {
+        assert!(
+            has(dynamic, v.name),
+            "{} lacks `{}` of {}",
+            dynamic.model_identifier,
+            v.name,
+            quasi_static.model_identifier
+        );
+    }
+    dynamic
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && !has(quasi_static, v.name))
+        .collect()
+}
+
+/// The dynamics' parameters of the FMU whose variables are `V`: their start
+/// values are the forward plant's defaults (`powernet::dynamic::params`),
+/// and each reaches the parameter of its name (a bad value is refused
+/// naming it). Returns how many there are.
+fn check_dynamics<V>(quasi_static: &'static ModelInfo) -> usize
+where
+    V: DynamicPlantVehicle + Default + VarValues + Variables,
+{
+    let id = V::model_info().model_identifier;
+    let defaults = V::default().dynamics();
+    assert_eq!(
+        defaults,
+        Default::default(),
+        "{id}: the start values of the dynamics' parameters are not the forward plant's defaults"
+    );
+    defaults.validate().unwrap();
+    let params = dynamics_parameters(V::model_info(), quasi_static);
+    for p in &params {
+        assert_eq!(p.kind, VarKind::Real, "{id}: `{}`", p.name);
+        assert_eq!(p.variability, Variability::Fixed, "{id}: `{}`", p.name);
+        let mut v = V::default();
+        assert!(v.set_real(p.vr, -1.0));
+        let e = v
+            .dynamics()
+            .validate()
+            .expect_err(&format!("{id}: `{} = -1` is not refused", p.name));
+        assert!(
+            e.starts_with(&format!("{} = -1", p.name)),
+            "{id}: `{} = -1` reaches another parameter: {e}",
+            p.name
+        );
+    }
+    params.len()
+}
+
+#[test]
+fn the_dynamics_parameters_are_the_forward_plants_defaults() {
+    let counts = [
+        check_dynamics::<md::conventional_dynamic_plant::Vars>(&md::conventional_plant::INFO),
+        check_dynamics::<md::series_hev_dynamic_plant::Vars>(&md::series_hev_plant::INFO),
+        check_dynamics::<md::parallel_hev_dynamic_plant::Vars>(&md::parallel_hev_plant::INFO),
+        check_dynamics::<md::power_split_hev_dynamic_plant::Vars>(&md::power_split_hev_plant::INFO),
+    ];
+    // Chassis, tire, driver and engine response at least, each class.
+    assert!(counts.iter().all(|&n| n >= 14), "{counts:?}");
 }

@@ -3,7 +3,8 @@
 //! quasi-static plants (the contract `PlantSignals`), so that every
 //! controller FMU runs on them unchanged, plus `DynamicPlantSignals`. The
 //! FMU is generic over its plant ([`ForwardPlant`]); each model file picks
-//! the plant and builds its vehicle.
+//! the plant and builds its vehicle and the dynamics' parameters
+//! (`crate::dynamics`), which `fmi2ExitInitializationMode` checks.
 //!
 //! * At a communication point `t` the measurements are the car's state
 //!   (`v`; `a` the mean acceleration of the last step) and the driver's
@@ -28,6 +29,7 @@ use crate::typed::Typed;
 use fmi2_export::{Context, ModelError, StateError, StateReader, StateWriter};
 use powernet::cycle::Cycle;
 use powernet::dynamic::forward::ForwardPlant;
+use powernet::dynamic::params::Dynamics;
 use powernet::engine::EngineMap;
 use powernet::vehicle::Vehicle;
 use powernet::Clampf;
@@ -65,10 +67,17 @@ impl<P> Default for DynamicCore<P> {
 /// A dynamic plant FMU over its forward plant `P` and its generated `Vars`.
 pub type DynamicPlantFmu<P, V> = Typed<DynamicCore<P>, V>;
 
-/// What a dynamic plant FMU's model file provides: its vehicle.
+/// What a dynamic plant FMU's model file provides: its plant, its vehicle
+/// and the dynamics' parameters.
 pub trait DynamicPlantVehicle: PlantSignals + DynamicPlantSignals {
+    /// The forward plant the FMU runs.
+    type Plant: ForwardPlant;
+
     /// The vehicle the parameters describe.
     fn vehicle(&self) -> Result<Vehicle, String>;
+
+    /// The dynamics' parameters the FMU's parameters give (unchecked).
+    fn dynamics(&self) -> <Self::Plant as ForwardPlant>::Params;
 }
 
 /// The reference `(v_ref, α, gear_ref)` at time `t` \[s\] of a step that
@@ -99,14 +108,16 @@ impl<P: ForwardPlant> DynamicCore<P> {
     fn initialize(
         &mut self,
         vehicle: Vehicle,
+        dynamics: &P::Params,
         inputs: &Inputs,
         cycle_file: &str,
         h: f64,
         ctx: &Context,
     ) -> Result<(), ModelError> {
-        vehicle
-            .validate()
-            .map_err(|e| ModelError::error(format!("parameters make no physical sense: {e}")))?;
+        let nonsense =
+            |e: String| ModelError::error(format!("parameters make no physical sense: {e}"));
+        vehicle.validate().map_err(nonsense)?;
+        dynamics.validate().map_err(nonsense)?;
         let data = ctx.resources.ok_or_else(|| {
             ModelError::error("the engine map is read from the FMU's resources folder, but the host gave no fmuResourceLocation")
         })?;
@@ -114,7 +125,7 @@ impl<P: ForwardPlant> DynamicCore<P> {
             .map_err(|e| ModelError::error(e.to_string()))?
             .try_scaled_to_power(vehicle.engine.p_max)
             .map_err(|e| ModelError::error(e.to_string()))?;
-        let mut plant = P::build(vehicle, map).map_err(ModelError::error)?;
+        let mut plant = P::build_with(vehicle, map, dynamics).map_err(ModelError::error)?;
         plant.set_flexible_loads(inputs.flexible_loads);
         self.plant = Some(plant);
         self.cycle
@@ -241,7 +252,9 @@ impl<P: ForwardPlant> DynamicCore<P> {
     }
 }
 
-impl<P: ForwardPlant, V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlantFmu<P, V> {
+impl<P: ForwardPlant, V: DynamicPlantVehicle<Plant = P>> fmi2_export::Model
+    for DynamicPlantFmu<P, V>
+{
     type Vars = V;
 
     fn instantiate(_: &fmi2_export::InstantiateArgs, _: &mut V) -> Result<Self, String> {
@@ -254,7 +267,7 @@ impl<P: ForwardPlant, V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlan
             .map_err(|e| ModelError::error(format!("parameters make no physical sense: {e}")))?;
         let h = V::model_info().default_step_size.unwrap_or(1.0);
         self.core
-            .initialize(vehicle, &inputs(v), v.cycle_file(), h, ctx)?;
+            .initialize(vehicle, &v.dynamics(), &inputs(v), v.cycle_file(), h, ctx)?;
         self.core.write_measurements(v, ctx.time);
         self.core.write_totals(v);
         Ok(())
@@ -296,7 +309,7 @@ impl<P: ForwardPlant, V: DynamicPlantVehicle> fmi2_export::Model for DynamicPlan
         if r.bool()? {
             let values = r.f64s()?;
             let vehicle = v.vehicle().map_err(StateError)?;
-            c.initialize(vehicle, &inputs(v), v.cycle_file(), 1.0, ctx)?;
+            c.initialize(vehicle, &v.dynamics(), &inputs(v), v.cycle_file(), 1.0, ctx)?;
             let Some(p) = c.plant.as_mut() else {
                 return Err(StateError("the plant could not be rebuilt".into()));
             };

@@ -11,6 +11,7 @@ pub mod conventional_plant;
 pub mod cycle_source;
 pub mod drive_cycle;
 pub mod dynamic_plant;
+mod dynamics;
 pub mod parallel_hev_dynamic_plant;
 pub mod parallel_hev_em;
 pub mod parallel_hev_plant;

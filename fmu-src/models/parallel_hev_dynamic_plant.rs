@@ -5,13 +5,20 @@
 use crate::dynamic_plant::{DynamicPlantFmu, DynamicPlantVehicle};
 use crate::md::parallel_hev_dynamic_plant::Vars;
 use powernet::dynamic::parallel_plant::ForwardParallel;
+use powernet::dynamic::params::ParallelDynamics;
 use powernet::vehicle::Vehicle;
 
 /// The FMU's model type.
 pub type ParallelHevDynamicPlant = DynamicPlantFmu<ForwardParallel, Vars>;
 
 impl DynamicPlantVehicle for Vars {
+    type Plant = ForwardParallel;
+
     fn vehicle(&self) -> Result<Vehicle, String> {
         crate::vehicles::parallel(self, self.SOE_0)
+    }
+
+    fn dynamics(&self) -> ParallelDynamics {
+        crate::dynamics::parallel(self)
     }
 }

@@ -4,6 +4,7 @@
 
 use crate::dynamic_plant::{DynamicPlantFmu, DynamicPlantVehicle};
 use crate::md::power_split_hev_dynamic_plant::Vars;
+use powernet::dynamic::params::PowerSplitDynamics;
 use powernet::dynamic::power_split_plant::ForwardPowerSplit;
 use powernet::vehicle::Vehicle;
 
@@ -11,7 +12,13 @@ use powernet::vehicle::Vehicle;
 pub type PowerSplitHevDynamicPlant = DynamicPlantFmu<ForwardPowerSplit, Vars>;
 
 impl DynamicPlantVehicle for Vars {
+    type Plant = ForwardPowerSplit;
+
     fn vehicle(&self) -> Result<Vehicle, String> {
         crate::vehicles::power_split(self, self.SOE_0)
+    }
+
+    fn dynamics(&self) -> PowerSplitDynamics {
+        crate::dynamics::power_split(self)
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::dynamic_plant::{DynamicPlantFmu, DynamicPlantVehicle};
 use crate::md::series_hev_dynamic_plant::Vars;
+use powernet::dynamic::params::SeriesDynamics;
 use powernet::dynamic::series_plant::ForwardSeries;
 use powernet::vehicle::Vehicle;
 
@@ -10,7 +11,13 @@ use powernet::vehicle::Vehicle;
 pub type SeriesHevDynamicPlant = DynamicPlantFmu<ForwardSeries, Vars>;
 
 impl DynamicPlantVehicle for Vars {
+    type Plant = ForwardSeries;
+
     fn vehicle(&self) -> Result<Vehicle, String> {
         crate::vehicles::series(self, self.SOE_0)
+    }
+
+    fn dynamics(&self) -> SeriesDynamics {
+        crate::dynamics::series(self)
     }
 }
