@@ -35,6 +35,7 @@ use super::chassis::{idx, smooth_sign, Chassis, Loads};
 use super::driver::{Driver, DriverMode, Observation};
 use super::midpoint;
 use super::parallel::{engine_only, CrankRequest, Isg, IsgCommand};
+use super::powertrain::cut_fuel;
 pub(crate) use super::powertrain::{visit_bool, visit_i32};
 pub use super::powertrain::{DynLedger, PowertrainParams};
 use crate::engine::{EngineMap, H_F};
@@ -543,6 +544,9 @@ impl ConventionalDynamic {
             alpha,
             tau_br,
         };
+        if !split.fuel || tau_cmd <= drag + SMALL {
+            cut_fuel(&mut self.x[TAU_E], tau_cmd);
+        }
         let x0 = self.x;
         // The held values kept over every piece.
         let (mut effort, mut solver) = (self.effort, self.solver);

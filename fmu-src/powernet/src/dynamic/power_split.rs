@@ -76,6 +76,7 @@ use super::conventional::visit_bool;
 use super::driver::{Driver, Observation};
 use super::midpoint;
 use super::nimh_bus::BusLimits;
+use super::powertrain::cut_fuel;
 use crate::engine::{EngineMap, H_F};
 use crate::machine::ElectricMachine;
 use crate::numeric::SMALL;
@@ -623,6 +624,9 @@ impl PowerSplitDynamic {
             alpha,
             tau_br,
         };
+        if !fuel {
+            cut_fuel(&mut self.x[TAU_E], tau_cmd);
+        }
         let x0 = self.x;
         let (x1, f) = midpoint::in_pieces(|pieces| self.integrate(&x0, dt, pieces, &held));
         let l = &mut self.ledger;

@@ -3,6 +3,17 @@
 //! drive trains ([`super::conventional`], [`super::series`],
 //! [`super::parallel`]).
 
+/// Fuel cut-off: without fuel the engine's combustion torque is gone
+/// within a combustion cycle, so its torque state `tau_e` \[N·m\] drops at
+/// once to the command `tau_cmd` (the drag, or a crank's) where it lies
+/// above it. The torque response `T_e` is the fuelled engine's; left to
+/// decay, the engine would do positive work on no fuel.
+pub fn cut_fuel(tau_e: &mut f64, tau_cmd: f64) {
+    if *tau_e > tau_cmd {
+        *tau_e = tau_cmd;
+    }
+}
+
 /// The conventional powertrain's parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PowertrainParams {

@@ -39,6 +39,7 @@ use super::chassis::{idx, smooth_sign, Chassis, Dissipation, Loads};
 use super::conventional::visit_bool;
 use super::driver::{Driver, Observation};
 use super::midpoint;
+use super::powertrain::cut_fuel;
 use crate::engine::{ELine, EngineMap, H_F};
 use crate::machine::{ElectricMachine, Generator};
 use crate::numeric::SMALL;
@@ -564,6 +565,9 @@ impl SeriesDynamic {
             alpha,
             tau_br,
         };
+        if !fuel {
+            cut_fuel(&mut self.x[TAU_E], tau_cmd);
+        }
         let x0 = self.x;
         let (x1, f) = midpoint::in_pieces(|pieces| self.integrate(&x0, dt, pieces, &held));
         let l = &mut self.ledger;
