@@ -611,10 +611,13 @@ fn check(class: VehicleClass, runs: &[Limit]) {
                     "{what}: {less_work} J, {less_battery_loss} J"
                 );
             }
-            // The starts and the changes of the operating point cost the
-            // stiff plant more battery than the controller's model expects,
-            // and the PI charges it back: most of the full gap goes, not
-            // all.
+            // The local control differs from the quasi-static model where
+            // MG1 is at its power limit: the engine's torque is cut to just
+            // what MG1 can react, so MG1's speed loop cannot bring an
+            // engine above its operating point down, and it runs there at
+            // less torque; the plant stores less than the controller
+            // expects and the PI charges it back. Most of the full gap
+            // goes, not all.
             (VehicleClass::PowerSplitHev, StrategyKind::EcmsPi) => {
                 assert!(
                     gs > 0.0 && gs < 0.1 && gs < gf / 3.0,
