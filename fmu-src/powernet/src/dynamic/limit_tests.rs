@@ -124,9 +124,7 @@ impl Stiff for ForwardSeries {
             alpha_ref: 2000.0,
             ..SeriesParams::default()
         };
-        let mut f = ForwardSeries::with_params(v, map, stiff_chassis(), p).unwrap();
-        f.car.driver.params = stiff_driver();
-        f
+        ForwardSeries::with_params(v, map, stiff_chassis(), p, stiff_driver()).unwrap()
     }
 }
 
@@ -152,9 +150,7 @@ impl Stiff for ForwardPowerSplit {
             t_2: 0.005,
             ..PowerSplitParams::default()
         };
-        let mut f = ForwardPowerSplit::with_params(v, map, stiff_chassis(), p).unwrap();
-        f.car.driver.params = stiff_driver();
-        f
+        ForwardPowerSplit::with_params(v, map, stiff_chassis(), p, stiff_driver()).unwrap()
     }
 }
 
@@ -169,9 +165,7 @@ impl Stiff for ForwardParallel {
             t_isg: 0.005,
             ..IsgParams::default()
         };
-        let mut f = ForwardParallel::with_params(v, map, c, p, i).unwrap();
-        f.car.driver.params = d;
-        f
+        ForwardParallel::with_params(v, map, c, p, i, d).unwrap()
     }
 }
 
@@ -383,9 +377,9 @@ fn forward_loop<P: ForwardPlant>(
     let mut setpoints = Vec::with_capacity(steps(c, h));
     for k in 0..steps(c, h) {
         let t = k as f64 * h;
-        let (_, alpha, gear_ref) = reference(t);
+        let (v_ref, alpha, gear_ref) = reference(t);
         let (v_end, _, _) = reference(t + h);
-        let (p_d, w_d, gear) = p.driver_demand(h, v_end, alpha, gear_ref);
+        let (p_d, w_d, gear) = p.driver_demand(h, (v_ref, v_end), alpha, gear_ref);
         let x = p.measured();
         let m = Measurement {
             t,
@@ -609,19 +603,6 @@ fn check(class: VehicleClass, runs: &[Limit]) {
                 assert!(
                     less_work > 0.0 && less_battery_loss > 0.7 * less_work,
                     "{what}: {less_work} J, {less_battery_loss} J"
-                );
-            }
-            // The local control differs from the quasi-static model where
-            // MG1 is at its power limit: the engine's torque is cut to just
-            // what MG1 can react, so MG1's speed loop cannot bring an
-            // engine above its operating point down, and it runs there at
-            // less torque; the plant stores less than the controller
-            // expects and the PI charges it back. Most of the full gap
-            // goes, not all.
-            (VehicleClass::PowerSplitHev, StrategyKind::EcmsPi) => {
-                assert!(
-                    gs > 0.0 && gs < 0.1 && gs < gf / 3.0,
-                    "{what}: {gs}, full {gf}"
                 );
             }
             _ => assert!(gs.abs() < STIFF_GAP, "{what}: {gs}"),

@@ -649,7 +649,7 @@ impl PowerSplitDynamic {
         self.x = x1;
         self.t = t + dt;
         // A carrier spinning down is locked below ω_stop.
-        if !cmd.engine_on && !self.set_held && self.x[W_E].abs() < self.p.omega_stop {
+        if !cmd.engine_on && !self.set_held && self.x[W_E] < self.p.omega_stop {
             // The lock's impulse keeps the shaft input's momentum
             // `M_12·ω_e + (J_t + M_22)·ω_t` (the car held: no momentum).
             let before = self.stored_energy();
