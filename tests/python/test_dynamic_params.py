@@ -112,10 +112,11 @@ def test_a_slower_or_weaker_traction_machine_tracks_the_cycle_worse(fmu_dir, def
 
 def test_a_weaker_driver_tracks_the_cycle_worse(fmu_dir, defaults):
     # A quarter of the proportional and a tenth of the integral gain
-    # (measured: an RMS error of 0.38 m/s against 0.066 m/s).
+    # (measured: an RMS error of 0.109 m/s against 0.069 m/s; the
+    # feed-forward does most of the tracking).
     base = defaults("PowerSplitHevDynamicPlant")
     weak = run(fmu_dir, "PowerSplitHevDynamicPlant", {"driver.k_p": 0.5, "driver.k_i": 0.05})
-    assert weak["rms_error"] > 2.0 * base["rms_error"], (weak, base)
+    assert weak["rms_error"] > 1.3 * base["rms_error"], (weak, base)
 
 
 def test_a_slippery_road_slips_the_tires_more(fmu_dir, defaults):

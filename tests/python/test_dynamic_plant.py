@@ -71,10 +71,12 @@ def test_the_conventional_controller_drives_the_dynamic_plant(fmu_dir, strategy,
 
 
 # The fuel the series HEV's forward plant burns more than the quasi-static
-# one under the same controller (measured, docs/dynamic.md: +0.6 % to
-# +2.2 %): the set's starts and speed changes, MG2's extra work for the
+# one under the same controller (measured, docs/dynamic.md: −0.1 % to
+# +2.9 %; the baseline's setpoints come from the controller's model, so
+# its extra losses come out of the battery: −0.1 % on the WLTC with 6.5 %
+# less SOE): the set's starts and speed changes, MG2's extra work for the
 # tire's slip and the driver's corrections, the NiMH circuit's losses.
-SERIES_GAP = (0.0, 0.04)
+SERIES_GAP = (-0.01, 0.04)
 
 
 @pytest.mark.parametrize("cycle", ["NEDC", "WLTC_3b", "FTP_75"])
