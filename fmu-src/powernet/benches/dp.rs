@@ -48,7 +48,6 @@ fn row(label: &str, class: VehicleClass, cyc: &Cycle, dp_w: f64, start_penalty: 
         de: 1000.0,
         threads,
         start_penalty,
-        ..DpOptions::default()
     };
     let t = Instant::now();
     let p = dp::problem(&plant, cyc, 1.0, &opts).unwrap();
