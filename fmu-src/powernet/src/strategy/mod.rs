@@ -52,6 +52,7 @@
 
 mod ask;
 mod conventional;
+mod hull;
 mod parallel;
 pub mod power_split;
 mod power_split_candidates;
@@ -358,6 +359,10 @@ pub struct Controller {
     /// The floors of the control model's engine map for the S/P-HEV's
     /// engine-on search, derived once (none for another class).
     ps_floors: Option<Arc<power_split::MapFloors>>,
+    /// The lower convex hulls of the S-HEV's e-line over the ranges of its
+    /// table powers, derived once (`Controller::series_powers`; none for
+    /// another class).
+    series_hulls: Option<Arc<hull::RangeHulls>>,
 }
 
 /// Equivalent fuel rate charged per watt of unmet demand \[g/J\]: far above
@@ -377,6 +382,9 @@ impl Controller {
         let model = Plant::new(vehicle, data_dir)?;
         let ps_floors = (model.vehicle().class == VehicleClass::PowerSplitHev)
             .then(|| Arc::new(power_split::MapFloors::of(model.engine())));
+        let series_hulls = (model.vehicle().class == VehicleClass::SeriesHev)
+            .then(|| Controller::series_hulls_of(&model).map(Arc::new))
+            .flatten();
         Ok(Controller {
             model,
             kind,
@@ -398,6 +406,7 @@ impl Controller {
             candidates: Vec::with_capacity(64),
             evals: Vec::with_capacity(64),
             ps_floors,
+            series_hulls,
         })
     }
 

@@ -238,6 +238,72 @@ fn the_series_screen_decides_as_every_power_in_the_plant() {
     assert!(kinds.iter().all(|&n| n > 100), "{kinds:?}");
 }
 
+/// The S-HEV's screened powers from the e-line's lower hulls
+/// (`Controller::series_powers`) are the dense scan's
+/// (`Controller::series_powers_dense`), in its order, on 20 000 random
+/// steps: battery powers without generation `(c, c_0)` and bounds that put
+/// every crossing inside the e-line or beyond it, λ from below 0 to well
+/// above λ*, wear; on a quarter of them λ makes two neighbouring table
+/// powers tie (exactly, or within 10⁻¹³), where the hull's minimum is not
+/// certified and the stretch is scanned.
+#[test]
+fn the_series_hull_screens_as_the_dense_scan() {
+    let v = Vehicle::builtin(VehicleClass::SeriesHev, &data()).unwrap();
+    let mut ctl = Controller::new(v.clone(), &data(), StrategyKind::Ecms).unwrap();
+    let hulls = ctl.series_hulls.clone().unwrap();
+    let eline = ctl.model.eline().unwrap().clone();
+    let (gen, bat) = (v.generator.clone().unwrap(), v.battery.clone());
+    let p_max = gen.p_max.min(eline.p_max());
+    let n = (p_max / eline.dp()).floor() as usize;
+    let power_of = |k: usize| if k <= n { k as f64 * eline.dp() } else { p_max };
+    let fuels = eline.fuel_rates().to_vec();
+    let mut rng = crate::testing::Rng(0x5E_4011);
+    let (mut pushed, mut steps) = (0, 0);
+    for i in 0..20_000 {
+        let g_max = gen.p_g(p_max);
+        let c = rng.range(-1.3 * g_max, 0.3 * g_max);
+        let c_0 = c + rng.range(0.0, 0.6 * g_max);
+        let lo = -rng.range(0.0, 0.8 * g_max);
+        let hi = rng.range(0.0, 0.8 * g_max);
+        ctl.mu = if rng.next() < 0.3 {
+            rng.range(0.0, 5e-5)
+        } else {
+            0.0
+        };
+        let mut lambda = rng.range(-5e-5, 4e-4);
+        if i % 4 == 0 {
+            // λ on the slope between two neighbouring table powers, on the
+            // charging side: J_k = J_k+1 up to rounding (or 10⁻¹³).
+            let k = (rng.next() * (hulls.len() - 1) as f64) as usize;
+            let slope = (fuels[k + 1] - fuels[k]) / eline.dp();
+            let kappa = bat.eta_plus.min(1.0 / bat.eta_minus);
+            lambda = slope / (gen.eta_g * kappa) + 0.5 * ctl.mu;
+            if i % 8 == 0 {
+                lambda *= 1.0 + 1e-13;
+            }
+        }
+        let (mut dense, mut hull) = (Vec::new(), Vec::new());
+        let powers = (0..=n + 1).map(|k| (k, power_of(k)));
+        ctl.series_powers_dense(powers, &power_of, (c, c_0), (lo, hi), lambda, &mut |p| {
+            dense.push(p)
+        });
+        ctl.series_powers(&hulls, n, &power_of, (c, c_0), (lo, hi), lambda, &mut |p| {
+            hull.push(p)
+        });
+        let bits = |v: &[f64]| v.iter().map(|p| p.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&hull),
+            bits(&dense),
+            "step {i}: c = {c}, c_0 = {c_0}, ({lo}, {hi}), λ = {lambda}, μ = {}",
+            ctl.mu
+        );
+        pushed += hull.len();
+        steps += 1;
+    }
+    // A handful of powers per step instead of the e-line's 1002.
+    assert!(pushed < 16 * steps, "{pushed} powers in {steps} steps");
+}
+
 #[test]
 fn the_split_screen_decides_as_the_full_search() {
     let (kinds, skipped) = screened_decides_as_unscreened(VehicleClass::PowerSplitHev, 0x5B11);
