@@ -43,7 +43,7 @@
 //! demand.
 
 use crate::drivetrain::{Segment, StepDemand};
-use crate::engine::{ELine, EngineMap, H_F};
+use crate::engine::{AtSpeed, ELine, EngineMap, H_F};
 use crate::ledger::{Ledger, StepFlows};
 use crate::numeric::SMALL;
 use crate::vehicle::{Vehicle, VehicleClass};
@@ -157,6 +157,22 @@ struct Outcome {
 }
 
 /// Per-step quantities every class uses.
+/// A step's powertrain share and battery bounds \[W\], the same for every
+/// setpoint ([`Plant::step_bounds`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepBounds {
+    /// [`Plant::powertrain_share`] of the demand \[W\].
+    p_pt: f64,
+    /// Battery terminal power bounds for the step \[W\].
+    p_b_lo: f64,
+    p_b_hi: f64,
+    /// [`tol_at`] of the bounds \[W\].
+    tol: f64,
+    /// The P-HEV's crank speed \[rad/s\] and its map look-ups
+    /// ([`Plant::crank_at`]).
+    crank: Option<(f64, AtSpeed)>,
+}
+
 struct Ctx {
     /// Share of it the powertrain handles (all of a traction demand,
     /// `regen_fraction` of a braking one) \[W\].
@@ -169,6 +185,8 @@ struct Ctx {
     /// How far a battery power may pass a bound before it is clamped \[W\]
     /// ([`tol_at`] of the bounds).
     tol: f64,
+    /// [`StepBounds::crank`].
+    crank: Option<(f64, AtSpeed)>,
 }
 
 impl Plant {
@@ -267,6 +285,37 @@ impl Plant {
     /// a controller's control model asks of the vehicle. [`Plant::step`] is
     /// this plus the battery's integrator (2.11) and the ledger.
     pub fn evaluate(&self, d: &StepDemand, sp: &Setpoints) -> StepReport {
+        self.evaluate_within(d, sp, &self.step_bounds(d))
+    }
+
+    /// What [`Plant::evaluate`] derives of the demand `d` and the state of
+    /// energy alone, the same for every setpoint of the step: for a control
+    /// model that evaluates many ([`Plant::evaluate_within`]).
+    pub(crate) fn step_bounds(&self, d: &StepDemand) -> StepBounds {
+        let p_pt = self.powertrain_share(d.p_d);
+        let (p_b_lo, p_b_hi) = self.p_b_bounds(d.h);
+        StepBounds {
+            p_pt,
+            p_b_lo,
+            p_b_hi,
+            tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
+            crank: (self.vehicle.class == VehicleClass::ParallelHev).then(|| {
+                let gear = self.gear_speed(d).filter(|w| *w > SMALL);
+                let omega = self.crank_speeds(gear, p_pt).0;
+                (omega, self.engine.at_speed(omega))
+            }),
+        }
+    }
+
+    /// [`Plant::evaluate`] with the step's `bounds` derived already
+    /// ([`Plant::step_bounds`] of `d` at the current state of energy): the
+    /// same report.
+    pub(crate) fn evaluate_within(
+        &self,
+        d: &StepDemand,
+        sp: &Setpoints,
+        bounds: &StepBounds,
+    ) -> StepReport {
         let mut report = StepReport {
             demand: *d,
             ..StepReport::default()
@@ -275,18 +324,16 @@ impl Plant {
             report.demand.h = 0.0;
             return report;
         }
-        let h = d.h;
         let mut clamped = 0;
         let p_l = self.load_power(sp.p_l, &mut clamped);
         let p_d = d.p_d;
-        let p_pt = self.powertrain_share(p_d);
-        let (p_b_lo, p_b_hi) = self.p_b_bounds(h);
         let ctx = Ctx {
-            p_pt,
-            p_b_lo,
-            p_b_hi,
+            p_pt: bounds.p_pt,
+            p_b_lo: bounds.p_b_lo,
+            p_b_hi: bounds.p_b_hi,
             p_l,
-            tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
+            tol: bounds.tol,
+            crank: bounds.crank,
         };
         let sp = Setpoints {
             engine_on: sp.engine_on,
@@ -455,19 +502,46 @@ impl Plant {
     /// accessory gets: `p_aux`, unless the clutch is open and the engine's
     /// torque range cannot carry it.
     fn crank(&self, d: &StepDemand, p_pt: f64, p_aux: f64, o: &mut Outcome) -> f64 {
+        self.crank_at(d, p_pt, p_aux, None, o)
+    }
+
+    /// The speed of the crank `ω` \[rad/s\] and of the gear side of the
+    /// clutch (none: open) at the gear's speed `gear` \[rad/s\] (none in
+    /// neutral or at standstill) with the powertrain's share `p_pt` \[W\]
+    /// ([`Plant::crank`]).
+    fn crank_speeds(&self, gear: Option<f64>, p_pt: f64) -> (f64, Option<f64>) {
         let map = &self.engine;
         let w_idle = map.omega_idle();
-        let gear = self.gear_speed(d).filter(|w| *w > SMALL);
-        // Speed of the crank and of the gear side of the clutch; None: open.
-        let (omega, omega_g) = match gear {
+        match gear {
             Some(wg) if wg >= w_idle => (wg.min(map.omega_max()), Some(wg.min(map.omega_max()))),
             Some(wg) if p_pt > 0.0 => (w_idle, Some(wg)),
             _ => (w_idle, None),
-        };
+        }
+    }
+
+    /// [`Plant::crank`] with the map's look-ups at a crank speed derived
+    /// already (`(ω, look-ups)`, used where `ω` is the step's): the same
+    /// outcome.
+    fn crank_at(
+        &self,
+        d: &StepDemand,
+        p_pt: f64,
+        p_aux: f64,
+        cached: Option<&(f64, AtSpeed)>,
+        o: &mut Outcome,
+    ) -> f64 {
+        let map = &self.engine;
+        let gear = self.gear_speed(d).filter(|w| *w > SMALL);
+        let (omega, omega_g) = self.crank_speeds(gear, p_pt);
         let tau_aux = p_aux / omega;
         let tau_w_req = omega_g.map_or(0.0, |wg| p_pt / wg);
         let tau_total = tau_w_req + tau_aux;
-        let (lo, hi) = (map.tau_drag(omega), map.tau_max(omega));
+        // The map's look-ups at this speed once: its limits and the fuel.
+        let at = match cached {
+            Some(&(w, at)) if w == omega => at,
+            _ => map.at_speed(omega),
+        };
+        let (lo, hi) = (at.tau_drag, at.tau_max);
         let tau = if tau_total > hi {
             o.clamped |= clamp::ENGINE;
             hi
@@ -491,7 +565,7 @@ impl Plant {
         o.p_m = tau * omega;
         o.p_wheels = tau_w * wg;
         o.p_clutch_loss = tau_w * (omega - wg);
-        o.fuel_rate = map.fuel_rate(tau, omega);
+        o.fuel_rate = map.fuel_rate_at(&at, tau);
         o.omega_d = gear.unwrap_or(0.0);
         p_aux
     }

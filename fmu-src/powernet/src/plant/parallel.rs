@@ -34,7 +34,7 @@ impl Plant {
                 clamp::BATTERY,
                 &mut o.clamped,
             );
-            p_em = self.crank(d, c.p_pt, allowed, &mut o);
+            p_em = self.crank_at(d, c.p_pt, allowed, c.crank.as_ref(), &mut o);
         } else {
             // Engine off, no drag (3.58): the ISG alone drives or recovers
             // through the clutch and gearbox, within what the battery allows.

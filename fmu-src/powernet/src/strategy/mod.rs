@@ -617,10 +617,12 @@ impl Controller {
         let mut evals = std::mem::take(&mut self.evals);
         evals.clear();
         self.candidates_into(m, &d, lambda, baseline, &mut candidates);
+        // What the model's evaluations share, derived once.
+        let bounds = self.model.step_bounds(&d);
         for &sp in &candidates.list {
             let r = match candidates.evaluated {
                 Some((e, r)) if e == sp => r,
-                _ => self.model.evaluate(&d, &sp),
+                _ => self.model.evaluate_within(&d, &sp, &bounds),
             };
             evals.push(Evaluated {
                 sp,
@@ -631,10 +633,11 @@ impl Controller {
         if self.model.vehicle().battery.beta > 0.0 && !baseline {
             self.stationary_points(&d, lambda, &mut evals);
         }
+        // By reference: a report is copied once, for the best.
         let mut best = evals
             .iter()
-            .copied()
-            .reduce(|b, e| if e.beats(&b) { e } else { b });
+            .reduce(|b, e| if e.beats(b) { e } else { b })
+            .copied();
         if best.is_some_and(|b| b.short() > UNMET_TIE) {
             // Short of demand: the setpoints that deliver the most.
             let from = evals.len();
