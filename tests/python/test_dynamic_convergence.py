@@ -20,7 +20,7 @@ step", has the measured numbers).
   deciding every 0.01 s, ending within 0.005 of its SOE. The S/P-HEV's
   ECMS + PI does so with a start charge (``start_penalty = 0.3`` g,
   docs/dynamic.md); without one it starts the engine on every small cost
-  difference, more often the more often it decides (17, 84 and 215
+  difference, more often the more often it decides (19, 66 and 142
   starts at 1, 0.1 and 0.01 s on this piece): a strict expected failure.
 * The driver's demand ``P_d`` (the reference's acceleration, a speed gap
   closed over ``T_GAP``) stays bounded as the step shrinks.
@@ -80,7 +80,8 @@ STOPS = (23.0, 85.0, 155.0, 176.0)
 # 0.01 s run's at 1 s, 5e-5 at 0.1 s, its end SOE 2e-5; the series and
 # parallel plants' the same to the last digit; the S/P-HEV's 1.9 % and
 # 0.8 % of SOE at 1 s, 0.13 % at 0.1 s): the fuel and end SOE within
-# these at every step, the gap at 0.1 s at most half the one at 1 s.
+# these at every step, the gap at 0.1 s at most half the one at 1 s where
+# that stands above 1e-4 of the fuel.
 PLANT_FUEL_TOL = {"PowerSplitHev": 0.03}
 PLANT_SOE_TOL = {"PowerSplitHev": 0.012}
 PLANT_DEFAULT_TOL = (1e-3, 1e-4)
@@ -93,9 +94,9 @@ LOOP_SOE_TOL = 0.005
 
 NO_START_CHARGE = (
     "ECMS + PI with no start charge starts the S/P-HEV's engine on every small cost difference, the "
-    "more often the more often it decides (17, 84, 215 starts at 1, 0.1, 0.01 s on this piece), and a "
-    "start on the forward plant takes MG1 a few tenths of a second: 43.46 g at 1 s, 42.70 g at 0.1 s, "
-    "40.24 g at 0.01 s")
+    "more often the more often it decides (19, 66, 142 starts at 1, 0.1, 0.01 s on this piece), and a "
+    "start on the forward plant takes MG1 a few tenths of a second: 45.98 g at 1 s, 44.88 g at 0.1 s, "
+    "43.33 g at 0.01 s")
 
 
 class Run(NamedTuple):
@@ -220,7 +221,10 @@ def test_the_plant_converges_under_fixed_setpoints(runs, vehicle):
     soe_tol = PLANT_SOE_TOL.get(vehicle, PLANT_DEFAULT_TOL[1])
     assert all(fuel[h] <= fuel_tol * ref.fuel for h in fuel), (fuel, ref)
     assert all(soe[h] <= soe_tol for h in soe), (soe, ref)
-    assert fuel[0.1] <= 0.5 * fuel[1.0] + 1e-9 * ref.fuel, fuel
+    # Halving where the 1 s gap stands above the noise of the sub-steps'
+    # placement (1e-4 of the fuel: the conventional plant's 0.5 s run is
+    # 6e-5 off, its 1 s run 6e-6).
+    assert fuel[0.1] <= max(0.5 * fuel[1.0], 1e-4 * ref.fuel), fuel
     # The engine ran: the schedule reached the plant.
     assert ref.fuel > 20.0, ref
 
