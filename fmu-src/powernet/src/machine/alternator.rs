@@ -270,6 +270,27 @@ impl fmt::Display for Alternator {
     }
 }
 
+/// The alternator map's row at one engine speed ([`Alternator::at_speed`]):
+/// the speed interval `i` of the table and the fraction `s ∈ [0, 1]` in it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AltAtSpeed {
+    i: usize,
+    s: f64,
+}
+
+/// The alternator map's row at one speed with its columns interpolated
+/// ([`Alternator::row_at`]).
+#[derive(Clone, Copy, Debug)]
+pub struct AltRow {
+    /// The row's place in the table.
+    pub at: AltAtSpeed,
+    /// `P_g(j ΔP_e | ω)` \[W\] of the columns `j` (6.2).
+    cols: [f64; MAP_POWERS],
+    /// Columns per watt of `P_g` of the line through the row's ends
+    /// \[1/W\]: where the search for a `P_g`'s cell starts.
+    cells_per_w: f64,
+}
+
 /// Cell index and fraction of `x ≥ 0` on a grid of `n` points with unit
 /// spacing: `(i, s)` with `i ≤ n − 2`; `s ∈ [0, 1]` inside, `s > 1` past the
 /// last point.
@@ -357,6 +378,15 @@ impl Alternator {
         (i, s.min(1.0))
     }
 
+    /// The map at one engine speed `omega_engine` \[rad/s\] (speed handling
+    /// as in [`Alternator::p_g`]): what the evaluations of several outputs at
+    /// that speed share (a step's candidates).
+    #[inline]
+    pub fn at_speed(&self, omega_engine: f64) -> AltAtSpeed {
+        let (i, s) = self.row(omega_engine);
+        AltAtSpeed { i, s }
+    }
+
     /// Mechanical input power `P_g = g(P_e | ω)` \[W\], (6.2), for electric
     /// output `p_e` \[W\] at engine speed `omega_engine` \[rad/s\]: bilinear in
     /// the table. `p_e` is meant to lie in `[0, p_e_max(ω)]` (6.10); above it
@@ -365,8 +395,15 @@ impl Alternator {
     /// the limit. Negative `p_e` and NaN count as 0; the engine speed is
     /// clamped to `[0, omega_engine_max]` (NaN → 0). No allocation.
     pub fn p_g(&self, p_e: f64, omega_engine: f64) -> f64 {
+        self.p_g_at(p_e, &self.at_speed(omega_engine))
+    }
+
+    /// [`Alternator::p_g`] \[W\] at output `p_e` \[W\] and the speed of `a`
+    /// (the same numbers, the row looked up once).
+    #[inline]
+    pub fn p_g_at(&self, p_e: f64, a: &AltAtSpeed) -> f64 {
         let p_e = p_e.max(0.0);
-        let (i, s) = self.row(omega_engine);
+        let (i, s) = (a.i, a.s);
         let (j, t) = cell(p_e / self.d_p, MAP_POWERS);
         let at = |r: usize| {
             let a = self.p_g[r * MAP_POWERS + j];
@@ -388,32 +425,107 @@ impl Alternator {
     /// (`P_g` of it exceeds `p_g` by at most 10⁻⁹ W, else the crossing is
     /// bisected). No allocation.
     pub fn p_e_of_p_g(&self, p_g: f64, omega_engine: f64, p_e_hi: f64) -> f64 {
-        let (p_g, hi) = (nan0(p_g), nan0(p_e_hi).max(0.0));
-        if self.p_g(hi, omega_engine) <= p_g {
-            return hi;
-        }
-        if self.p_g(0.0, omega_engine) > p_g {
-            return 0.0;
-        }
-        let (i, s) = self.row(omega_engine);
+        self.p_e_of_p_g_at(p_g, &self.at_speed(omega_engine), p_e_hi)
+    }
+
+    /// [`Alternator::p_e_of_p_g`] \[W\] for input `p_g` \[W\] and cap
+    /// `p_e_hi` \[W\] at the speed of `a` (the same numbers, the row looked
+    /// up once).
+    pub fn p_e_of_p_g_at(&self, p_g: f64, a: &AltAtSpeed, p_e_hi: f64) -> f64 {
+        let hi = nan0(p_e_hi).max(0.0);
+        let (i, s) = (a.i, a.s);
         let col = |j: usize| {
-            let (a, b) = (
+            let (lo, up) = (
                 self.p_g[i * MAP_POWERS + j],
                 self.p_g[(i + 1) * MAP_POWERS + j],
             );
-            a + (b - a) * s
+            lo + (up - lo) * s
         };
         // The cell below the first column above p_g (the columns increase;
         // past the last one the table continues linearly in its last cell).
-        let (mut j, mut top) = (0, MAP_POWERS - 2);
-        while j < top {
-            let mid = (j + top).div_ceil(2);
-            if col(mid) <= p_g {
-                j = mid;
-            } else {
-                top = mid - 1;
+        let below = |p_g: f64| {
+            let (mut j, mut top) = (0, MAP_POWERS - 2);
+            while j < top {
+                let mid = (j + top).div_ceil(2);
+                if col(mid) <= p_g {
+                    j = mid;
+                } else {
+                    top = mid - 1;
+                }
             }
+            j
+        };
+        self.invert(
+            p_g,
+            a,
+            hi,
+            self.p_g_at(hi, a),
+            self.p_g_at(0.0, a),
+            col,
+            below,
+        )
+        .0
+    }
+
+    /// [`Alternator::p_e_of_p_g`] \[W\] for input `p_g` \[W\] and cap
+    /// `p_e_hi` \[W\] on the map's row `r` at one speed, given `P_g(p_e_hi |
+    /// ω)` \[W\] as `p_g_hi` (NaN `p_e_hi` counts as 0 there too): the
+    /// same numbers as [`Alternator::p_e_of_p_g_at`], the row's columns and
+    /// `P_g(0 | ω)` found once for several inversions (a step's candidates).
+    /// Returns `(P_e, P_g(P_e | ω))` \[W, W\]: the input of the output found
+    /// too, as [`Alternator::p_g_at`] gives it.
+    #[inline]
+    pub fn p_e_of_p_g_row(&self, p_g: f64, r: &AltRow, p_e_hi: f64, p_g_hi: f64) -> (f64, f64) {
+        let hi = nan0(p_e_hi).max(0.0);
+        // The same cell as the bisection of `p_e_of_p_g_at` (the last
+        // column `j ≤ MAP_POWERS − 2` at or below p_g; the columns increase),
+        // from the cell of the line through the row's ends, a step or two
+        // from it (the map is nearly linear in P_e).
+        let below = |p_g: f64| {
+            let guess = (p_g - r.cols[0]) * r.cells_per_w;
+            let mut j = if guess > 0.0 {
+                (guess as usize).min(MAP_POWERS - 2)
+            } else {
+                0
+            };
+            while j < MAP_POWERS - 2 && r.cols[j + 1] <= p_g {
+                j += 1;
+            }
+            while j > 0 && r.cols[j] > p_g {
+                j -= 1;
+            }
+            j
+        };
+        self.invert(p_g, &r.at, hi, p_g_hi, r.cols[0], |j| r.cols[j], below)
+    }
+
+    /// The inversion of [`Alternator::p_e_of_p_g`] at the speed of `a` with
+    /// cap `hi ≥ 0` \[W\], `P_g(hi | ω)` = `p_g_hi` and `P_g(0 | ω)` = `p_g_0`
+    /// \[W\] given, the map's columns `P_g(j ΔP_e | ω)` \[W\] by `col` and
+    /// by `below` the last column `j ≤ MAP_POWERS − 2` at or below a `p_g`
+    /// \[W\] that is at or above the first. Returns the output and
+    /// [`Alternator::p_g_at`] of it \[W, W\].
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn invert(
+        &self,
+        p_g: f64,
+        a: &AltAtSpeed,
+        hi: f64,
+        p_g_hi: f64,
+        p_g_0: f64,
+        col: impl Fn(usize) -> f64,
+        below: impl Fn(f64) -> usize,
+    ) -> (f64, f64) {
+        let p_g = nan0(p_g);
+        if p_g_hi <= p_g {
+            return (hi, p_g_hi);
         }
+        if p_g_0 > p_g {
+            return (0.0, p_g_0);
+        }
+        let j = below(p_g);
+        // In the cell the map is linear in P_e: the crossing in closed form.
         let (c0, c1) = (col(j), col(j + 1));
         let x = if c1 > c0 {
             (j as f64 + (p_g - c0) / (c1 - c0)) * self.d_p
@@ -421,10 +533,39 @@ impl Alternator {
             j as f64 * self.d_p
         };
         let x = x.clampf(0.0, hi);
-        if self.p_g(x, omega_engine) <= p_g + 1e-9 {
-            return x;
+        let y = self.p_g_at(x, a);
+        if y <= p_g + 1e-9 {
+            return (x, y);
         }
-        crate::numeric::largest_feasible(0.0, hi, |m| self.p_g(m, omega_engine) - p_g)
+        let x = crate::numeric::largest_feasible(0.0, hi, |m| self.p_g_at(m, a) - p_g);
+        (x, self.p_g_at(x, a))
+    }
+
+    /// The map's row at engine speed `omega_engine` \[rad/s\] (speed
+    /// handling as in [`Alternator::p_g`]) with its columns `P_g(j ΔP_e | ω)`
+    /// \[W\] interpolated: what [`Alternator::p_e_of_p_g_row`] inverts.
+    pub fn row_at(&self, omega_engine: f64) -> AltRow {
+        let at = self.at_speed(omega_engine);
+        let (i, s) = (at.i, at.s);
+        let mut cols = [0.0; MAP_POWERS];
+        for (j, c) in cols.iter_mut().enumerate() {
+            let (lo, up) = (
+                self.p_g[i * MAP_POWERS + j],
+                self.p_g[(i + 1) * MAP_POWERS + j],
+            );
+            *c = lo + (up - lo) * s;
+        }
+        let span = cols[MAP_POWERS - 1] - cols[0];
+        let cells_per_w = if span > 0.0 {
+            (MAP_POWERS - 1) as f64 / span
+        } else {
+            0.0
+        };
+        AltRow {
+            at,
+            cols,
+            cells_per_w,
+        }
     }
 
     /// The table's column powers `j·ΔP_e` \[W\] below `p_e_hi` \[W\]
@@ -439,7 +580,13 @@ impl Alternator {
     /// \[rad/s\]: linear in the table; 0 below cut-in. Speed handling as in
     /// [`Alternator::p_g`].
     pub fn p_e_max(&self, omega_engine: f64) -> f64 {
-        let (i, s) = self.row(omega_engine);
+        self.p_e_max_at(&self.at_speed(omega_engine))
+    }
+
+    /// [`Alternator::p_e_max`] \[W\] at the speed of `a`.
+    #[inline]
+    pub fn p_e_max_at(&self, a: &AltAtSpeed) -> f64 {
+        let (i, s) = (a.i, a.s);
         let (a, b) = (self.p_e_max[i], self.p_e_max[i + 1]);
         a + (b - a) * s
     }

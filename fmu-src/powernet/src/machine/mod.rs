@@ -11,7 +11,7 @@
 mod alternator;
 mod generator;
 
-pub use alternator::{Alternator, AlternatorParams};
+pub use alternator::{AltAtSpeed, AltRow, Alternator, AlternatorParams};
 pub use generator::Generator;
 
 use crate::numeric::nan0;

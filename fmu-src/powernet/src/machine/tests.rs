@@ -203,6 +203,55 @@ fn alternator_inverse_is_the_largest_output_within_the_input() {
 }
 
 #[test]
+fn alternator_row_inversion_is_the_bisections_to_the_bit() {
+    // The row's inversion (columns interpolated once per speed, the cell
+    // found from the line through the row's ends, the crossing in closed
+    // form) against the inversion at a speed and against bisection of the
+    // map, on random speeds, inputs and caps; both the preset and a
+    // bigger machine with another grid.
+    let big = AlternatorParams {
+        voltage: 48.0,
+        i_rated: 250.0,
+        ..AlternatorParams::mondeo_like()
+    };
+    for a in [Alternator::mondeo_like(), Alternator::new(big).unwrap()] {
+        let mut rng = crate::testing::Rng(0x0A17_2025);
+        for n in 0..20_000 {
+            let w = rng.range(-1.0, 1.1 * a.omega_engine_max());
+            let w = if n % 97 == 0 { f64::NAN } else { w };
+            let at = a.at_speed(w);
+            let row = a.row_at(w);
+            let p_e_max = a.p_e_max(w);
+            assert_eq!(a.p_e_max_at(&at).to_bits(), p_e_max.to_bits());
+            let hi = match n % 4 {
+                0 => p_e_max,
+                1 => rng.range(0.0, p_e_max),
+                2 => a.d_p * (rng.range(0.0, 48.0) as usize) as f64,
+                _ => rng.range(-10.0, 1.2 * p_e_max + 1.0),
+            };
+            let p_g = match n % 3 {
+                // On a column of the table.
+                0 => a.p_g(a.d_p * (rng.range(0.0, 49.0) as usize) as f64, w),
+                _ => rng.range(0.5 * a.p_g(0.0, w), 1.2 * a.p_g(p_e_max, w) + 1.0),
+            };
+            let p_g_hi = a.p_g(hi, w);
+            assert_eq!(a.p_g_at(hi, &at).to_bits(), p_g_hi.to_bits());
+            let (x, y) = a.p_e_of_p_g_row(p_g, &row, hi, a.p_g(hi.max(0.0), w));
+            let old = a.p_e_of_p_g(p_g, w, hi);
+            assert_eq!(x.to_bits(), old.to_bits(), "{w} rad/s, {p_g} W, cap {hi} W");
+            assert_eq!(y.to_bits(), a.p_g(x, w).to_bits());
+            assert_eq!(a.p_e_of_p_g_at(p_g, &at, hi).to_bits(), old.to_bits());
+            let cap = hi.max(0.0);
+            let reference = crate::numeric::largest_feasible(0.0, cap, |m| a.p_g(m, w) - p_g);
+            assert!(
+                (x - reference).abs() <= 1e-9 * (1.0 + cap),
+                "{x} vs {reference}"
+            );
+        }
+    }
+}
+
+#[test]
 fn alternator_losses_large_at_low_power_and_superlinear_at_high() {
     let a = Alternator::mondeo_like();
     let w = 2000.0 * RPM;

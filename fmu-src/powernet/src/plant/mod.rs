@@ -43,7 +43,7 @@
 //! demand.
 
 use crate::drivetrain::{Segment, StepDemand};
-use crate::engine::{ELine, EngineMap, H_F};
+use crate::engine::{AtSpeed, ELine, EngineMap, H_F};
 use crate::ledger::{Ledger, StepFlows};
 use crate::numeric::SMALL;
 use crate::vehicle::{Vehicle, VehicleClass};
@@ -75,6 +75,7 @@ pub(crate) use power_split::engine_operating_point;
 pub use shift::OMEGA_SHIFT;
 
 use clamp::{clamp_to, finite_or, tol_at};
+use conventional::ConventionalStep;
 
 /// What one step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -156,7 +157,24 @@ struct Outcome {
     clamped: u32,
 }
 
+/// What [`Plant::crank`] finds for a step before the accessory's power
+/// ([`Plant::crank_step`]).
+#[derive(Clone, Copy, Debug)]
+struct CrankStep {
+    /// Drive-train side speed of the step's gear \[rad/s\] (`None` in neutral).
+    gear: Option<f64>,
+    /// Crank speed ω \[rad/s\], within the engine map's range.
+    omega: f64,
+    /// Speed of the gear side of the clutch \[rad/s\]; `None`: open.
+    omega_g: Option<f64>,
+    /// Torque the wheels' share asks of the crank \[N·m\].
+    tau_w_req: f64,
+    /// The engine map at ω.
+    at: AtSpeed,
+}
+
 /// Per-step quantities every class uses.
+#[derive(Clone, Copy, Debug)]
 struct Ctx {
     /// Share of it the powertrain handles (all of a traction demand,
     /// `regen_fraction` of a braking one) \[W\].
@@ -267,65 +285,37 @@ impl Plant {
     /// a controller's control model asks of the vehicle. [`Plant::step`] is
     /// this plus the battery's integrator (2.11) and the ledger.
     pub fn evaluate(&self, d: &StepDemand, sp: &Setpoints) -> StepReport {
-        let mut report = StepReport {
-            demand: *d,
-            ..StepReport::default()
-        };
-        if d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite() {
-            report.demand.h = 0.0;
-            return report;
-        }
-        let h = d.h;
-        let mut clamped = 0;
-        let p_l = self.load_power(sp.p_l, &mut clamped);
-        let p_d = d.p_d;
-        let p_pt = self.powertrain_share(p_d);
-        let (p_b_lo, p_b_hi) = self.p_b_bounds(h);
-        let ctx = Ctx {
-            p_pt,
-            p_b_lo,
-            p_b_hi,
-            p_l,
-            tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
-        };
-        let sp = Setpoints {
-            engine_on: sp.engine_on,
-            p_em1: finite_or(sp.p_em1, 0.0, clamp::P_EM1, &mut clamped),
-            p_em2: finite_or(sp.p_em2, 0.0, clamp::P_EM2, &mut clamped),
-            p_l,
-        };
-        let mut o = match self.vehicle.class {
-            VehicleClass::Conventional => self.conventional(d, &ctx, &sp),
-            VehicleClass::SeriesHev => self.series(d, &ctx, &sp),
-            VehicleClass::ParallelHev => self.parallel(d, &ctx, &sp),
-            VehicleClass::PowerSplitHev => self.power_split(d, &ctx, &sp),
-        };
-        o.clamped |= clamped;
+        self.evaluator(d).evaluate(sp)
+    }
 
-        let p_s = self.vehicle.battery.p_s_of_p_b(o.p_b);
-        let diff = o.p_wheels - p_d;
-        report.flows = StepFlows {
-            fuel_rate: o.fuel_rate,
-            p_m: o.p_m,
-            p_clutch_loss: o.p_clutch_loss,
-            p_machine_loss: o.p_machine_loss,
-            p_b: o.p_b,
-            p_s,
-            p_l: o.p_l,
-            p_brake: diff.max(0.0),
-            p_unmet: (-diff).max(0.0),
-            p_unmet_load: o.p_unmet_load,
+    /// The evaluations of several setpoints over one demand `d`: what they
+    /// share (the powertrain's share, the battery's bounds, for the
+    /// conventional vehicle the crank speed and the engine and alternator
+    /// maps at it) found once. [`StepEvaluator::evaluate`] gives the same
+    /// numbers as [`Plant::evaluate`], which is it.
+    pub fn evaluator(&self, d: &StepDemand) -> StepEvaluator<'_> {
+        let valid = !(d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite());
+        let p_pt = self.powertrain_share(d.p_d);
+        let (p_b_lo, p_b_hi) = if valid {
+            self.p_b_bounds(d.h)
+        } else {
+            (0.0, 0.0)
         };
-        report.engine_on = o.on;
-        report.tau_m = o.tau_m;
-        report.omega_m = o.omega_m;
-        report.p_em1 = o.p_em1;
-        report.p_em2 = o.p_em2;
-        report.p_e1 = o.p_e1;
-        report.p_e2 = o.p_e2;
-        report.omega_d = o.omega_d;
-        report.clamped = o.clamped;
-        report
+        let conventional = (valid && self.vehicle.class == VehicleClass::Conventional)
+            .then(|| self.conventional_step(d, p_pt));
+        StepEvaluator {
+            plant: self,
+            d: *d,
+            valid,
+            ctx: Ctx {
+                p_pt,
+                p_b_lo,
+                p_b_hi,
+                p_l: 0.0,
+                tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
+            },
+            conventional,
+        }
     }
 
     /// The setpoints that ask for the step `r` (a report of
@@ -455,6 +445,12 @@ impl Plant {
     /// accessory gets: `p_aux`, unless the clutch is open and the engine's
     /// torque range cannot carry it.
     fn crank(&self, d: &StepDemand, p_pt: f64, p_aux: f64, o: &mut Outcome) -> f64 {
+        self.crank_at(&self.crank_step(d, p_pt), p_aux, o)
+    }
+
+    /// What [`Plant::crank`] finds for a step before the accessory's power:
+    /// the speeds, the wheels' torque and the engine map at the speed.
+    fn crank_step(&self, d: &StepDemand, p_pt: f64) -> CrankStep {
         let map = &self.engine;
         let w_idle = map.omega_idle();
         let gear = self.gear_speed(d).filter(|w| *w > SMALL);
@@ -464,10 +460,22 @@ impl Plant {
             Some(wg) if p_pt > 0.0 => (w_idle, Some(wg)),
             _ => (w_idle, None),
         };
+        CrankStep {
+            gear,
+            omega,
+            omega_g,
+            tau_w_req: omega_g.map_or(0.0, |wg| p_pt / wg),
+            at: map.at_speed(omega),
+        }
+    }
+
+    /// [`Plant::crank`] with its step `c` found ([`Plant::crank_step`]).
+    fn crank_at(&self, c: &CrankStep, p_aux: f64, o: &mut Outcome) -> f64 {
+        let omega = c.omega;
         let tau_aux = p_aux / omega;
-        let tau_w_req = omega_g.map_or(0.0, |wg| p_pt / wg);
-        let tau_total = tau_w_req + tau_aux;
-        let (lo, hi) = (map.tau_drag(omega), map.tau_max(omega));
+        let tau_total = c.tau_w_req + tau_aux;
+        // τ_drag(ω) and τ_max(ω) (the crank speed is within the map's range).
+        let (lo, hi) = (c.at.tau_drag, c.at.tau_max);
         let tau = if tau_total > hi {
             o.clamped |= clamp::ENGINE;
             hi
@@ -476,7 +484,7 @@ impl Plant {
         } else {
             tau_total
         };
-        let (tau_w, p_aux) = if omega_g.is_some() {
+        let (tau_w, p_aux) = if c.omega_g.is_some() {
             (tau - tau_aux, p_aux)
         } else {
             if (tau - tau_aux).abs() > SMALL {
@@ -484,21 +492,144 @@ impl Plant {
             }
             (0.0, tau * omega)
         };
-        let wg = omega_g.unwrap_or(0.0);
+        let wg = c.omega_g.unwrap_or(0.0);
         o.on = true;
         o.omega_m = omega;
         o.tau_m = tau;
         o.p_m = tau * omega;
         o.p_wheels = tau_w * wg;
         o.p_clutch_loss = tau_w * (omega - wg);
-        o.fuel_rate = map.fuel_rate(tau, omega);
-        o.omega_d = gear.unwrap_or(0.0);
+        o.fuel_rate = self.engine.fuel_rate_at(&c.at, tau);
+        o.omega_d = c.gear.unwrap_or(0.0);
         p_aux
     }
 
     /// Fuel of the run so far \[g\].
     pub fn m_fuel(&self) -> f64 {
         self.ledger.m_fuel
+    }
+}
+
+/// [`Plant::evaluate`] for several setpoints over one demand
+/// ([`Plant::evaluator`]).
+pub struct StepEvaluator<'a> {
+    plant: &'a Plant,
+    d: StepDemand,
+    /// Whether the step has a length and a finite demand.
+    valid: bool,
+    /// The step's context (`p_l` set per setpoint).
+    ctx: Ctx,
+    /// The conventional vehicle's crank and alternator at the step's speed.
+    conventional: Option<ConventionalStep>,
+}
+
+/// Candidates a conventional [`StepEvaluator::evaluate_each`] takes at a
+/// time: each half of the step for all of them, then the next half (the
+/// processor overlaps the independent candidates' chains).
+const BATCH: usize = 8;
+
+impl StepEvaluator<'_> {
+    /// The step with setpoints `sp`, without taking it: [`Plant::evaluate`].
+    pub fn evaluate(&self, sp: &Setpoints) -> StepReport {
+        let Some((ctx, sp, clamped)) = self.prelude(sp) else {
+            return self.invalid();
+        };
+        let plant = self.plant;
+        let d = &self.d;
+        let o = match (&self.conventional, plant.vehicle.class) {
+            (Some(cs), _) => plant.conventional_at(cs, &ctx, &sp),
+            (None, VehicleClass::Conventional) => unreachable!("valid steps prepare it"),
+            (None, VehicleClass::SeriesHev) => plant.series(d, &ctx, &sp),
+            (None, VehicleClass::ParallelHev) => plant.parallel(d, &ctx, &sp),
+            (None, VehicleClass::PowerSplitHev) => plant.power_split(d, &ctx, &sp),
+        };
+        self.report(o, clamped)
+    }
+
+    /// [`StepEvaluator::evaluate`] of each of `sps`, in order, handed to
+    /// `f` with its setpoints: the same reports; the conventional vehicle's
+    /// [`BATCH`] at a time, half a step for each before the other half.
+    pub fn evaluate_each(&self, sps: &[Setpoints], mut f: impl FnMut(&Setpoints, StepReport)) {
+        let (Some(cs), true) = (&self.conventional, self.valid) else {
+            for sp in sps {
+                f(sp, self.evaluate(sp));
+            }
+            return;
+        };
+        let plant = self.plant;
+        let mut halves = [(self.ctx, conventional::AlternatorHalf::default(), 0); BATCH];
+        for chunk in sps.chunks(BATCH) {
+            for (sp, h) in chunk.iter().zip(halves.iter_mut()) {
+                let (ctx, sp, clamped) = self.prelude(sp).expect("a valid step");
+                *h = (ctx, plant.conventional_alternator(cs, &ctx, &sp), clamped);
+            }
+            for (sp, &(ctx, h, clamped)) in chunk.iter().zip(halves.iter()) {
+                let o = plant.conventional_crank(cs, &ctx, h);
+                f(sp, self.report(o, clamped));
+            }
+        }
+    }
+
+    /// The report of a step without length or with a non-finite demand.
+    fn invalid(&self) -> StepReport {
+        let mut report = StepReport {
+            demand: self.d,
+            ..StepReport::default()
+        };
+        report.demand.h = 0.0;
+        report
+    }
+
+    /// The context and the setpoints the plant applies for `sp`, with the
+    /// clamp flags of their checks; `None` for an invalid step.
+    #[inline]
+    fn prelude(&self, sp: &Setpoints) -> Option<(Ctx, Setpoints, u32)> {
+        if !self.valid {
+            return None;
+        }
+        let mut clamped = 0;
+        let p_l = self.plant.load_power(sp.p_l, &mut clamped);
+        let ctx = Ctx { p_l, ..self.ctx };
+        let sp = Setpoints {
+            engine_on: sp.engine_on,
+            p_em1: finite_or(sp.p_em1, 0.0, clamp::P_EM1, &mut clamped),
+            p_em2: finite_or(sp.p_em2, 0.0, clamp::P_EM2, &mut clamped),
+            p_l,
+        };
+        Some((ctx, sp, clamped))
+    }
+
+    /// The report of outcome `o` with the setpoints' clamp flags `clamped`.
+    #[inline]
+    fn report(&self, mut o: Outcome, clamped: u32) -> StepReport {
+        let d = &self.d;
+        o.clamped |= clamped;
+        let p_s = self.plant.vehicle.battery.p_s_of_p_b(o.p_b);
+        let diff = o.p_wheels - d.p_d;
+        StepReport {
+            demand: *d,
+            flows: StepFlows {
+                fuel_rate: o.fuel_rate,
+                p_m: o.p_m,
+                p_clutch_loss: o.p_clutch_loss,
+                p_machine_loss: o.p_machine_loss,
+                p_b: o.p_b,
+                p_s,
+                p_l: o.p_l,
+                p_brake: diff.max(0.0),
+                p_unmet: (-diff).max(0.0),
+                p_unmet_load: o.p_unmet_load,
+            },
+            engine_on: o.on,
+            tau_m: o.tau_m,
+            omega_m: o.omega_m,
+            p_em1: o.p_em1,
+            p_em2: o.p_em2,
+            p_e1: o.p_e1,
+            p_e2: o.p_e2,
+            omega_d: o.omega_d,
+            clamped: o.clamped,
+        }
     }
 }
 

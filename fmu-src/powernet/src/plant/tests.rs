@@ -274,3 +274,156 @@ fn battery_bounds_with_quadratic_losses_stay_on_the_monotone_branch() {
         }
     }
 }
+
+/// The conventional step as [`Plant::evaluate`] computed it before the
+/// step's shared part was found once (the crank probed per setpoint, the
+/// alternator's row looked up per call): the reference of
+/// `conventional_evaluator_is_the_step_by_step_evaluation`.
+fn conventional_reference(p: &Plant, d: &StepDemand, sp: &Setpoints) -> StepReport {
+    use crate::numeric::Clampf;
+    let mut report = StepReport {
+        demand: *d,
+        ..StepReport::default()
+    };
+    if d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite() {
+        report.demand.h = 0.0;
+        return report;
+    }
+    let mut clamped = 0;
+    let p_l = p.load_power(sp.p_l, &mut clamped);
+    let p_pt = p.powertrain_share(d.p_d);
+    let (p_b_lo, p_b_hi) = p.p_b_bounds(d.h);
+    let c = Ctx {
+        p_pt,
+        p_b_lo,
+        p_b_hi,
+        p_l,
+        tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
+    };
+    let sp = Setpoints {
+        engine_on: sp.engine_on,
+        p_em1: finite_or(sp.p_em1, 0.0, clamp::P_EM1, &mut clamped),
+        p_em2: finite_or(sp.p_em2, 0.0, clamp::P_EM2, &mut clamped),
+        p_l,
+    };
+    let alt = p.vehicle.alternator.as_ref().unwrap();
+    let mut o = Outcome::default();
+    if !sp.engine_on {
+        o.clamped |= clamp::ENGINE_ON;
+    }
+    let mut probe = Outcome::default();
+    let _ = p.crank(d, c.p_pt, 0.0, &mut probe);
+    let omega = probe.omega_m;
+    let p_e_max = alt.p_e_max(omega);
+    let p_g_req = clamp::clamp_to(
+        sp.p_em1,
+        alt.p_g(0.0, omega),
+        alt.p_g(p_e_max, omega),
+        clamp::P_EM1,
+        &mut o.clamped,
+    );
+    let mut p_e = alt.p_e_of_p_g(p_g_req, omega, p_e_max);
+    let lo = (c.p_l + c.p_b_lo).clampf(0.0, p_e_max);
+    let hi = (c.p_l + c.p_b_hi).clampf(lo, p_e_max.max(lo));
+    p_e = clamp::clamp_to(p_e, lo, hi, clamp::BATTERY, &mut o.clamped);
+    let p_g_want = alt.p_g(p_e, omega);
+    let p_g = p.crank(d, c.p_pt, p_g_want, &mut o);
+    if p_g < p_g_want - SMALL {
+        p_e = alt.p_e_of_p_g(p_g, omega, p_e);
+    }
+    o.shed_load(p_e, c.p_l, c.p_b_lo);
+    o.p_em1 = p_g;
+    o.p_e1 = p_e;
+    o.p_machine_loss = p_g - p_e;
+    o.clamped |= clamped;
+    let p_s = p.vehicle.battery.p_s_of_p_b(o.p_b);
+    let diff = o.p_wheels - d.p_d;
+    report.flows = StepFlows {
+        fuel_rate: o.fuel_rate,
+        p_m: o.p_m,
+        p_clutch_loss: o.p_clutch_loss,
+        p_machine_loss: o.p_machine_loss,
+        p_b: o.p_b,
+        p_s,
+        p_l: o.p_l,
+        p_brake: diff.max(0.0),
+        p_unmet: (-diff).max(0.0),
+        p_unmet_load: o.p_unmet_load,
+    };
+    report.engine_on = o.on;
+    report.tau_m = o.tau_m;
+    report.omega_m = o.omega_m;
+    report.p_em1 = o.p_em1;
+    report.p_em2 = o.p_em2;
+    report.p_e1 = o.p_e1;
+    report.p_e2 = o.p_e2;
+    report.omega_d = o.omega_d;
+    report.clamped = o.clamped;
+    report
+}
+
+#[test]
+fn conventional_evaluator_is_the_step_by_step_evaluation() {
+    // Every step of the NEDC and the WLTC, random states of energy, loads
+    // and setpoints (the alternator's range and beyond, its columns, NaN):
+    // the evaluator, one by one and in batches, gives the reference's
+    // reports to the bit.
+    use crate::numeric::Clampf;
+    let mut p = plant(VehicleClass::Conventional);
+    let alt = p.vehicle().alternator.clone().unwrap();
+    let e_cap = p.vehicle().battery.e_cap;
+    let mut rng = crate::testing::Rng(0xC0_17E5);
+    let mut segments = Vec::new();
+    let mut sps = Vec::new();
+    let (mut n, mut clamped) = (0, 0);
+    for which in [BuiltinCycle::Nedc, BuiltinCycle::Wltc3b] {
+        let c = cycle(which);
+        let mut t = 0.0;
+        while t + 1.0 <= c.duration() {
+            c.segments_into(t, t + 1.0, &mut segments);
+            let mut d = p.demand_of(&segments);
+            if n % 53 == 0 {
+                d.h = [0.0, f64::NAN, 0.5][n / 53 % 3];
+            }
+            p.e_s = e_cap * rng.range(-0.05, 1.05);
+            p.flexible_loads = rng.next() < 0.5;
+            let w = p.preview_of(&d).omega_d.clampf(0.0, 1e4);
+            let p_g_max = alt.p_g(alt.p_e_max(w), w);
+            sps.clear();
+            for k in 0..(1 + n % 19) {
+                let p_em1 = match k % 4 {
+                    0 => {
+                        let j = rng.range(0.0, 49.0) as usize;
+                        alt.p_g(alt.columns_below(f64::INFINITY).nth(j).unwrap(), w)
+                    }
+                    1 => rng.range(-100.0, 1.3 * p_g_max),
+                    2 => rng.range(0.9, 1.1) * p_g_max,
+                    _ if k % 8 == 3 => f64::NAN,
+                    _ => rng.range(0.0, 5000.0),
+                };
+                sps.push(Setpoints {
+                    engine_on: rng.next() < 0.9,
+                    p_em1,
+                    p_em2: 0.0,
+                    p_l: rng.range(0.0, 1500.0),
+                });
+            }
+            let model = p.evaluator(&d);
+            let mut k = 0;
+            model.evaluate_each(&sps, |sp, r| {
+                assert!(std::ptr::eq(sp, &sps[k]));
+                let want = conventional_reference(&p, &d, sp);
+                assert_eq!(r, want, "step {n}, setpoints {sp:?}");
+                assert_eq!(model.evaluate(sp), want);
+                assert_eq!(p.evaluate(&d, sp), want);
+                clamped += usize::from(r.clamped != 0);
+                k += 1;
+            });
+            assert_eq!(k, sps.len());
+            n += 1;
+            t += 1.0;
+        }
+    }
+    // The random setpoints reach the limits too.
+    assert!(clamped > 100, "{clamped}");
+}

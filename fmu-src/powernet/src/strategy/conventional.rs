@@ -14,7 +14,11 @@ impl Controller {
         let v = self.model.vehicle();
         let alt = v.alternator.as_ref().expect("validated");
         let (w, p_crank) = self.crank_load(s.d, s.p_pt);
-        let p_e_max = alt.p_e_max(w);
+        // The alternator map at the crank speed, looked up once.
+        let a = alt.at_speed(w);
+        let p_e_max = alt.p_e_max_at(&a);
+        // P_g(0 | ω) and P_g(P_e,max | ω) \[W\] (6.2).
+        let (g_lo, g_hi) = (alt.p_g_at(0.0, &a), alt.p_g_at(p_e_max, &a));
         let (lo, hi) = self.model.battery_bounds(s.d.h);
         let map = self.model.engine();
         // Load powers: P_L, or with PDM the bounds (6.44), (6.46)–(6.47).
@@ -32,7 +36,7 @@ impl Controller {
             }
             let with = |p_e: f64| Setpoints {
                 engine_on: true,
-                p_em1: alt.p_g(p_e.clampf(0.0, p_e_max), w),
+                p_em1: alt.p_g_at(p_e.clampf(0.0, p_e_max), &a),
                 p_em2: 0.0,
                 p_l: pl,
             };
@@ -50,7 +54,7 @@ impl Controller {
                 for tau in torques.chain([map.tau_max(w), map.tau_drag(w)]) {
                     // The alternator's input there is the setpoint itself.
                     let p_g = tau * w - p_crank;
-                    if p_g > alt.p_g(0.0, w) && p_g < alt.p_g(p_e_max, w) {
+                    if p_g > g_lo && p_g < g_hi {
                         out.push(Setpoints {
                             p_em1: p_g,
                             ..with(0.0)

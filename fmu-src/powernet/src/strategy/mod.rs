@@ -608,24 +608,35 @@ impl Controller {
         let mut evals = std::mem::take(&mut self.evals);
         evals.clear();
         self.candidates_into(m, &d, lambda, baseline, &mut candidates);
-        for &sp in &candidates.list {
-            let r = match candidates.evaluated {
-                Some((e, r)) if e == sp => r,
-                _ => self.model.evaluate(&d, &sp),
-            };
-            evals.push(Evaluated {
-                sp,
-                cost: self.cost(&r, lambda),
-                r,
-            });
+        // What the candidates' evaluations share, found once.
+        let model = self.model.evaluator(&d);
+        match candidates.evaluated {
+            None => model.evaluate_each(&candidates.list, |&sp, r| {
+                evals.push(Evaluated {
+                    sp,
+                    cost: self.cost(&r, lambda),
+                    r,
+                })
+            }),
+            Some((e, report)) => {
+                for &sp in &candidates.list {
+                    let r = if e == sp { report } else { model.evaluate(&sp) };
+                    evals.push(Evaluated {
+                        sp,
+                        cost: self.cost(&r, lambda),
+                        r,
+                    });
+                }
+            }
         }
         if self.model.vehicle().battery.beta > 0.0 && !baseline {
             self.stationary_points(&d, lambda, &mut evals);
         }
+        // The first of the best, compared in place (the reports are large).
         let mut best = evals
             .iter()
-            .copied()
-            .reduce(|b, e| if e.beats(&b) { e } else { b });
+            .reduce(|b, e| if e.beats(b) { e } else { b })
+            .copied();
         if best.is_some_and(|b| b.short() > UNMET_TIE) {
             // Short of demand: the setpoints that deliver the most.
             let from = evals.len();

@@ -139,8 +139,9 @@ impl Controller {
             sps.push(off(0.0));
             sps.push(off(mach.p_em_min));
         }
+        let model = self.model.evaluator(d);
         for sp in sps {
-            let r = self.model.evaluate(d, &sp);
+            let r = model.evaluate(&sp);
             evals.push(Evaluated {
                 sp,
                 cost: self.cost(&r, lambda),
