@@ -3,17 +3,15 @@
 
 use super::clamp::{self, clamp_to};
 use super::{CrankStep, Ctx, Outcome, Plant, Setpoints};
-use crate::drivetrain::StepDemand;
 use crate::machine::AltRow;
 use crate::numeric::Clampf;
 use crate::numeric::SMALL;
 
 /// What the conventional vehicle's evaluations over one demand share
-/// ([`Plant::conventional_step`]): the crank before the alternator's load,
-/// the alternator map at the crank speed and its limits there.
+/// beside the crank's ([`Plant::conventional_step`]): the alternator map at
+/// the crank speed and its limits there.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct ConventionalStep {
-    crank: CrankStep,
     /// The alternator map's row at the crank speed ω, its columns
     /// interpolated.
     alt: AltRow,
@@ -26,21 +24,19 @@ pub(super) struct ConventionalStep {
 }
 
 impl Plant {
-    /// The conventional step's shared part over demand `d` with the wheels'
-    /// share `p_pt` \[W\]: the engine speed first (the alternator's map
-    /// depends on it), then the alternator at it.
-    pub(super) fn conventional_step(&self, d: &StepDemand, p_pt: f64) -> ConventionalStep {
+    /// The conventional step's shared part beside the crank's `crank`
+    /// ([`Plant::crank_step`]; the alternator's map depends on its speed):
+    /// the alternator at the crank speed.
+    pub(super) fn conventional_step(&self, crank: &CrankStep) -> ConventionalStep {
         let alt = self
             .vehicle
             .alternator
             .as_ref()
             .expect("validated: alternator");
-        let crank = self.crank_step(d, p_pt);
         let row = alt.row_at(crank.omega);
         let a = &row.at;
         let p_e_max = alt.p_e_max_at(a);
         ConventionalStep {
-            crank,
             p_e_max,
             p_g_min: alt.p_g_at(0.0, a),
             p_g_max: alt.p_g_at(p_e_max, a),
@@ -49,10 +45,17 @@ impl Plant {
     }
 
     /// The conventional vehicle's step with setpoints `sp` in context `c`,
-    /// its shared part `s` found ([`Plant::conventional_step`]).
-    pub(super) fn conventional_at(&self, s: &ConventionalStep, c: &Ctx, sp: &Setpoints) -> Outcome {
+    /// its shared parts `s` and `crank` found ([`Plant::conventional_step`],
+    /// [`Plant::crank_step`]).
+    pub(super) fn conventional_at(
+        &self,
+        s: &ConventionalStep,
+        crank: &CrankStep,
+        c: &Ctx,
+        sp: &Setpoints,
+    ) -> Outcome {
         let half = self.conventional_alternator(s, c, sp);
-        self.conventional_crank(s, c, half)
+        self.conventional_crank(s, crank, c, half)
     }
 
     /// The first half of [`Plant::conventional_at`]: the alternator's
@@ -100,6 +103,7 @@ impl Plant {
     pub(super) fn conventional_crank(
         &self,
         s: &ConventionalStep,
+        crank: &CrankStep,
         c: &Ctx,
         h: AlternatorHalf,
     ) -> Outcome {
@@ -108,7 +112,7 @@ impl Plant {
             ..Outcome::default()
         };
         let (mut p_e, p_g_want) = (h.p_e, h.p_g_want);
-        let p_g = self.crank_at(&s.crank, p_g_want, &mut o);
+        let p_g = self.crank_at(crank, p_g_want, &mut o);
         if p_g < p_g_want - SMALL {
             let alt = self
                 .vehicle

@@ -157,8 +157,8 @@ struct Outcome {
     clamped: u32,
 }
 
-/// What [`Plant::crank`] finds for a step before the accessory's power
-/// ([`Plant::crank_step`]).
+/// What the crank finds for a step before the accessory's power, the same
+/// for every setpoint ([`Plant::crank_step`]).
 #[derive(Clone, Copy, Debug)]
 struct CrankStep {
     /// Drive-train side speed of the step's gear \[rad/s\] (`None` in neutral).
@@ -289,10 +289,12 @@ impl Plant {
     }
 
     /// The evaluations of several setpoints over one demand `d`: what they
-    /// share (the powertrain's share, the battery's bounds, for the
-    /// conventional vehicle the crank speed and the engine and alternator
-    /// maps at it) found once. [`StepEvaluator::evaluate`] gives the same
-    /// numbers as [`Plant::evaluate`], which is it.
+    /// share found once — the powertrain's share and the battery's bounds;
+    /// for the conventional vehicle and the P-HEV the crank's speeds and the
+    /// engine map at its speed, the step's whatever the alternator's or the
+    /// ISG's power ([`Plant::crank_step`]); for the conventional vehicle the
+    /// alternator map at that speed too. [`StepEvaluator::evaluate`] gives
+    /// the same numbers as [`Plant::evaluate`], which is it.
     pub fn evaluator(&self, d: &StepDemand) -> StepEvaluator<'_> {
         let valid = !(d.h.is_nan() || d.h <= 0.0 || !d.e_d.is_finite());
         let p_pt = self.powertrain_share(d.p_d);
@@ -301,8 +303,17 @@ impl Plant {
         } else {
             (0.0, 0.0)
         };
-        let conventional = (valid && self.vehicle.class == VehicleClass::Conventional)
-            .then(|| self.conventional_step(d, p_pt));
+        let class = self.vehicle.class;
+        let crank = (valid
+            && matches!(
+                class,
+                VehicleClass::Conventional | VehicleClass::ParallelHev
+            ))
+        .then(|| self.crank_step(d, p_pt));
+        let conventional = crank
+            .as_ref()
+            .filter(|_| class == VehicleClass::Conventional)
+            .map(|c| self.conventional_step(c));
         StepEvaluator {
             plant: self,
             d: *d,
@@ -314,6 +325,7 @@ impl Plant {
                 p_l: 0.0,
                 tol: tol_at(p_b_lo.abs().max(p_b_hi.abs())),
             },
+            crank,
             conventional,
         }
     }
@@ -443,12 +455,15 @@ impl Plant {
     /// crank (alternator `P_g`, ISG `P_em`). Sets the engine point, wheel
     /// power, clutch loss and fuel of `o`, and returns the power the
     /// accessory gets: `p_aux`, unless the clutch is open and the engine's
-    /// torque range cannot carry it.
+    /// torque range cannot carry it. The plant takes it in its two parts,
+    /// [`Plant::crank_step`] once per step ([`Plant::evaluator`]) and
+    /// [`Plant::crank_at`] per setpoint; the tests' reference paths whole.
+    #[cfg(test)]
     fn crank(&self, d: &StepDemand, p_pt: f64, p_aux: f64, o: &mut Outcome) -> f64 {
         self.crank_at(&self.crank_step(d, p_pt), p_aux, o)
     }
 
-    /// What [`Plant::crank`] finds for a step before the accessory's power:
+    /// What the crank finds for a step before the accessory's power:
     /// the speeds, the wheels' torque and the engine map at the speed.
     fn crank_step(&self, d: &StepDemand, p_pt: f64) -> CrankStep {
         let map = &self.engine;
@@ -469,7 +484,12 @@ impl Plant {
         }
     }
 
-    /// [`Plant::crank`] with its step `c` found ([`Plant::crank_step`]).
+    /// The engine on the crank with the step's part `c` found
+    /// ([`Plant::crank_step`]), driving the wheels' share and an accessory
+    /// taking `p_aux` from the crank (alternator `P_g`, ISG `P_em`). Sets the
+    /// engine point, wheel power, clutch loss and fuel of `o`, and returns
+    /// the power the accessory gets: `p_aux`, unless the clutch is open and
+    /// the engine's torque range cannot carry it.
     fn crank_at(&self, c: &CrankStep, p_aux: f64, o: &mut Outcome) -> f64 {
         let omega = c.omega;
         let tau_aux = p_aux / omega;
@@ -519,7 +539,10 @@ pub struct StepEvaluator<'a> {
     valid: bool,
     /// The step's context (`p_l` set per setpoint).
     ctx: Ctx,
-    /// The conventional vehicle's crank and alternator at the step's speed.
+    /// The crank's speeds and the engine map at its speed, whatever the
+    /// accessory's power (the conventional vehicle and the P-HEV).
+    crank: Option<CrankStep>,
+    /// The conventional vehicle's alternator at the crank's speed.
     conventional: Option<ConventionalStep>,
 }
 
@@ -536,12 +559,14 @@ impl StepEvaluator<'_> {
         };
         let plant = self.plant;
         let d = &self.d;
-        let o = match (&self.conventional, plant.vehicle.class) {
-            (Some(cs), _) => plant.conventional_at(cs, &ctx, &sp),
-            (None, VehicleClass::Conventional) => unreachable!("valid steps prepare it"),
-            (None, VehicleClass::SeriesHev) => plant.series(d, &ctx, &sp),
-            (None, VehicleClass::ParallelHev) => plant.parallel(d, &ctx, &sp),
-            (None, VehicleClass::PowerSplitHev) => plant.power_split(d, &ctx, &sp),
+        let o = match (plant.vehicle.class, &self.crank, &self.conventional) {
+            (VehicleClass::Conventional, Some(k), Some(cs)) => {
+                plant.conventional_at(cs, k, &ctx, &sp)
+            }
+            (VehicleClass::SeriesHev, _, _) => plant.series(d, &ctx, &sp),
+            (VehicleClass::ParallelHev, Some(k), _) => plant.parallel(d, &ctx, k, &sp),
+            (VehicleClass::PowerSplitHev, _, _) => plant.power_split(d, &ctx, &sp),
+            _ => unreachable!("valid steps prepare the crank"),
         };
         self.report(o, clamped)
     }
@@ -550,7 +575,7 @@ impl StepEvaluator<'_> {
     /// `f` with its setpoints: the same reports; the conventional vehicle's
     /// [`BATCH`] at a time, half a step for each before the other half.
     pub fn evaluate_each(&self, sps: &[Setpoints], mut f: impl FnMut(&Setpoints, StepReport)) {
-        let (Some(cs), true) = (&self.conventional, self.valid) else {
+        let (Some(k), Some(cs), true) = (&self.crank, &self.conventional, self.valid) else {
             for sp in sps {
                 f(sp, self.evaluate(sp));
             }
@@ -564,7 +589,7 @@ impl StepEvaluator<'_> {
                 *h = (ctx, plant.conventional_alternator(cs, &ctx, &sp), clamped);
             }
             for (sp, &(ctx, h, clamped)) in chunk.iter().zip(halves.iter()) {
-                let o = plant.conventional_crank(cs, &ctx, h);
+                let o = plant.conventional_crank(cs, k, &ctx, h);
                 f(sp, self.report(o, clamped));
             }
         }

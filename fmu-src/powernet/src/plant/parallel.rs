@@ -2,12 +2,20 @@
 //! the clutch and gearbox (thesis 2.1.3).
 
 use super::clamp::{self, clamp_to, limit};
-use super::{Ctx, Outcome, Plant, Setpoints};
+use super::{CrankStep, Ctx, Outcome, Plant, Setpoints};
 use crate::drivetrain::StepDemand;
 use crate::numeric::SMALL;
 
 impl Plant {
-    pub(super) fn parallel(&self, d: &StepDemand, c: &Ctx, sp: &Setpoints) -> Outcome {
+    /// The P-HEV's step with setpoints `sp` in context `c`, the crank's
+    /// speeds and map look-ups `crank` found ([`Plant::crank_step`]).
+    pub(super) fn parallel(
+        &self,
+        d: &StepDemand,
+        c: &Ctx,
+        crank: &CrankStep,
+        sp: &Setpoints,
+    ) -> Outcome {
         let isg = self.vehicle.machine1.as_ref().expect("validated: machine1");
         let mut o = Outcome::default();
         if sp.p_em2.abs() > 1.0 {
@@ -34,7 +42,7 @@ impl Plant {
                 clamp::BATTERY,
                 &mut o.clamped,
             );
-            p_em = self.crank(d, c.p_pt, allowed, &mut o);
+            p_em = self.crank_at(crank, allowed, &mut o);
         } else {
             // Engine off, no drag (3.58): the ISG alone drives or recovers
             // through the clutch and gearbox, within what the battery allows.
