@@ -92,8 +92,6 @@ impl Controller {
         lambda: f64,
         push: &mut dyn FnMut(f64),
     ) {
-        let eline = self.model.eline().expect("series HEV");
-        let fuels = eline.fuel_rates();
         let bat = &self.model.vehicle().battery;
         let gen = self.model.vehicle().generator.as_ref().expect("validated");
         // The least model cost of the stretch so far: (cost, P_b, P, k).
@@ -130,17 +128,8 @@ impl Controller {
                 push(p);
                 (best, prev_side) = (none, side);
             }
-            let fuel = if k + 1 < fuels.len() {
-                fuels[k]
-            } else {
-                eline.fuel_rate(p)
-            };
-            let p_b = b.clampf(lo, hi);
             // The start charge and MG2's unmet power are the same for all.
-            let cost = self.cost_of(fuel, bat.p_s_of_p_b(p_b), 0.0, false, 1.0, lambda);
-            if tie::better(Choice::new(cost, p_b), Choice::new(best.0, best.1)) {
-                best = (cost, p_b, p, k);
-            }
+            self.series_scan_step(&mut best, k, p, c, (lo, hi), lambda);
             prev_p = p;
         }
         push_best(best, push);
