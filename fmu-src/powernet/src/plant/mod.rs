@@ -292,7 +292,7 @@ impl Plant {
     /// share found once — the powertrain's share and the battery's bounds;
     /// for the conventional vehicle and the P-HEV the crank's speeds and the
     /// engine map at its speed, the step's whatever the alternator's or the
-    /// ISG's power ([`Plant::crank_step`]); for the conventional vehicle the
+    /// ISG's power (`Plant::crank_step`); for the conventional vehicle the
     /// alternator map at that speed too. [`StepEvaluator::evaluate`] gives
     /// the same numbers as [`Plant::evaluate`], which is it.
     pub fn evaluator(&self, d: &StepDemand) -> StepEvaluator<'_> {
@@ -573,7 +573,7 @@ impl StepEvaluator<'_> {
 
     /// [`StepEvaluator::evaluate`] of each of `sps`, in order, handed to
     /// `f` with its setpoints: the same reports; the conventional vehicle's
-    /// [`BATCH`] at a time, half a step for each before the other half.
+    /// `BATCH` at a time, half a step for each before the other half.
     pub fn evaluate_each(&self, sps: &[Setpoints], mut f: impl FnMut(&Setpoints, StepReport)) {
         let (Some(k), Some(cs), true) = (&self.crank, &self.conventional, self.valid) else {
             for sp in sps {
